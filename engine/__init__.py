@@ -1,0 +1,1 @@
+"""fcp engine: load, validate and run declarative AOCS flight control procedures."""

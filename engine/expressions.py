@@ -1,0 +1,687 @@
+"""Expressions in procedures: Jinja expressions, statically typed with units and shapes, evaluated
+in a sandbox to native Python/numpy values.
+
+What an expression can reach: ``params``, ``sc``, ``tm``, ``steps`` and the helper functions of
+:data:`HELPERS` — nothing else.  The sandbox refuses every attribute of every Python object (so
+``x.tofile`` or ``x.__class__`` are unreachable); ``a.b`` only looks up key ``b`` of an fcp
+namespace.  No ``eval``.
+
+Static typing (:func:`analyse`) gives each expression an :class:`SType` (unit, shape, kind) from
+the declared types of its sources, so that ``fcp validate`` finds unit mismatches, wrong shapes and
+unknown references before anything runs.  Rules:
+
+* ``+ - < <= ...`` need the same unit on both sides; a bare number literal takes the unit of the
+  other side (``tm.t_wol + 10`` is 10 s);
+* ``* /`` multiply units, ``x ** 2`` squares them; ``sqrt`` halves the powers;
+* ``deg(x)`` needs x in rad, ``rad(x)`` needs x in deg: converting is always explicit;
+* ``q(10, 's')`` is a literal with a unit.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from typing import Any, Callable
+
+import numpy as np
+from jinja2 import StrictUndefined, TemplateSyntaxError, nodes
+from jinja2.exceptions import SecurityError, UndefinedError
+from jinja2.parser import Parser
+from jinja2.sandbox import ImmutableSandboxedEnvironment
+
+from .timebase import TimeBaseError
+from .units import DEG, DIMENSIONLESS, RAD, Unit, UnitSyntaxError
+
+NAMESPACES = ("params", "sc", "tm", "steps")
+
+
+# ------------------------------------------------------------------------------------------------
+# static types
+# ------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SType:
+    """Static type of a value: kind, unit and shape (None where unknown)."""
+
+    kind: str = "number"  # number | string | bool | time | none | any | namespace | function
+    unit: Unit | None = DIMENSIONLESS
+    shape: tuple | None = ()
+    literal: bool = False  # a bare number: takes the unit of what it is combined with
+    values: tuple | None = None  # possible values of an enum-typed string
+    path: str = ""  # for namespaces: the reference path so far
+
+    def describe(self) -> str:
+        if self.kind == "number":
+            shape = "scalar" if self.shape == () else ("array" if self.shape is None else
+                    "array of shape (" + ", ".join("n" if d is None else str(d) for d in self.shape) + ("," if len(self.shape) == 1 else "") + ")")
+            unit = "unit unknown" if self.unit is None else ("no unit" if self.literal else f"in {self.unit}")
+            return f"{shape} {unit}"
+        if self.kind == "time":
+            return "a date (OBT or UTC)"
+        return {"string": "a string", "bool": "a boolean", "none": "none", "any": "a value"}.get(self.kind, self.kind)
+
+
+ANY = SType(kind="any", unit=None, shape=None)
+BOOL = SType(kind="bool", unit=None, shape=())
+STRING = SType(kind="string", unit=None, shape=())
+
+
+def number(unit: Unit | None, shape: tuple | None = ()) -> SType:
+    return SType("number", unit, shape)
+
+
+class ExpressionProblem(Exception):
+    """A static mistake in one expression (message only; the caller adds file:line)."""
+
+
+class Scope:
+    """What static analysis may reference.  Subclassed by the validator, which knows the procedure."""
+
+    def param(self, name: str) -> SType:  # pragma: no cover - interface
+        raise ExpressionProblem(f"unknown parameter '{name}'")
+
+    def sc(self, path: tuple[str, ...]) -> SType | dict:  # pragma: no cover
+        raise ExpressionProblem("no spacecraft database")
+
+    def tm(self, name: str) -> SType:  # pragma: no cover
+        raise ExpressionProblem(f"unknown telemetry item '{name}'")
+
+    def step_output(self, step: str, output: str) -> SType:  # pragma: no cover
+        raise ExpressionProblem(f"unknown step '{step}'")
+
+
+@dataclass
+class Analysis:
+    stype: SType
+    refs: list[str] = field(default_factory=list)  # dotted references, in order of appearance
+
+
+# ------------------------------------------------------------------------------------------------
+# helpers callable from expressions (runtime implementation + static rule)
+# ------------------------------------------------------------------------------------------------
+def _asarray(x):
+    return np.asarray(x, dtype=float)
+
+
+def _norm(x):
+    return float(np.linalg.norm(_asarray(x)))
+
+
+def _reduce(fn):
+    def apply(*args):
+        if len(args) == 1:
+            return fn(_asarray(args[0]))
+        return fn(np.array([_asarray(a) for a in args]), axis=0)
+
+    return apply
+
+
+RUNTIME_HELPERS: dict[str, Callable] = {
+    "abs": lambda x: np.abs(x) if isinstance(x, (np.ndarray, list, tuple)) else abs(x),
+    "max": _reduce(lambda a, axis=None: np.max(a, axis=axis) if axis is not None else float(np.max(a))),
+    "min": _reduce(lambda a, axis=None: np.min(a, axis=axis) if axis is not None else float(np.min(a))),
+    "sum": lambda x: float(np.sum(_asarray(x))),
+    "mean": lambda x: float(np.mean(_asarray(x))),
+    "norm": _norm,
+    "dot": lambda a, b: np.dot(_asarray(a), _asarray(b)),
+    "cross": lambda a, b: np.cross(_asarray(a), _asarray(b)),
+    "transpose": lambda m: _asarray(m).T,
+    "array": _asarray,
+    "deg": np.degrees,
+    "rad": np.radians,
+    "sqrt": np.sqrt,
+    "sin": np.sin,
+    "cos": np.cos,
+    "tan": np.tan,
+    "asin": np.arcsin,
+    "acos": np.arccos,
+    "atan2": np.arctan2,
+    "exp": np.exp,
+    "log": np.log,
+    "round": lambda x, n=0: round(float(x), int(n)),
+    "len": len,
+    "all": lambda x: bool(np.all(x)),
+    "any": lambda x: bool(np.any(x)),
+    "q": lambda value, unit: _asarray(value) if isinstance(value, (list, tuple)) else value,
+}
+CONSTANTS = {"pi": math.pi}
+
+HELP = {
+    "abs(x)": "absolute value, elementwise; same unit",
+    "max(x) / max(a, b, ...)": "largest element of an array, or elementwise largest of several; same unit",
+    "min(x) / min(a, b, ...)": "smallest, as max",
+    "sum(x), mean(x)": "sum / mean of the elements; same unit",
+    "norm(v)": "Euclidean norm; same unit",
+    "dot(a, b)": "dot or matrix product; units multiply",
+    "cross(a, b)": "cross product of 3-vectors; units multiply",
+    "transpose(m)": "matrix transpose",
+    "array(x)": "a list as a numpy array",
+    "deg(x)": "radians to degrees (x must be in rad)",
+    "rad(x)": "degrees to radians (x must be in deg)",
+    "sqrt(x)": "square root; unit powers halved",
+    "sin, cos, tan (x in rad)": "trigonometric functions, dimensionless result",
+    "asin, acos, atan2(y, x)": "inverse trigonometric functions, result in rad",
+    "exp(x), log(x)": "x dimensionless",
+    "round(x, n)": "rounded to n decimals",
+    "len(x)": "number of elements",
+    "all(x), any(x)": "booleans of an array",
+    "q(value, 'unit')": "a literal with a unit, e.g. q(10, 's')",
+    "pi": "3.14159...",
+}
+
+
+# ------------------------------------------------------------------------------------------------
+# sandbox
+# ------------------------------------------------------------------------------------------------
+class Namespace(Mapping):
+    """A read-only mapping whose keys expressions reach with ``a.b`` (and ``a['b']``)."""
+
+    def __init__(self, name: str, data: Mapping | None = None, resolver: Callable[[str], Any] | None = None):
+        self._name = name
+        self._data = dict(data or {})
+        self._resolver = resolver
+
+    def __getitem__(self, key):
+        if key not in self._data and self._resolver is not None:
+            self._data[key] = self._resolver(key)
+        return self._data[key]
+
+    def __contains__(self, key):
+        return key in self._data or self._resolver is not None
+
+    def __iter__(self):
+        return iter(self._data)
+
+    def __len__(self):
+        return len(self._data)
+
+    def __repr__(self):
+        return f"<{self._name}>"
+
+
+class _FcpSandbox(ImmutableSandboxedEnvironment):
+    """Sandbox that reaches keys of namespaces and nothing of any object's attributes."""
+
+    def is_safe_attribute(self, obj, attr, value):
+        return False
+
+    def is_safe_callable(self, obj):
+        return any(obj is helper for helper in RUNTIME_HELPERS.values())
+
+    def getattr(self, obj, attribute):
+        if isinstance(obj, Mapping):
+            try:
+                return obj[attribute]
+            except KeyError:
+                return self.undefined(obj=obj, name=attribute)
+        raise SecurityError(f"'.{attribute}' is not available on a {type(obj).__name__} in fcp expressions")
+
+    def getitem(self, obj, argument):
+        if isinstance(obj, Mapping):
+            try:
+                return obj[argument]
+            except KeyError:
+                return self.undefined(obj=obj, name=argument)
+        if isinstance(obj, (list, tuple, np.ndarray, str)):
+            return obj[argument]
+        raise SecurityError(f"indexing a {type(obj).__name__} is not available in fcp expressions")
+
+    def call(__self, __context, __obj, *args, **kwargs):  # noqa: N805 - jinja's signature
+        if not __self.is_safe_callable(__obj):
+            raise SecurityError("only the fcp helper functions can be called in expressions")
+        return __obj(*args, **kwargs)
+
+
+ENV = _FcpSandbox(undefined=StrictUndefined)
+ENV.globals.clear()
+ENV.filters.clear()
+ENV.tests.clear()
+ENV.tests.update({"none": lambda x: x is None})
+ENV.globals.update(RUNTIME_HELPERS)
+ENV.globals.update(CONSTANTS)
+
+
+class EvaluationError(Exception):
+    """An expression failed at run time (message only; the caller adds where)."""
+
+
+def parse(source: str) -> nodes.Expr:
+    """Parse ``source`` as one Jinja expression; raise ExpressionProblem on syntax errors."""
+    if not isinstance(source, str) or not source.strip():
+        raise ExpressionProblem("empty expression")
+    try:
+        parser = Parser(ENV, source, state="variable")
+        expr = parser.parse_expression()
+        if not parser.stream.eos:
+            raise ExpressionProblem(f"unexpected text after the expression: '{parser.stream.current.value}'")
+    except TemplateSyntaxError as exc:
+        raise ExpressionProblem(f"invalid expression '{source}': {exc.message}") from None
+    return expr
+
+
+class Compiled:
+    """A parsed expression, ready to evaluate in a context of namespaces."""
+
+    def __init__(self, source: str):
+        self.source = source
+        parse(source)  # the same syntax errors as the analysis
+        self._expression = ENV.compile_expression(source, undefined_to_none=False)
+
+    def evaluate(self, context: Mapping[str, Any]):
+        try:
+            value = self._expression(**context)
+        except (UndefinedError, SecurityError, TimeBaseError) as exc:
+            raise EvaluationError(f"'{self.source}': {exc}") from None
+        except (TypeError, ValueError, IndexError, KeyError, ZeroDivisionError, ArithmeticError) as exc:
+            raise EvaluationError(f"'{self.source}' could not be evaluated: {type(exc).__name__}: {exc}") from None
+        if isinstance(value, StrictUndefined):
+            raise EvaluationError(f"'{self.source}' is undefined")
+        return value
+
+
+# ------------------------------------------------------------------------------------------------
+# static analysis
+# ------------------------------------------------------------------------------------------------
+def analyse(source: str, scope: Scope) -> Analysis:
+    """Static type and references of ``source``; raise ExpressionProblem with every mistake."""
+    expr = parse(source)
+    refs: list[str] = []
+    stype = _Analyser(scope, refs).visit(expr)
+    if stype.kind in ("namespace", "function"):
+        raise ExpressionProblem(f"'{source}' names {stype.path or 'a function'}, not a value: reference an entry inside it")
+    return Analysis(stype, refs)
+
+
+def _same_unit(a: SType, b: SType, what: str) -> Unit | None:
+    """Unit of combining a and b with + - or a comparison; literals adopt the other unit."""
+    if a.literal and not b.literal:
+        return b.unit
+    if b.literal and not a.literal:
+        return a.unit
+    if a.unit is None or b.unit is None:
+        return a.unit or b.unit
+    if not a.unit.same_as(b.unit):
+        hint = ""
+        if {a.unit.factor_to(DEG) is not None, b.unit.factor_to(DEG) is not None} == {True}:
+            hint = ": convert explicitly with rad(...) or deg(...)"
+        raise ExpressionProblem(f"{what} mixes {a.unit} and {b.unit}{hint}")
+    return a.unit
+
+
+def _broadcast(a: tuple | None, b: tuple | None, what: str) -> tuple | None:
+    if a is None or b is None:
+        return None
+    if a == ():
+        return b
+    if b == ():
+        return a
+    if len(a) == len(b) and all(x is None or y is None or x == y for x, y in zip(a, b)):
+        return tuple(x if x is not None else y for x, y in zip(a, b))
+    raise ExpressionProblem(f"{what} combines shapes {_shape_text(a)} and {_shape_text(b)}")
+
+
+def _shape_text(shape):
+    if shape is None:
+        return "unknown"
+    return "(" + ", ".join("n" if d is None else str(d) for d in shape) + ("," if len(shape) == 1 else "") + ")"
+
+
+class _Analyser:
+    def __init__(self, scope: Scope, refs: list[str]):
+        self.scope = scope
+        self.refs = refs
+
+    def visit(self, node: nodes.Node) -> SType:
+        method = getattr(self, "visit_" + type(node).__name__, None)
+        if method is None:
+            raise ExpressionProblem(f"'{type(node).__name__}' expressions are not supported in fcp expressions")
+        return method(node)
+
+    # -- leaves -----------------------------------------------------------------------------------
+    def visit_Const(self, node):
+        value = node.value
+        if isinstance(value, bool):
+            return BOOL
+        if isinstance(value, (int, float)):
+            return SType("number", DIMENSIONLESS, (), literal=True)
+        if isinstance(value, str):
+            return replace(STRING, values=(value,))
+        if value is None:
+            return SType("none", None, None)
+        return ANY
+
+    def visit_List(self, node):
+        if not node.items:
+            return SType("number", None, (0,))
+        items = [self.visit(item) for item in node.items]
+        if all(i.kind == "number" for i in items):
+            unit_holder = items[0]
+            for other in items[1:]:
+                unit = _same_unit(unit_holder, other, "a list")
+                unit_holder = replace(unit_holder, unit=unit, literal=unit_holder.literal and other.literal)
+            shapes = {i.shape for i in items}
+            inner = items[0].shape if len(shapes) == 1 else None
+            shape = None if inner is None else (len(items), *inner)
+            return SType("number", unit_holder.unit, shape, literal=unit_holder.literal)
+        return ANY
+
+    visit_Tuple = visit_List
+
+    def visit_Name(self, node):
+        if node.name in NAMESPACES:
+            return SType("namespace", None, None, path=node.name)
+        if node.name in RUNTIME_HELPERS:
+            return SType("function", None, None, path=node.name)
+        if node.name in CONSTANTS:
+            return SType("number", DIMENSIONLESS, (), literal=True)
+        raise ExpressionProblem(f"unknown name '{node.name}': expressions reach params, sc, tm, steps and the helpers ({', '.join(sorted(RUNTIME_HELPERS))})")
+
+    # -- references ---------------------------------------------------------------------------------
+    def visit_Getattr(self, node):
+        return self._member(self.visit(node.node), node.attr)
+
+    def visit_Getitem(self, node):
+        base = self.visit(node.node)
+        if isinstance(node.arg, nodes.Slice):
+            if base.kind != "number":
+                raise ExpressionProblem("slices apply to arrays only")
+            for part in (node.arg.start, node.arg.stop, node.arg.step):
+                if part is not None:
+                    self.visit(part)
+            shape = None if base.shape is None or not base.shape else (None, *base.shape[1:])
+            return replace(base, shape=shape)
+        if base.kind == "namespace":
+            if isinstance(node.arg, nodes.Const) and isinstance(node.arg.value, str):
+                return self._member(base, node.arg.value)
+            key = self.visit(node.arg)
+            if key.kind == "string" and key.values:
+                options = [self._member(base, value) for value in key.values]
+                return _union(options, base.path)
+            raise ExpressionProblem(f"{base.path}[...] needs a string key or an enum parameter, got {key.describe()}")
+        index = self.visit(node.arg)
+        if base.kind == "any":
+            return ANY
+        if base.kind != "number":
+            raise ExpressionProblem(f"cannot index {base.describe()}")
+        if index.kind != "number" or (index.unit is not None and not index.unit.is_dimensionless):
+            raise ExpressionProblem(f"an index must be a dimensionless integer, got {index.describe()}")
+        if base.shape == ():
+            raise ExpressionProblem("cannot index a scalar")
+        if base.shape is None:
+            return replace(base, shape=None, literal=base.literal)
+        if isinstance(node.arg, nodes.Const) and isinstance(node.arg.value, int) and base.shape[0] is not None:
+            if not -base.shape[0] <= node.arg.value < base.shape[0]:
+                raise ExpressionProblem(f"index {node.arg.value} is out of range for an array of shape {_shape_text(base.shape)}")
+        return replace(base, shape=base.shape[1:])
+
+    def _member(self, base: SType, key: str) -> SType:
+        if base.kind != "namespace":
+            raise ExpressionProblem(f"'.{key}': {base.describe()} has no members (use [index] for arrays)")
+        path = f"{base.path}.{key}"
+        parts = path.split(".")
+        root = parts[0]
+        if root == "params":
+            if len(parts) > 2:
+                raise ExpressionProblem(f"'{path}': a parameter has no members")
+            self.refs.append(path)
+            return self.scope.param(key)
+        if root == "tm":
+            if len(parts) > 2:
+                raise ExpressionProblem(f"'{path}': a telemetry item has no members")
+            self.refs.append(path)
+            return self.scope.tm(key)
+        if root == "steps":
+            if len(parts) == 2:
+                return SType("namespace", None, None, path=path)
+            self.refs.append(path)
+            return self.scope.step_output(parts[1], parts[2])
+        found = self.scope.sc(tuple(parts[1:]))
+        if isinstance(found, SType):
+            self.refs.append(path)
+            return found
+        return SType("namespace", None, None, path=path)
+
+    # -- operators --------------------------------------------------------------------------------
+    def _arith(self, node, op: str):
+        a, b = self.visit(node.left), self.visit(node.right)
+        if op in "+-":
+            if a.kind == "time" or b.kind == "time":
+                return self._time_arith(a, b, op)
+            self._numbers(a, b, op)
+            unit = _same_unit(a, b, f"'{op}'")
+            return SType("number", unit, _broadcast(a.shape, b.shape, f"'{op}'"), literal=a.literal and b.literal)
+        self._numbers(a, b, op)
+        shape = _broadcast(a.shape, b.shape, f"'{op}'")
+        if a.unit is None or b.unit is None:
+            unit = None
+        elif op == "*":
+            unit = a.unit * b.unit
+        elif op == "/":
+            unit = a.unit / b.unit
+        else:  # // and %
+            unit = _same_unit(a, b, f"'{op}'") if op == "%" else a.unit / b.unit
+        return SType("number", unit, shape, literal=a.literal and b.literal)
+
+    def _time_arith(self, a: SType, b: SType, op: str) -> SType:
+        from .units import SECOND
+
+        duration = SType("number", SECOND, ())
+        if a.kind == "time" and b.kind == "time":
+            if op == "+":
+                raise ExpressionProblem("cannot add two dates: add a duration in s to a date")
+            return duration
+        other = b if a.kind == "time" else a
+        if a.kind != "time" and op == "-":
+            raise ExpressionProblem("cannot subtract a date from a duration")
+        if other.kind != "number" or (other.unit is not None and not other.literal and not other.unit.same_as(SECOND)):
+            raise ExpressionProblem(f"a date {op} {other.describe()}: add or subtract a duration in s")
+        return SType("time", SECOND, ())
+
+    def _numbers(self, a: SType, b: SType, op: str) -> None:
+        for side in (a, b):
+            if side.kind not in ("number", "any"):
+                raise ExpressionProblem(f"'{op}' needs numbers, got {side.describe()}")
+
+    def visit_Add(self, node):
+        return self._arith(node, "+")
+
+    def visit_Sub(self, node):
+        return self._arith(node, "-")
+
+    def visit_Mul(self, node):
+        return self._arith(node, "*")
+
+    def visit_Div(self, node):
+        return self._arith(node, "/")
+
+    def visit_FloorDiv(self, node):
+        return self._arith(node, "//")
+
+    def visit_Mod(self, node):
+        return self._arith(node, "%")
+
+    def visit_Pow(self, node):
+        base, exponent = self.visit(node.left), self.visit(node.right)
+        self._numbers(base, exponent, "**")
+        if exponent.unit is not None and not exponent.unit.is_dimensionless:
+            raise ExpressionProblem(f"an exponent must be dimensionless, got {exponent.describe()}")
+        if isinstance(node.right, nodes.Const) and isinstance(node.right.value, (int, float)):
+            unit = None if base.unit is None else base.unit ** node.right.value
+        elif base.unit is not None and base.unit.is_dimensionless:
+            unit = DIMENSIONLESS
+        else:
+            raise ExpressionProblem("a number with a unit can only be raised to a constant power")
+        return SType("number", unit, base.shape, literal=base.literal)
+
+    def visit_Neg(self, node):
+        operand = self.visit(node.node)
+        self._numbers(operand, operand, "-")
+        return operand
+
+    visit_Pos = visit_Neg
+
+    def visit_Not(self, node):
+        self.visit(node.node)
+        return BOOL
+
+    def visit_And(self, node):
+        self.visit(node.left)
+        self.visit(node.right)
+        return BOOL
+
+    visit_Or = visit_And
+
+    def visit_Compare(self, node):
+        left = self.visit(node.expr)
+        for operand in node.ops:
+            right = self.visit(operand.expr)
+            if operand.op in ("in", "notin"):
+                continue
+            if left.kind == "number" and right.kind == "number":
+                _same_unit(left, right, f"comparison '{operand.op}'")
+            elif left.kind == "string" and right.kind == "string" and left.values and right.values and len(right.values) == 1:
+                if right.values[0] not in left.values:
+                    raise ExpressionProblem(f"'{right.values[0]}' is never a value here: expected one of {', '.join(left.values)}")
+            left = right
+        return BOOL
+
+    def visit_CondExpr(self, node):
+        self.visit(node.test)
+        a = self.visit(node.expr1)
+        if node.expr2 is None:
+            raise ExpressionProblem("a conditional expression needs an else branch")
+        b = self.visit(node.expr2)
+        return _union([a, b], "the two branches of 'if ... else'")
+
+    def visit_Test(self, node):
+        if node.name != "none":
+            raise ExpressionProblem(f"only the test 'is none' is available, not 'is {node.name}'")
+        self.visit(node.node)
+        return BOOL
+
+    def visit_Filter(self, node):
+        raise ExpressionProblem(f"filters ('|{node.name}') are not available: use the helper functions, e.g. abs(x)")
+
+    # -- helper calls -------------------------------------------------------------------------------
+    def visit_Call(self, node):
+        if not isinstance(node.node, nodes.Name) or node.node.name not in RUNTIME_HELPERS:
+            raise ExpressionProblem("only the helper functions can be called: " + ", ".join(sorted(RUNTIME_HELPERS)))
+        if node.kwargs or node.dyn_args or node.dyn_kwargs:
+            raise ExpressionProblem(f"{node.node.name}(): pass arguments by position")
+        name = node.node.name
+        if name == "q":
+            return self._quantity(node)
+        args = [self.visit(arg) for arg in node.args]
+        return _helper_type(name, args)
+
+    def _quantity(self, node):
+        if len(node.args) != 2 or not isinstance(node.args[1], nodes.Const) or not isinstance(node.args[1].value, str):
+            raise ExpressionProblem("q(value, 'unit') takes a number (or list) and a unit string, e.g. q(10, 's')")
+        value = self.visit(node.args[0])
+        if value.kind != "number" or not value.literal:
+            raise ExpressionProblem("q(value, 'unit') gives a unit to a literal number; for a computed value the unit comes from its sources")
+        try:
+            unit = Unit.parse(node.args[1].value)
+        except UnitSyntaxError as exc:
+            raise ExpressionProblem(str(exc)) from None
+        return SType("number", unit, value.shape)
+
+
+def _union(options: list[SType], what: str) -> SType:
+    first = options[0]
+    for other in options[1:]:
+        if other.kind != first.kind:
+            if "any" in (first.kind, other.kind):
+                return ANY
+            raise ExpressionProblem(f"{what} give different kinds of values: {first.describe()} and {other.describe()}")
+        if first.kind == "number":
+            unit = _same_unit(first, other, what)
+            shape = first.shape if first.shape == other.shape else None
+            first = SType("number", unit, shape, literal=first.literal and other.literal)
+        elif first.kind == "string":
+            values = None if first.values is None or other.values is None else tuple(dict.fromkeys(first.values + other.values))
+            first = replace(first, values=values)
+    return first
+
+
+def _arity(name: str, args: list, *counts: int) -> None:
+    if len(args) not in counts:
+        expected = " or ".join(str(c) for c in counts)
+        raise ExpressionProblem(f"{name}() takes {expected} argument(s), got {len(args)}")
+
+
+def _helper_type(name: str, args: list[SType]) -> SType:
+    for arg in args:
+        if arg.kind not in ("number", "any") and name not in ("len", "all", "any"):
+            raise ExpressionProblem(f"{name}() needs numbers, got {arg.describe()}")
+    if name in ("abs", "array", "round"):
+        _arity(name, args, 1, 2) if name == "round" else _arity(name, args, 1)
+        return args[0]
+    if name in ("max", "min"):
+        if not args:
+            raise ExpressionProblem(f"{name}() needs at least one argument")
+        if len(args) == 1:
+            return SType("number", args[0].unit, (), literal=args[0].literal)
+        result = args[0]
+        for other in args[1:]:
+            unit = _same_unit(result, other, f"{name}()")
+            result = SType("number", unit, _broadcast(result.shape, other.shape, f"{name}()"), literal=result.literal and other.literal)
+        return result
+    if name in ("sum", "mean", "norm"):
+        _arity(name, args, 1)
+        return SType("number", args[0].unit, (), literal=args[0].literal)
+    if name in ("dot", "cross"):
+        _arity(name, args, 2)
+        a, b = args
+        unit = None if a.unit is None or b.unit is None else a.unit * b.unit
+        if name == "cross":
+            for side in (a, b):
+                if side.shape is not None and side.shape != (3,):
+                    raise ExpressionProblem(f"cross() needs 3-vectors, got shape {_shape_text(side.shape)}")
+            return SType("number", unit, (3,))
+        shape = None
+        if a.shape is not None and b.shape is not None:
+            if len(a.shape) == 1 and len(b.shape) == 1:
+                shape = ()
+            elif len(a.shape) == 2 and len(b.shape) == 1:
+                shape = (a.shape[0],)
+            elif len(a.shape) == 2 and len(b.shape) == 2:
+                shape = (a.shape[0], b.shape[1])
+            if len(a.shape) >= 1 and len(b.shape) >= 1 and None not in (a.shape[-1], b.shape[0]) and a.shape[-1] != b.shape[0]:
+                raise ExpressionProblem(f"dot() of shapes {_shape_text(a.shape)} and {_shape_text(b.shape)}: inner dimensions differ")
+        return SType("number", unit, shape)
+    if name == "transpose":
+        _arity(name, args, 1)
+        shape = None if args[0].shape is None else tuple(reversed(args[0].shape))
+        return replace(args[0], shape=shape)
+    if name in ("deg", "rad"):
+        _arity(name, args, 1)
+        source, target = (RAD, DEG) if name == "deg" else (DEG, RAD)
+        arg = args[0]
+        if arg.unit is not None and not arg.literal and not arg.unit.same_as(source):
+            raise ExpressionProblem(f"{name}() converts {source} to {target}, but its argument is in {arg.unit}")
+        return SType("number", target, arg.shape)
+    if name == "sqrt":
+        _arity(name, args, 1)
+        return SType("number", None if args[0].unit is None else args[0].unit ** 0.5, args[0].shape, literal=args[0].literal)
+    if name in ("sin", "cos", "tan", "exp", "log"):
+        _arity(name, args, 1)
+        arg = args[0]
+        allowed = (RAD, DIMENSIONLESS) if name in ("sin", "cos", "tan") else (DIMENSIONLESS,)
+        if arg.unit is not None and not arg.literal and not any(arg.unit.same_as(u) for u in allowed):
+            raise ExpressionProblem(f"{name}() needs {' or '.join(map(str, allowed))}, got {arg.unit}"
+                                    + (": convert with rad(...)" if arg.unit.factor_to(DEG) is not None else ""))
+        return SType("number", DIMENSIONLESS, arg.shape)
+    if name in ("asin", "acos"):
+        _arity(name, args, 1)
+        return SType("number", RAD, args[0].shape)
+    if name == "atan2":
+        _arity(name, args, 2)
+        _same_unit(args[0], args[1], "atan2()")
+        return SType("number", RAD, _broadcast(args[0].shape, args[1].shape, "atan2()"))
+    if name == "len":
+        _arity(name, args, 1)
+        return SType("number", DIMENSIONLESS, ())
+    if name in ("all", "any"):
+        _arity(name, args, 1)
+        return BOOL
+    raise ExpressionProblem(f"no static rule for {name}()")  # pragma: no cover - every helper has one

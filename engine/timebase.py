@@ -1,0 +1,85 @@
+"""On-board time and UTC as distinct types (ARCHITECTURE.md §4): never mixed silently.
+
+A :class:`TimePoint` is a date in one time base, ``obt`` (on-board time, seconds) or ``utc``
+(seconds since 1970-01-01T00:00:00Z, written ISO 8601 with ``Z``).  Adding seconds gives a date
+in the same base; subtracting two dates of the same base gives seconds; anything across bases
+raises :class:`TimeBaseError`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from datetime import datetime, timezone
+
+OBT = "obt"
+UTC = "utc"
+
+
+class TimeBaseError(ValueError):
+    """An OBT date combined with a UTC date, or an unparsable date."""
+
+
+@dataclass(frozen=True, order=True)
+class TimePoint:
+    seconds: float
+    base: str
+
+    def __add__(self, delta: float) -> "TimePoint":
+        if isinstance(delta, TimePoint):
+            raise TimeBaseError(f"cannot add two dates ({self} + {delta}); add a duration in seconds")
+        return TimePoint(self.seconds + float(delta), self.base)
+
+    __radd__ = __add__
+
+    def __sub__(self, other):
+        if isinstance(other, TimePoint):
+            if other.base != self.base:
+                raise TimeBaseError(f"cannot subtract a {other.base.upper()} date from a {self.base.upper()} date")
+            return self.seconds - other.seconds
+        return TimePoint(self.seconds - float(other), self.base)
+
+    def _same_base(self, other: "TimePoint") -> "TimePoint":
+        if not isinstance(other, TimePoint):
+            raise TimeBaseError(f"cannot compare the date {self} with {other!r}")
+        if other.base != self.base:
+            raise TimeBaseError(f"cannot compare an {self.base.upper()} date with a {other.base.upper()} date")
+        return other
+
+    def __lt__(self, other):
+        return self.seconds < self._same_base(other).seconds
+
+    def __le__(self, other):
+        return self.seconds <= self._same_base(other).seconds
+
+    def __gt__(self, other):
+        return self.seconds > self._same_base(other).seconds
+
+    def __ge__(self, other):
+        return self.seconds >= self._same_base(other).seconds
+
+    def __str__(self) -> str:
+        if self.base == UTC:
+            return format_utc(self.seconds)
+        return f"OBT {self.seconds:.3f} s"
+
+    def to_json(self) -> dict:
+        out = {"base": self.base, "seconds": round(self.seconds, 6)}
+        if self.base == UTC:
+            out["utc"] = format_utc(self.seconds)
+        return out
+
+
+def parse_utc(text: str) -> float:
+    """Seconds since 1970-01-01Z of an ISO 8601 UTC date written with ``Z`` (or +00:00)."""
+    text = text.strip()
+    if not (text.endswith("Z") or text.endswith("+00:00")):
+        raise TimeBaseError(f"UTC date '{text}' must end with Z (ISO 8601, e.g. 2004-03-02T07:17:44.5Z)")
+    try:
+        when = datetime.fromisoformat(text.replace("Z", "+00:00"))
+    except ValueError:
+        raise TimeBaseError(f"'{text}' is not an ISO 8601 date (expected e.g. 2004-03-02T07:17:44.5Z)") from None
+    return when.timestamp()
+
+
+def format_utc(seconds: float) -> str:
+    when = datetime.fromtimestamp(seconds, tz=timezone.utc)
+    return when.isoformat(timespec="milliseconds").replace("+00:00", "Z")
