@@ -222,6 +222,11 @@ class _FcpSandbox(ImmutableSandboxedEnvironment):
             except KeyError:
                 return self.undefined(obj=obj, name=argument)
         if isinstance(obj, (list, tuple, np.ndarray, str)):
+            if isinstance(argument, (float, np.floating)):
+                # database integers (table rows, axes) are stored as floats
+                if float(argument) != int(argument):
+                    raise IndexError(f"index {argument} is not an integer")
+                argument = int(argument)
             return obj[argument]
         raise SecurityError(f"indexing a {type(obj).__name__} is not available in fcp expressions")
 

@@ -18,7 +18,7 @@ class TimeBaseError(ValueError):
     """An OBT date combined with a UTC date, or an unparsable date."""
 
 
-@dataclass(frozen=True, order=True)
+@dataclass(frozen=True)
 class TimePoint:
     seconds: float
     base: str

@@ -1,0 +1,167 @@
+"""Mission databases: spacecraft.yaml, tc.yaml and tm.yaml of procedures/<mission>/."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import InvalidInput, Problem
+from .resources import data_dir
+from .schema_check import schema_problems
+from .telemetry import TmDefinition
+from .units import Unit, UnitSyntaxError
+from .yaml_source import load_yaml
+
+
+@dataclass(frozen=True)
+class ScEntry:
+    """One spacecraft database value."""
+
+    path: tuple[str, ...]
+    value: Any  # float, str, bool or numpy array
+    unit: Unit
+    shape: tuple
+    source: str
+    description: str
+    representative: bool
+    location: str  # file:line
+
+    @property
+    def dotted(self) -> str:
+        return "sc." + ".".join(self.path)
+
+
+@dataclass(frozen=True)
+class TcParameter:
+    name: str
+    description: str
+    type: str
+    unit: Unit
+    encoding: str | None
+    minimum: float | None
+    maximum: float | None
+    values: dict[str, int] | None
+    range_source: str | None
+
+
+@dataclass(frozen=True)
+class TcCommand:
+    name: str
+    id: str
+    description: str
+    source: str
+    service: tuple[int, int] | None
+    parameters: tuple[TcParameter, ...]
+    representative: bool
+
+
+@dataclass
+class Mission:
+    name: str
+    folder: Path
+    spacecraft: str
+    sc_entries: dict[tuple[str, ...], ScEntry]
+    sc_groups: set[tuple[str, ...]]
+    commands: dict[str, TcCommand]
+    tm: dict[str, TmDefinition]
+    files: dict[str, Path] = field(default_factory=dict)
+
+
+def find_mission_folder(name: str, near: Path | None = None) -> Path:
+    """procedures/<name>/: next to the procedure file if it is there, else the installed one."""
+    if near is not None:
+        for candidate in (near, near.parent / name):
+            if candidate.name == name and (candidate / "spacecraft.yaml").is_file():
+                return candidate
+    folder = data_dir("procedures") / name
+    if not folder.is_dir():
+        known = sorted(p.name for p in data_dir("procedures").iterdir() if p.is_dir()) if data_dir("procedures").is_dir() else []
+        raise InvalidInput(Problem(str(folder), None, None,
+            f"unknown mission '{name}': no folder procedures/{name}/ (missions: {', '.join(known) or 'none'})"))
+    return folder
+
+
+@lru_cache(maxsize=8)
+def load_mission(folder: Path) -> Mission:
+    """Load and check the three databases of a mission folder; every problem at once."""
+    problems: list[Problem] = []
+    docs = {}
+    for key, filename, schema in (("sc", "spacecraft.yaml", "spacecraft"), ("tc", "tc.yaml", "tc_database"), ("tm", "tm.yaml", "tm_database")):
+        path = folder / filename
+        try:
+            data, smap = load_yaml(path)
+        except InvalidInput as exc:
+            problems.extend(exc.problems)
+            continue
+        found = schema_problems(data, smap, schema)
+        problems.extend(found)
+        if not found:
+            docs[key] = (data, smap, path)
+    if problems:
+        raise InvalidInput(problems)
+    sc_entries: dict[tuple, ScEntry] = {}
+    groups: set[tuple] = set()
+    data, smap, path = docs["sc"]
+    _flatten(data["data"], (), smap, sc_entries, groups, problems)
+    commands = {}
+    data, smap, _ = docs["tc"]
+    for name, cmd in data["commands"].items():
+        params = []
+        for i, p in enumerate(cmd["parameters"]):
+            unit = _unit(p.get("unit", "1"), smap, ("commands", name, "parameters", i, "unit"), problems)
+            params.append(TcParameter(p["name"], p["description"], p["type"], unit, p.get("encoding"),
+                                      p.get("min"), p.get("max"), p.get("values"), p.get("range_source")))
+        service = tuple(cmd["service"]) if "service" in cmd else None
+        commands[name] = TcCommand(name, cmd["id"], cmd["description"], cmd["source"], service, tuple(params),
+                                   bool(cmd.get("representative", False)))
+    tm = {}
+    data, smap, _ = docs["tm"]
+    for mnemonic, d in data["mnemonics"].items():
+        _unit(d["unit"], smap, ("mnemonics", mnemonic, "unit"), problems)
+        if d["type"] == "enum" and "values" not in d:
+            problems.append(smap.problem(("mnemonics", mnemonic), f"{mnemonic}: an enum mnemonic needs its list of values"))
+        tm[mnemonic] = TmDefinition(mnemonic, d["description"], d["unit"], d["type"], d.get("rate_hz"),
+                                    tuple(d["values"]) if "values" in d else None, bool(d.get("representative", False)))
+    if problems:
+        raise InvalidInput(problems)
+    sc_name = docs["sc"][0]["spacecraft"]
+    return Mission(folder.name, folder, sc_name, sc_entries, groups, commands, tm,
+                   {k: v[2] for k, v in docs.items()})
+
+
+def _unit(text: str, smap, path, problems) -> Unit:
+    try:
+        return Unit.parse(text)
+    except UnitSyntaxError as exc:
+        problems.append(smap.problem(path, str(exc)))
+        return Unit.parse("1")
+
+
+def _flatten(group: dict, prefix: tuple, smap, out: dict, groups: set, problems: list) -> None:
+    groups.add(prefix)
+    for key, node in group.items():
+        path = prefix + (key,)
+        if isinstance(node, dict) and "value" in node:
+            spath = ("data",) + path
+            unit = _unit(node["unit"], smap, spath + ("unit",), problems)
+            value = node["value"]
+            if isinstance(value, list):
+                try:
+                    value = np.array(value, dtype=float)
+                except ValueError:
+                    problems.append(smap.problem(spath + ("value",), f"sc.{'.'.join(path)}: a list value must be a rectangular array of numbers"))
+                    continue
+                value.setflags(write=False)
+                shape = value.shape
+            elif isinstance(value, (int, float)) and not isinstance(value, bool):
+                value, shape = float(value), ()
+            else:
+                shape = ()
+            line, col = smap.locate(spath)
+            out[path] = ScEntry(path, value, unit, shape, node["source"], node["description"],
+                                bool(node.get("representative", False)), f"{smap.file}:{line}")
+        elif isinstance(node, dict):
+            _flatten(node, path, smap, out, groups, problems)

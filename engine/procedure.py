@@ -1,0 +1,743 @@
+"""Loading and static validation of a procedure: everything ``fcp validate`` reports.
+
+:func:`load_procedure` returns a :class:`Procedure` whose every expression has been parsed and
+typed (units, shapes) against the parameters, the mission databases, the telemetry needs and the
+algorithm registry, or raises :class:`InvalidInput` with *all* the problems of the file, each at
+``file:line:col``.  Nothing runs here.
+"""
+from __future__ import annotations
+
+import difflib
+import hashlib
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import InvalidInput, Problem
+from .expressions import (ANY, BOOL, STRING, Compiled, ExpressionProblem, Scope, SType, analyse, number)
+from .mission import Mission, find_mission_folder, load_mission
+from .registry import ALGORITHMS, SIMULATORS, Port
+from .schema_check import STEP_KINDS, schema_problems
+from .units import DIMENSIONLESS, SECOND, Unit, UnitSyntaxError
+from .yaml_source import SourceMap, load_yaml
+
+HERTZ = Unit.parse("Hz")
+
+
+@dataclass
+class ParamSpec:
+    name: str
+    type: str
+    description: str
+    unit: Unit
+    stype: SType
+    spec: dict
+    default_expr: Compiled | None = None
+
+
+@dataclass
+class TmNeed:
+    name: str
+    spec: dict
+    stype: SType
+    mnemonics: tuple[str, ...] | None  # fixed mnemonic(s); None when chosen by a switch
+    switch: Compiled | None = None
+    cases: dict[str, str] | None = None
+    expressions: dict[str, Compiled] = field(default_factory=dict)
+    step_refs: set[str] = field(default_factory=set)
+    refs: set[str] = field(default_factory=set)
+
+
+@dataclass
+class Step:
+    number: int
+    id: str
+    phase: str
+    kind: str
+    spec: dict
+    path: tuple
+    title: str
+    location: str
+    compiled: dict[str, Any] = field(default_factory=dict)  # binding name -> Compiled | literal
+    outputs: dict[str, SType] = field(default_factory=dict)
+    refs: set[str] = field(default_factory=set)  # dotted references of all its expressions
+
+
+@dataclass
+class Procedure:
+    path: Path
+    display: str
+    raw: dict
+    smap: SourceMap
+    sha256: str
+    mission: Mission
+    parameters: dict[str, ParamSpec]
+    telemetry: dict[str, TmNeed]
+    steps: list[Step]
+    phases: list[str]
+    plots: list[dict]
+    plot_exprs: dict[str, dict[str, Compiled]]
+    simulation: dict | None
+    simulation_bindings: dict[str, dict[str, Any]]
+    simulation_refs: dict[str, set[str]] = field(default_factory=dict)
+
+    @property
+    def id(self) -> str:
+        return self.raw["id"]
+
+    @property
+    def version(self) -> str:
+        return self.raw["version"]
+
+    def step(self, step_id: str) -> Step:
+        return next(s for s in self.steps if s.id == step_id)
+
+
+# ------------------------------------------------------------------------------------------------
+def load_procedure(path: str | Path) -> Procedure:
+    """Load, schema-check and statically validate one procedure file."""
+    path = Path(path)
+    display = str(path)
+    data, smap = load_yaml(path, display)
+    problems = schema_problems(data, smap, "procedure")
+    if problems:
+        raise InvalidInput(problems)
+    try:
+        mission = load_mission(find_mission_folder(data["mission"], path.resolve().parent))
+    except InvalidInput as exc:
+        raise InvalidInput([smap.problem(("mission",), f"mission '{data['mission']}': {p}") for p in exc.problems]) from None
+    validator = _Validator(path, display, data, smap, mission)
+    procedure = validator.run()
+    if validator.problems:
+        raise InvalidInput(sorted(set(validator.problems), key=lambda p: (p.line or 0, p.col or 0, p.message)))
+    return procedure
+
+
+def _suggest(word: str, choices) -> str:
+    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def literal_stype(value: Any, unit: Unit | None) -> SType:
+    """Static type of a literal (number, bool, list) written in YAML."""
+    if isinstance(value, bool):
+        return BOOL
+    if isinstance(value, str):
+        return STRING
+    try:
+        shape = np.shape(np.array(value, dtype=float))
+    except (ValueError, TypeError):
+        return ANY
+    if unit is None:
+        return SType("number", DIMENSIONLESS, shape, literal=True)
+    return SType("number", unit, shape)
+
+
+def shape_compatible(found: tuple | None, expected: tuple) -> bool:
+    if found is None:
+        return True
+    if len(found) != len(expected):
+        return False
+    return all(e is None or f is None or e == f for f, e in zip(found, expected))
+
+
+def shape_text(shape) -> str:
+    if shape is None:
+        return "unknown"
+    if shape == ():
+        return "scalar"
+    return "(" + ", ".join("n" if d is None else str(d) for d in shape) + ("," if len(shape) == 1 else "") + ")"
+
+
+class _Validator(Scope):
+    def __init__(self, path: Path, display: str, data: dict, smap: SourceMap, mission: Mission):
+        self.path = path
+        self.display = display
+        self.data = data
+        self.smap = smap
+        self.mission = mission
+        self.problems: list[Problem] = []
+        self.params: dict[str, ParamSpec] = {}
+        self.tm_needs: dict[str, TmNeed] = {}
+        self.step_index: dict[str, tuple[int, str]] = {}  # id -> (number, location)
+        self.produced: dict[str, dict[str, SType]] = {}
+        self.current_number = 0
+        self.current_tm_refs: set[str] = set()
+        self.current_refs: set[str] = set()
+        self.simulation_refs: dict[str, set[str]] = {}
+
+    # -- Scope interface ------------------------------------------------------------------------------
+    def param(self, name: str) -> SType:
+        if name not in self.params:
+            declared = self.data.get("parameters") or {}
+            if name in declared:
+                raise ExpressionProblem(f"parameter '{name}' is used before it is declared (defaults may only use earlier parameters)")
+            raise ExpressionProblem(f"unknown parameter 'params.{name}'{_suggest(name, declared)}: declare it under parameters:")
+        return self.params[name].stype
+
+    def sc(self, path: tuple[str, ...]) -> SType | dict:
+        entries = self.mission.sc_entries
+        if path in entries:
+            entry = entries[path]
+            if isinstance(entry.value, str):
+                return replace(STRING, values=(entry.value,))
+            if isinstance(entry.value, bool):
+                return BOOL
+            return number(entry.unit, entry.shape)
+        if path in self.mission.sc_groups:
+            return {}
+        parent = path[:-1]
+        siblings = [p[-1] for p in list(entries) + list(self.mission.sc_groups) if p[:-1] == parent and p]
+        where = "sc." + ".".join(parent) if parent else "sc"
+        raise ExpressionProblem(f"unknown spacecraft entry 'sc.{'.'.join(path)}'{_suggest(path[-1], siblings)}: "
+                                f"{where} has {', '.join(sorted(set(siblings))) or 'no entries'} ({self.mission.files['sc']})")
+
+    def tm(self, name: str) -> SType:
+        if name not in self.tm_needs:
+            declared = self.data.get("telemetry") or {}
+            raise ExpressionProblem(f"unknown telemetry item 'tm.{name}'{_suggest(name, declared)}: declare it under telemetry:")
+        need = self.tm_needs[name]
+        for step_id in need.step_refs:
+            if step_id not in self.produced:
+                raise ExpressionProblem(f"tm.{name} needs steps.{step_id}, which is not produced yet at this step")
+        return need.stype
+
+    def step_output(self, step: str, output: str) -> SType:
+        if step not in self.produced:
+            if step in self.step_index:
+                number, location = self.step_index[step]
+                if number >= self.current_number:
+                    raise ExpressionProblem(f"steps.{step}.{output} is used before step '{step}' produces it (step '{step}' is at {location}): move the step earlier")
+            known = list(self.produced)
+            raise ExpressionProblem(f"unknown step 'steps.{step}'{_suggest(step, known)}")
+        outputs = self.produced[step]
+        if output not in outputs:
+            raise ExpressionProblem(f"step '{step}' has no output '{output}'{_suggest(output, outputs)}; its outputs are {', '.join(outputs) or 'none'}")
+        return outputs[output]
+
+    # -- helpers ----------------------------------------------------------------------------------------
+    def problem(self, path: tuple, message: str) -> None:
+        self.problems.append(self.smap.problem(path, message))
+
+    def key_problem(self, path: tuple, key: str, message: str) -> None:
+        self.problems.append(self.smap.key_problem(path, key, message))
+
+    def location(self, path: tuple) -> str:
+        line, _ = self.smap.locate(path)
+        return f"{self.display}:{line}"
+
+    def expression(self, source: str, path: tuple, what: str) -> tuple[Compiled, SType] | None:
+        try:
+            analysis = analyse(source, self)
+            compiled = Compiled(source)
+        except ExpressionProblem as exc:
+            self.problem(path, f"{what}: {exc}")
+            return None
+        self.current_refs.update(analysis.refs)
+        return compiled, analysis.stype
+
+    def binding(self, value: Any, path: tuple, what: str) -> tuple[Any, SType] | None:
+        """A binding: expression string, {value, unit} quantity, or bare literal."""
+        if isinstance(value, str):
+            return self.expression(value, path, what)
+        if isinstance(value, dict):
+            try:
+                unit = Unit.parse(value["unit"])
+            except UnitSyntaxError as exc:
+                self.problem(path + ("unit",), f"{what}: {exc}")
+                return None
+            literal = np.array(value["value"], dtype=float) if isinstance(value["value"], list) else float(value["value"])
+            return literal, literal_stype(value["value"], unit)
+        if isinstance(value, list):
+            try:
+                return np.array(value, dtype=float), literal_stype(value, None)
+            except (ValueError, TypeError):
+                self.problem(path, f"{what}: a list literal must be a rectangular array of numbers")
+                return None
+        return value, literal_stype(value, None)
+
+    def check_against_port(self, found: SType, port_unit: Unit, port_shape: tuple, kind: str, path: tuple, what: str) -> None:
+        if kind == "any" or found.kind == "any":
+            return
+        if kind == "bool":
+            if found.kind != "bool":
+                self.problem(path, f"{what}: expected a boolean, found {found.describe()}")
+            return
+        if kind == "string":
+            if found.kind != "string":
+                self.problem(path, f"{what}: expected a string, found {found.describe()}")
+            return
+        if found.kind != "number":
+            self.problem(path, f"{what}: expected a number in {port_unit}, found {found.describe()}")
+            return
+        if found.literal and not port_unit.is_dimensionless:
+            self.problem(path, f"{what}: a bare number for an input in {port_unit}: write {{value: ..., unit: {port_unit}}} (or q(x, '{port_unit}') in an expression) so the unit is stated")
+        elif found.unit is not None and not found.literal and not found.unit.same_as(port_unit):
+            hint = " (convert explicitly with rad(...) or deg(...))" if found.unit.factor_to(port_unit) is not None else ""
+            self.problem(path, f"{what}: unit mismatch: expected {port_unit}, found {found.unit}{hint}")
+        if not shape_compatible(found.shape, port_shape):
+            self.problem(path, f"{what}: expected shape {shape_text(port_shape)}, found {shape_text(found.shape)}")
+
+    # -- sections -------------------------------------------------------------------------------------
+    def run(self) -> Procedure:
+        self.parameters()
+        self.telemetry()
+        steps = self.steps()
+        self.telemetry_expressions()
+        plots, plot_exprs = self.plots()
+        sim_bindings = self.simulation()
+        raw_bytes = self.path.read_bytes()
+        return Procedure(self.path, self.display, self.data, self.smap, hashlib.sha256(raw_bytes).hexdigest(),
+                         self.mission, self.params, self.tm_needs, steps, list(self.data["phases"]),
+                         plots, plot_exprs, self.data.get("simulation"), sim_bindings, self.simulation_refs)
+
+    def parameters(self) -> None:
+        for name, spec in (self.data.get("parameters") or {}).items():
+            path = ("parameters", name)
+            kind = spec["type"]
+            unit = DIMENSIONLESS
+            if "unit" in spec:
+                try:
+                    unit = Unit.parse(spec["unit"])
+                except UnitSyntaxError as exc:
+                    self.problem(path + ("unit",), f"parameter '{name}': {exc}")
+            if kind in ("number", "integer"):
+                stype = number(unit, ())
+            elif kind == "vector3":
+                stype = number(unit, (3,))
+            elif kind == "quaternion":
+                stype = number(DIMENSIONLESS, (4,))
+            elif kind == "matrix":
+                if "shape" not in spec:
+                    self.key_problem(path, "type", f"parameter '{name}': a matrix parameter needs shape: [rows, columns]")
+                stype = number(unit, tuple(spec.get("shape", (None, None))))
+            elif kind == "boolean":
+                stype = BOOL
+            elif kind == "enum":
+                if "values" not in spec:
+                    self.key_problem(path, "type", f"parameter '{name}': an enum parameter needs values: [...]")
+                stype = replace(STRING, values=tuple(spec.get("values", ())))
+            elif kind in ("obt", "utc"):
+                stype = SType("time", SECOND, ())
+            else:
+                stype = STRING
+            param = ParamSpec(name, kind, spec["description"], unit, stype, spec)
+            if "default" in spec and "default_expr" in spec:
+                self.key_problem(path, "default_expr", f"parameter '{name}': give default or default_expr, not both")
+            if "default" in spec and spec["default"] is not None:
+                from .params import ParameterValueError, coerce_parameter
+
+                try:
+                    coerce_parameter(param, spec["default"])
+                except ParameterValueError as exc:
+                    self.problem(path + ("default",), f"parameter '{name}': invalid default: {exc}")
+            if "default_expr" in spec:
+                result = self.expression(spec["default_expr"], path + ("default_expr",), f"parameter '{name}' default_expr")
+                if result:
+                    param.default_expr = result[0]
+                    self.check_against_port(result[1], unit, stype.shape or (), "number" if stype.kind == "number" else stype.kind, path + ("default_expr",), f"parameter '{name}' default_expr")
+            self.params[name] = param
+
+    def telemetry(self) -> None:
+        defs = self.mission.tm
+        for name, spec in (self.data.get("telemetry") or {}).items():
+            path = ("telemetry", name)
+            self.current_refs = set()
+            mnemonics: tuple[str, ...] | None = None
+            cases = None
+            switch = None
+            if "mnemonic" in spec and "mnemonics" in spec:
+                self.key_problem(path, "mnemonics", f"tm.{name}: give mnemonic or mnemonics, not both")
+            if "mnemonics" in spec:
+                mnemonics = tuple(spec["mnemonics"])
+                if "snapshot" not in spec:
+                    self.key_problem(path, "mnemonics", f"tm.{name}: a vector of mnemonics is read as a snapshot only")
+            elif isinstance(spec.get("mnemonic"), str):
+                mnemonics = (spec["mnemonic"],)
+            elif isinstance(spec.get("mnemonic"), dict):
+                sw = spec["mnemonic"]
+                result = self.expression(sw["switch"], path + ("mnemonic", "switch"), f"tm.{name} switch")
+                cases = sw["cases"]
+                if result:
+                    switch, stype = result
+                    if stype.kind != "string" or not stype.values:
+                        self.problem(path + ("mnemonic", "switch"), f"tm.{name}: switch must be an enum parameter, found {stype.describe()}")
+                    else:
+                        missing = [v for v in stype.values if v not in cases]
+                        extra = [c for c in cases if c not in stype.values]
+                        if missing:
+                            self.problem(path + ("mnemonic", "cases"), f"tm.{name}: no case for {', '.join(missing)} (values of {sw['switch']})")
+                        for c in extra:
+                            self.key_problem(path + ("mnemonic", "cases"), c, f"tm.{name}: case '{c}' is never a value of {sw['switch']} ({', '.join(stype.values)})")
+            elif "event" not in spec:
+                self.problem(path, f"tm.{name}: give the mnemonic (or mnemonics) to read")
+            candidates = list(mnemonics or ()) + list((cases or {}).values())
+            if "event" in spec:
+                candidates.append(spec["event"]["mnemonic"])
+            bad = False
+            for m in candidates:
+                if m not in defs:
+                    self.problem(path, f"tm.{name}: unknown mnemonic '{m}'{_suggest(m, defs)} (not in {self.mission.files['tm']})")
+                    bad = True
+            stype = ANY
+            if not bad and candidates:
+                first = defs[candidates[0]]
+                units = {defs[m].unit for m in candidates if "event" not in spec or m != spec["event"]["mnemonic"]}
+                if len(units) > 1:
+                    self.problem(path, f"tm.{name}: the mnemonics have different units ({', '.join(sorted(units))})")
+                if "event" in spec:
+                    stype = SType("time", SECOND, ())
+                    self.event_condition(spec["event"], path + ("event",), f"tm.{name}")
+                else:
+                    if first.type in ("enum", "string"):
+                        stype = replace(STRING, values=first.values)
+                    elif first.type == "boolean":
+                        stype = BOOL
+                    else:
+                        unit = Unit.parse(first.unit)
+                        if "window" in spec:
+                            stype = number(unit, (None,))
+                        else:
+                            stype = number(unit, (len(mnemonics),) if mnemonics and len(mnemonics) > 1 else ())
+            need = TmNeed(name, spec, stype, mnemonics, switch, cases)
+            need.step_refs = self._step_refs_of(spec)
+            need.refs = set(self.current_refs)
+            self.tm_needs[name] = need
+
+    def telemetry_expressions(self) -> None:
+        """Dates, durations and rates of the needs, typed once every step output is known (their
+        order of use is checked where a step reads the need)."""
+        defs = self.mission.tm
+        for name, need in self.tm_needs.items():
+            spec, path = need.spec, ("telemetry", name)
+            self.current_refs = set()
+            bad = False
+            candidates = list(need.mnemonics or ()) + list((need.cases or {}).values())
+            if isinstance(spec.get("snapshot"), dict):
+                result = self.expression(spec["snapshot"]["at"], path + ("snapshot", "at"), f"tm.{name} snapshot date")
+                if result:
+                    need.expressions["at"] = result[0]
+                    if result[1].kind not in ("time", "any"):
+                        self.problem(path + ("snapshot", "at"), f"tm.{name}: the snapshot date must be a date, found {result[1].describe()}")
+            if "window" in spec:
+                win = spec["window"]
+                result = self.expression(win["start"], path + ("window", "start"), f"tm.{name} window start")
+                if result:
+                    need.expressions["start"] = result[0]
+                    if result[1].kind not in ("time", "any"):
+                        self.problem(path + ("window", "start"), f"tm.{name}: the window start must be a date (e.g. tm.<event> + duration), found {result[1].describe()}")
+                result = self.binding(win["duration"], path + ("window", "duration"), f"tm.{name} window duration")
+                if result:
+                    need.expressions["duration"] = result[0]
+                    self.check_against_port(result[1], SECOND, (), "number", path + ("window", "duration"), f"tm.{name} window duration")
+                if "rate" in spec:
+                    result = self.binding(spec["rate"], path + ("rate",), f"tm.{name} rate")
+                    if result:
+                        need.expressions["rate"] = result[0]
+                        self.check_against_port(result[1], HERTZ, (), "number", path + ("rate",), f"tm.{name} rate")
+                elif candidates and not all(m in defs and defs[m].rate_hz for m in candidates):
+                    self.problem(path, f"tm.{name}: no rate given and the TM database has no rate_hz for the mnemonic: add rate:")
+            elif "rate" in spec:
+                self.key_problem(path, "rate", f"tm.{name}: rate applies to a window only")
+            if "event" in spec and "after" in spec["event"]:
+                result = self.expression(spec["event"]["after"], path + ("event", "after"), f"tm.{name} event search start")
+                if result:
+                    need.expressions["after"] = result[0]
+            need.refs |= self.current_refs
+
+    def _step_refs_of(self, spec) -> set[str]:
+        refs = set()
+        from .expressions import parse as parse_expr
+        from jinja2 import nodes
+
+        def walk(value):
+            if isinstance(value, dict):
+                for v in value.values():
+                    walk(v)
+            elif isinstance(value, list):
+                for v in value:
+                    walk(v)
+            elif isinstance(value, str) and "steps." in value:
+                try:
+                    tree = parse_expr(value)
+                except ExpressionProblem:
+                    return
+                for node in tree.find_all(nodes.Getattr):
+                    if isinstance(node.node, nodes.Name) and node.node.name == "steps":
+                        refs.add(node.attr)
+        walk(spec)
+        return refs
+
+    def event_condition(self, cond: dict, path: tuple, what: str) -> None:
+        ops = [k for k in ("eq", "ne", "lt", "le", "gt", "ge") if k in cond]
+        if len(ops) != 1:
+            self.problem(path, f"{what}: give exactly one condition (eq, ne, lt, le, gt or ge), found {len(ops)}")
+            return
+        mnemonic = cond.get("mnemonic") or cond.get("tm")
+        definition = self.mission.tm.get(mnemonic)
+        if definition is None:
+            return
+        value = cond[ops[0]]
+        if definition.type == "enum":
+            if ops[0] not in ("eq", "ne"):
+                self.key_problem(path, ops[0], f"{what}: {mnemonic} is an enum: compare with eq or ne")
+            elif str(value) not in definition.values:
+                self.problem(path + (ops[0],), f"{what}: {mnemonic} is never '{value}': expected one of {', '.join(definition.values)}")
+        elif definition.type in ("float", "integer") and (isinstance(value, bool) or not isinstance(value, (int, float))):
+            self.problem(path + (ops[0],), f"{what}: {mnemonic} is a number in {definition.unit}, found {value!r}")
+
+    def steps(self) -> list[Step]:
+        steps: list[Step] = []
+        number_ = 0
+        # first pass: ids and their positions, to tell "used before produced" from "unknown"
+        for phase, items in self.data["phases"].items():
+            for index, spec in enumerate(items):
+                number_ += 1
+                path = ("phases", phase, index)
+                step_id = spec.get("id")
+                if step_id is None:
+                    kind = next(k for k in STEP_KINDS if k in spec)
+                    step_id = f"{phase}_{index + 1}"
+                    if kind in ("compute", "define", "check", "verify"):
+                        self.key_problem(path, kind, f"a {kind} step needs an id (its outputs and results are named by it)")
+                elif step_id in self.step_index:
+                    self.key_problem(path, "id", f"duplicate step id '{step_id}' (first used at {self.step_index[step_id][1]}): step ids must be unique")
+                    continue
+                self.step_index[step_id] = (number_, self.location(path))
+        number_ = 0
+        seen: set[str] = set()
+        for phase, items in self.data["phases"].items():
+            for index, spec in enumerate(items):
+                number_ += 1
+                self.current_number = number_
+                path = ("phases", phase, index)
+                kind = next(k for k in STEP_KINDS if k in spec)
+                step_id = spec.get("id") or f"{phase}_{index + 1}"
+                if step_id in seen:
+                    continue
+                seen.add(step_id)
+                title = spec.get("title") or (spec.get("manual") if kind == "manual" else f"{kind} {spec.get(kind) if isinstance(spec.get(kind), str) else step_id}")
+                step = Step(number_, step_id, phase, kind, spec, path, title, self.location(path))
+                self.current_refs = set()
+                if "when" in spec:
+                    result = self.expression(spec["when"], path + ("when",), f"step '{step_id}' when")
+                    if result:
+                        step.compiled["when"] = result[0]
+                        if result[1].kind not in ("bool", "any"):
+                            self.problem(path + ("when",), f"step '{step_id}' when: expected a condition, found {result[1].describe()}")
+                getattr(self, "step_" + kind)(step)
+                step.refs = set(self.current_refs)
+                self.produced[step_id] = step.outputs
+                steps.append(step)
+        return steps
+
+    def step_compute(self, step: Step) -> None:
+        spec, path = step.spec, step.path
+        name = spec["compute"]
+        algorithm = ALGORITHMS.get(name)
+        if algorithm is None:
+            self.problem(path + ("compute",), f"step '{step.id}': algorithm '{name}' is not registered{_suggest(name, ALGORITHMS)}; see 'fcp algorithms'")
+            return
+        bindings = spec.get("with") or {}
+        self.bind_ports(step, bindings, algorithm.inputs, algorithm.required_inputs(), path, f"step '{step.id}' ({name})")
+        step.outputs = {out: _port_stype(port) for out, port in algorithm.outputs.items()}
+
+    def bind_ports(self, step, bindings, ports: dict[str, Port], required, path, what) -> None:
+        for key, value in bindings.items():
+            if key not in ports:
+                self.key_problem(path + ("with",), key, f"{what}: unknown input '{key}'{_suggest(key, ports)}; inputs are {', '.join(ports)}")
+                continue
+            result = self.binding(value, path + ("with", key), f"{what} input '{key}'")
+            if result:
+                step.compiled[key] = result[0]
+                port = ports[key]
+                self.check_against_port(result[1], port.unit_obj, port.shape, port.kind, path + ("with", key), f"{what} input '{key}'")
+        for key in required:
+            if key not in bindings:
+                self.problem(path, f"{what}: missing input '{key}' ({ports[key].description}, {ports[key].shape_text()} in {ports[key].unit})")
+
+    def step_define(self, step: Step) -> None:
+        for name, source in step.spec["define"].items():
+            result = self.expression(source, step.path + ("define", name), f"step '{step.id}' define '{name}'")
+            if result:
+                step.compiled[name] = result[0]
+                step.outputs[name] = result[1]
+            else:
+                step.outputs[name] = ANY
+
+    def step_check(self, step: Step) -> None:
+        spec, path = step.spec["check"], step.path + ("check",)
+        what = f"check '{step.id}'"
+        value = self.expression(spec["value"], path + ("value",), f"{what} value")
+        ops = [k for k in ("lt", "le", "gt", "ge", "eq", "ne", "between") if k in spec]
+        if len(ops) != 1:
+            self.problem(path, f"{what}: give exactly one comparison (lt, le, gt, ge, eq, ne or between), found {', '.join(ops) or 'none'}")
+            return
+        op = ops[0]
+        if value:
+            step.compiled["value"] = value[0]
+        limits = spec[op] if op == "between" else [spec[op]]
+        unit = None
+        if "unit" in spec:
+            try:
+                unit = Unit.parse(spec["unit"])
+            except UnitSyntaxError as exc:
+                self.problem(path + ("unit",), f"{what}: {exc}")
+        for i, limit in enumerate(limits):
+            lpath = path + ((op, i) if op == "between" else (op,))
+            if isinstance(limit, (int, float)) and not isinstance(limit, bool) and unit is not None:
+                limit = {"value": limit, "unit": str(unit)}
+            result = self.binding(limit, lpath, f"{what} limit")
+            if result is None:
+                continue
+            step.compiled[f"limit{i}"] = result[0]
+            if value and value[1].kind == "number" and result[1].kind == "number":
+                vu, lu = value[1].unit, result[1].unit
+                if result[1].literal and vu is not None and not vu.is_dimensionless and not value[1].literal:
+                    self.problem(lpath, f"{what}: the limit is a bare number but the value is in {vu}: write {{value: ..., unit: {vu}}} or add unit: {vu} to the check")
+                elif vu is not None and lu is not None and not result[1].literal and not value[1].literal and not vu.same_as(lu):
+                    self.problem(lpath, f"{what}: the value is in {vu} but the limit in {lu}")
+            elif value and op in ("eq", "ne") and value[1].kind == "string" and value[1].values and result[1].kind == "string":
+                if isinstance(limit, str) and limit.strip("'\"") not in value[1].values:
+                    pass
+        if value and unit is not None and value[1].unit is not None and not value[1].literal and not value[1].unit.same_as(unit):
+            self.problem(path + ("unit",), f"{what}: unit {unit} given, but the value is in {value[1].unit}")
+        step.outputs = {"passed": BOOL, "value": value[1] if value else ANY}
+
+    def step_tc(self, step: Step) -> None:
+        spec, path = step.spec, step.path
+        name = spec["tc"]
+        command = self.mission.commands.get(name)
+        if command is None:
+            self.problem(path + ("tc",), f"unknown TC '{name}'{_suggest(name, self.mission.commands)} (not in {self.mission.files['tc']})")
+            return
+        bindings = spec.get("with") or {}
+        params = {p.name: p for p in command.parameters}
+        for key, value in bindings.items():
+            if key not in params:
+                self.key_problem(path + ("with",), key, f"TC {name}: unknown parameter '{key}'{_suggest(key, params)}; parameters are {', '.join(params) or 'none'}")
+                continue
+            p = params[key]
+            result = self.binding(value, path + ("with", key), f"TC {name} parameter '{key}'")
+            if not result:
+                continue
+            step.compiled[key] = result[0]
+            kind = {"boolean": "bool", "enum": "string"}.get(p.type, "number")
+            self.check_against_port(result[1], p.unit, (), kind, path + ("with", key), f"TC {name} parameter '{key}'")
+            literal = result[0]
+            if not isinstance(literal, Compiled) and p.type in ("float", "integer") and not isinstance(literal, (np.ndarray, bool)):
+                if (p.minimum is not None and literal < p.minimum) or (p.maximum is not None and literal > p.maximum):
+                    self.problem(path + ("with", key), f"TC {name} parameter '{key}': {literal} is outside its range [{p.minimum}, {p.maximum}] {p.unit}")
+                if p.type == "integer" and float(literal) != int(literal):
+                    self.problem(path + ("with", key), f"TC {name} parameter '{key}': expected an integer, found {literal}")
+        for p in command.parameters:
+            if p.name not in bindings:
+                self.problem(path, f"TC {name}: missing parameter '{p.name}' ({p.description}, {p.unit})")
+        if "release" in spec:
+            result = self.expression(spec["release"], path + ("release",), f"TC {name} release")
+            if result:
+                step.compiled["release"] = result[0]
+                if result[1].kind not in ("time", "any"):
+                    self.problem(path + ("release",), f"TC {name} release: expected a date, found {result[1].describe()}")
+        step.outputs = {}
+
+    def step_manual(self, step: Step) -> None:
+        step.outputs = {}
+
+    def step_verify(self, step: Step) -> None:
+        spec, path = step.spec["verify"], step.path + ("verify",)
+        what = f"verify '{step.id}'"
+        mnemonic = spec["tm"]
+        if mnemonic not in self.mission.tm:
+            self.problem(path + ("tm",), f"{what}: unknown mnemonic '{mnemonic}'{_suggest(mnemonic, self.mission.tm)} (not in {self.mission.files['tm']})")
+        else:
+            self.event_condition(spec, path, what)
+        if "within" in spec:
+            result = self.binding(spec["within"], path + ("within",), f"{what} within")
+            if result:
+                step.compiled["within"] = result[0]
+                self.check_against_port(result[1], SECOND, (), "number", path + ("within",), f"{what} within")
+        if "after" in spec:
+            result = self.expression(spec["after"], path + ("after",), f"{what} after")
+            if result:
+                step.compiled["after"] = result[0]
+                if result[1].kind not in ("time", "any"):
+                    self.problem(path + ("after",), f"{what} after: expected a date, found {result[1].describe()}")
+        step.outputs = {"time": SType("time", SECOND, ()), "passed": BOOL}
+
+    def step_wait(self, step: Step) -> None:
+        result = self.binding(step.spec["wait"], step.path + ("wait",), f"wait step '{step.id}'")
+        if result:
+            step.compiled["wait"] = result[0]
+            self.check_against_port(result[1], SECOND, (), "number", step.path + ("wait",), f"wait step '{step.id}'")
+        step.outputs = {}
+
+    def plots(self):
+        plots = self.data.get("plots") or []
+        exprs: dict[str, dict[str, Compiled]] = {}
+        self.current_number = 10**9
+        for i, plot in enumerate(plots):
+            path = ("plots", i)
+            exprs[plot["id"]] = {}
+            for key in ("x", "y"):
+                result = self.expression(plot[key]["value"], path + (key, "value"), f"plot '{plot['id']}' {key}")
+                if result:
+                    exprs[plot["id"]][key] = result[0]
+                    if result[1].kind not in ("number", "any") or (result[1].shape is not None and len(result[1].shape) != 1):
+                        self.problem(path + (key, "value"), f"plot '{plot['id']}' {key}: expected a 1-D array, found {result[1].describe()}")
+            if "markers" in plot:
+                result = self.expression(plot["markers"], path + ("markers",), f"plot '{plot['id']}' markers")
+                if result:
+                    exprs[plot["id"]]["markers"] = result[0]
+        return plots, exprs
+
+    def simulation(self) -> dict[str, dict[str, Any]]:
+        sim = self.data.get("simulation")
+        bindings: dict[str, dict[str, Any]] = {}
+        if not sim:
+            return bindings
+        for mnemonic in sim["tm"]:
+            if mnemonic not in self.mission.tm:
+                self.key_problem(("simulation", "tm"), mnemonic, f"simulation: unknown mnemonic '{mnemonic}'{_suggest(mnemonic, self.mission.tm)}")
+        all_produced = dict(self.produced)
+        phase_first_step = {}
+        for step in reversed(list(self._steps_cache())):
+            phase_first_step[step[0]] = step[1]
+        for phase, spec in sim.items():
+            if phase == "tm":
+                continue
+            path = ("simulation", phase)
+            if phase not in self.data["phases"]:
+                self.key_problem(("simulation",), phase, f"simulation: no phase '{phase}' in this procedure (phases: {', '.join(self.data['phases'])})")
+                continue
+            simulator = SIMULATORS.get(spec["simulator"])
+            if simulator is None:
+                self.problem(path + ("simulator",), f"simulation: simulator '{spec['simulator']}' is not registered{_suggest(spec['simulator'], SIMULATORS)}")
+                continue
+            # the simulator of a phase sees the outputs of the steps of the earlier phases only
+            self.produced = {k: v for k, v in all_produced.items() if self.step_index.get(k, (0,))[0] < phase_first_step.get(phase, 10**9)}
+            holder = Step(0, f"simulation.{phase}", phase, "simulation", spec, path, "", self.location(path))
+            self.current_refs = set()
+            self.bind_ports(holder, spec.get("with") or {}, simulator.inputs, simulator.required_inputs(), path, f"simulator {spec['simulator']}")
+            bindings[phase] = holder.compiled
+            self.simulation_refs[phase] = set(self.current_refs)
+        return bindings
+
+    def _steps_cache(self):
+        number_ = 0
+        for phase, items in self.data["phases"].items():
+            for _ in items:
+                number_ += 1
+                yield phase, number_
+
+
+def _port_stype(port: Port) -> SType:
+    if port.kind == "bool":
+        return BOOL
+    if port.kind == "string":
+        return STRING
+    if port.kind == "any":
+        return ANY
+    return number(port.unit_obj, port.shape)

@@ -1,0 +1,558 @@
+"""Execution of a validated procedure: parameters, TM, steps in order, checks, TC stack, report.
+
+The runner produces data only (:class:`RunResult`); engine/artefacts.py writes the run folder and
+engine/archive.py records it.  Failure semantics (ARCHITECTURE.md §5): a failed ``hold`` check
+that is not waived stops the run and leaves ``stack`` None; bad input raises InvalidInput before
+anything is written.
+"""
+from __future__ import annotations
+
+import math
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from algorithms.errors import AlgorithmInputError
+
+from . import canonical
+from .errors import EXIT_HOLD, EXIT_OK, InvalidInput, ParameterError, Problem, TelemetryError
+from .expressions import Compiled, EvaluationError, Namespace
+from .params import resolve_parameters
+from .procedure import Procedure, Step
+from .registry import ALGORITHMS, SIMULATORS
+from .tc_encoding import EncodingError, encode
+from .telemetry import Telemetry, TmFile, read_tm_csv, write_tm_csv
+from .timebase import OBT, TimeBaseError, TimePoint
+from .yaml_source import load_yaml
+
+SCHEMA_VERSION = 1
+_OPS = {
+    "lt": (lambda v, l: v < l, "<"), "le": (lambda v, l: v <= l, "<="),
+    "gt": (lambda v, l: v > l, ">"), "ge": (lambda v, l: v >= l, ">="),
+    "eq": (lambda v, l: v == l, "=="), "ne": (lambda v, l: v != l, "!="),
+}
+
+
+@dataclass
+class RunOptions:
+    params: dict[str, str] = field(default_factory=dict)
+    params_file: Path | None = None
+    tm: dict[str | None, list[Path]] = field(default_factory=dict)  # phase (None: every phase) -> files
+    phases: list[str] | None = None
+    waivers: dict[str, str] = field(default_factory=dict)  # check id -> reason
+    dry_run: bool = False
+    operator: str | None = None
+
+
+@dataclass
+class RunResult:
+    procedure: Procedure
+    report: dict
+    stack: dict | None
+    checklist: dict
+    plots: list[dict]
+    simulated_tm: dict[str, Path]
+    exit_code: int
+    stopped_by: dict | None = None
+    workdir: tempfile.TemporaryDirectory | None = None
+
+
+class _Stop(Exception):
+    def __init__(self, record: dict):
+        self.record = record
+
+
+def _where(procedure: Procedure, step: Step | None) -> str:
+    return step.location if step is not None else procedure.display
+
+
+class Runner:
+    def __init__(self, procedure: Procedure, options: RunOptions):
+        self.p = procedure
+        self.o = options
+        self.workdir = tempfile.TemporaryDirectory(prefix="fcp-run-")
+        self.params: dict[str, tuple[Any, str]] = {}
+        self.step_outputs: dict[str, dict[str, Any]] = {}
+        self.step_records: list[dict] = []
+        self.checks: list[dict] = []
+        self.stack: list[dict] = []
+        self.tm_by_phase: dict[str, Telemetry] = {}
+        self.tm_files: dict[str, TmFile] = {}
+        self.tm_provenance: dict[str, dict] = {}
+        self.simulated: dict[str, Path] = {}
+        self.current_phase: str | None = None
+        self.current_step: Step | None = None
+        self.sc_namespace = self._sc_namespace()
+        self.waivers_used: list[dict] = []
+
+    # -- context ------------------------------------------------------------------------------------
+    def _sc_namespace(self) -> Namespace:
+        tree: dict = {}
+        for path, entry in self.p.mission.sc_entries.items():
+            node = tree
+            for key in path[:-1]:
+                node = node.setdefault(key, {})
+            node[path[-1]] = entry.value
+
+        def wrap(name, node):
+            return Namespace(name, {k: wrap(f"{name}.{k}", v) if isinstance(v, dict) else v for k, v in node.items()})
+
+        return wrap("sc", tree)
+
+    def context(self) -> dict:
+        phase = self.current_phase
+        return {
+            "params": Namespace("params", {k: v for k, (v, _) in self.params.items()}),
+            "sc": self.sc_namespace,
+            "tm": Namespace("tm", resolver=lambda name: self.tm_value(name, phase)),
+            "steps": Namespace("steps", {k: Namespace(f"steps.{k}", v) for k, v in self.step_outputs.items()}),
+        }
+
+    def evaluate(self, value: Any, what: str) -> Any:
+        if isinstance(value, Compiled):
+            try:
+                return value.evaluate(self.context())
+            except EvaluationError as exc:
+                raise InvalidInput(Problem(_where(self.p, self.current_step), None, None, f"{what}: {exc}")) from None
+        return value
+
+    # -- telemetry ------------------------------------------------------------------------------------
+    def telemetry(self, phase: str) -> Telemetry:
+        if phase in self.tm_by_phase:
+            return self.tm_by_phase[phase]
+        raise TelemetryError(Problem(self.p.display, None, None,
+            f"phase '{phase}' reads TM but no TM file was given for it: use --tm FILE (or --tm {phase}=FILE)"))
+
+    def tm_value(self, name: str, phase: str) -> Any:
+        need = self.p.telemetry[name]
+        tm = self.telemetry(phase)
+        spec = need.spec
+        if need.switch is not None:
+            key = self.evaluate(need.switch, f"tm.{name} switch")
+            mnemonics = (need.cases[key],)
+        else:
+            mnemonics = need.mnemonics
+        try:
+            if "event" in spec:
+                event = spec["event"]
+                op = next(k for k in ("eq", "ne", "lt", "le", "gt", "ge") if k in event)
+                test_fn, symbol = _OPS[op]
+                limit = event[op]
+                after = self.evaluate(need.expressions["after"], f"tm.{name} after") if "after" in need.expressions else None
+                sample = tm.event(event["mnemonic"], lambda v: bool(test_fn(v, limit)),
+                                  f"tm.{name} ({event['mnemonic']} {symbol} {limit})", after)
+                self.tm_provenance[name] = {"phase": phase, "kind": "event", **sample.provenance()}
+                return sample.time
+            if "window" in spec:
+                start = self.evaluate(need.expressions["start"], f"tm.{name} window start")
+                duration = float(self.evaluate(need.expressions["duration"], f"tm.{name} window duration"))
+                if "rate" in need.expressions:
+                    rate = float(self.evaluate(need.expressions["rate"], f"tm.{name} rate"))
+                else:
+                    rate = float(self.p.mission.tm[mnemonics[0]].rate_hz)
+                if not isinstance(start, TimePoint):
+                    raise InvalidInput(Problem(self.p.display, None, None, f"tm.{name}: the window start is not a date ({start!r})"))
+                window = tm.window(mnemonics[0], start, duration, rate)
+                self.tm_provenance[name] = {"phase": phase, "kind": "window", **window.provenance()}
+                return np.array(window.values, dtype=float)
+            snap = spec["snapshot"]
+            mode, at = (snap, None) if isinstance(snap, str) else ("at", self.evaluate(need.expressions["at"], f"tm.{name} snapshot date"))
+            samples = [tm.snapshot(m, mode, at) for m in mnemonics]
+        except TimeBaseError as exc:
+            raise TelemetryError(Problem(self.p.display, None, None, f"tm.{name}: {exc}")) from None
+        self.tm_provenance[name] = {"phase": phase, "kind": "snapshot", "samples": [s.provenance() for s in samples]}
+        values = [s.value for s in samples]
+        if need.stype.kind == "number":
+            values = [float(v) for v in values]
+            return values[0] if len(values) == 1 else np.array(values)
+        return values[0] if len(values) == 1 else values
+
+    def load_tm(self, phases: list[str]) -> None:
+        defs = self.p.mission.tm
+        cache: dict[Path, TmFile] = {}
+
+        def read(path: Path) -> TmFile:
+            if path not in cache:
+                cache[path] = read_tm_csv(path, defs, str(path))
+                self.tm_files[str(path)] = cache[path]
+            return cache[path]
+
+        for phase in phases:
+            files = self.o.tm.get(phase) or self.o.tm.get(None)
+            if files:
+                self.tm_by_phase[phase] = Telemetry([read(Path(f)) for f in files])
+
+    def simulate_tm(self, phase: str) -> None:
+        """Dry run: the phase's TM from the procedure's simulator (written as CSV, read back)."""
+        sim = self.p.simulation or {}
+        if phase not in sim:
+            return
+        simulator = SIMULATORS[sim[phase]["simulator"]]
+        arguments = {k: self.evaluate(v, f"simulation {phase} input '{k}'") for k, v in self.p.simulation_bindings.get(phase, {}).items()}
+        try:
+            channels = simulator.call(arguments)["tm"]
+        except AlgorithmInputError as exc:
+            raise InvalidInput(Problem(self.p.display, None, None, f"simulation of phase '{phase}': {exc}")) from None
+        mapping = sim["tm"]
+        missing = [c for c in mapping.values() if c not in channels]
+        if missing:
+            raise InvalidInput(Problem(self.p.display, None, None,
+                f"simulation of phase '{phase}': the simulator has no channel {', '.join(missing)} (channels: {', '.join(channels)})"))
+        path = Path(self.workdir.name) / f"tm_simulated_{phase}.csv"
+        write_tm_csv(path, OBT, channels["obt"], {m: channels[c] for m, c in mapping.items()})
+        tm_file = read_tm_csv(path, self.p.mission.tm, f"tm_simulated_{phase}.csv")
+        self.tm_files[tm_file.path] = tm_file
+        self.simulated[phase] = path
+        self.tm_by_phase[phase] = Telemetry([tm_file])
+
+    # -- plan -----------------------------------------------------------------------------------------
+    def plan(self) -> tuple[list[str], set[str]]:
+        """Phases to run and the ids of the steps of earlier phases recomputed for them."""
+        phases = self.p.phases
+        selected = self.o.phases or phases
+        for phase in selected:
+            if phase not in phases:
+                raise InvalidInput(Problem("--phase", None, None, f"procedure {self.p.id} has no phase '{phase}' (phases: {', '.join(phases)})"))
+        selected = [p for p in phases if p in selected]
+        first = phases.index(selected[0])
+        by_id = {s.id: s for s in self.p.steps}
+        needed: set[str] = set()
+
+        def step_refs(refs: set[str]) -> set[str]:
+            out = set()
+            for ref in refs:
+                parts = ref.split(".")
+                if parts[0] == "steps":
+                    out.add(parts[1])
+                elif parts[0] == "tm" and parts[1] in self.p.telemetry:
+                    out |= step_refs(self.p.telemetry[parts[1]].refs)
+            return out
+
+        frontier = set()
+        for step in self.p.steps:
+            if step.phase in selected:
+                frontier |= step_refs(step.refs)
+        if self.o.dry_run and not self.o.tm:
+            for phase in selected:
+                frontier |= step_refs(self.p.simulation_refs.get(phase, set()))
+            for phase in phases[:first]:
+                frontier |= step_refs(self.p.simulation_refs.get(phase, set()))
+        while frontier:
+            sid = frontier.pop()
+            step = by_id.get(sid)
+            if step is None or step.phase in selected or sid in needed:
+                continue
+            if step.kind not in ("compute", "define"):
+                raise InvalidInput(Problem("--phase", None, None,
+                    f"phase {selected[0]} uses the result of {step.kind} step '{sid}' of phase {step.phase}: run from phase {step.phase}"))
+            needed.add(sid)
+            frontier |= step_refs(step.refs)
+        return selected, needed
+
+    # -- steps ----------------------------------------------------------------------------------------
+    def run(self) -> RunResult:
+        p = self.p
+        self.params = resolve_parameters(
+            p, self.o.params, self._params_file(), str(self.o.params_file) if self.o.params_file else None,
+            self._default_expr)
+        selected, recomputed = self.plan()
+        simulate = self.o.dry_run and not self.o.tm
+        unknown_waivers = [w for w in self.o.waivers if w not in {s.id for s in p.steps if s.kind in ("check", "verify")}]
+        if unknown_waivers:
+            raise InvalidInput(Problem("--waive", None, None,
+                f"no check or verify step '{unknown_waivers[0]}' in {p.id} (checks: {', '.join(s.id for s in p.steps if s.kind in ('check', 'verify'))})"))
+        if not simulate:
+            self.load_tm(p.phases)
+        stopped = None
+        try:
+            for phase in p.phases:
+                self.current_phase = phase
+                if simulate and (phase in selected or any(p.step(s).phase == phase for s in recomputed) or phase in (p.simulation or {})):
+                    if phase in (p.simulation or {}) and p.phases.index(phase) <= p.phases.index(selected[-1]):
+                        self.simulate_tm(phase)
+                    elif phase not in self.tm_by_phase:
+                        earlier = [q for q in p.phases[:p.phases.index(phase)] if q in self.tm_by_phase]
+                        if earlier:
+                            self.tm_by_phase[phase] = self.tm_by_phase[earlier[-1]]
+                elif simulate and phase not in self.tm_by_phase:
+                    earlier = [q for q in p.phases[:p.phases.index(phase)] if q in self.tm_by_phase]
+                    if earlier:
+                        self.tm_by_phase[phase] = self.tm_by_phase[earlier[-1]]
+                for step in p.steps:
+                    if step.phase != phase:
+                        continue
+                    if phase in selected:
+                        self.run_step(step, recomputed=False)
+                    elif step.id in recomputed:
+                        self.run_step(step, recomputed=True)
+        except _Stop as stop:
+            stopped = stop.record
+        plots = [] if stopped else self.plots()
+        return self.result(selected, stopped, plots)
+
+    def _params_file(self) -> dict | None:
+        if self.o.params_file is None:
+            return None
+        data, _ = load_yaml(self.o.params_file)
+        if not isinstance(data, dict):
+            raise ParameterError(Problem(str(self.o.params_file), 1, 1, "a parameters file is a mapping name: value"))
+        return data
+
+    def _default_expr(self, param, values):
+        self.params = values
+        return self.evaluate(param.default_expr, f"default of parameter '{param.name}'")
+
+    def run_step(self, step: Step, recomputed: bool) -> None:
+        self.current_step = step
+        record = {"number": step.number, "id": step.id, "phase": step.phase, "kind": step.kind,
+                  "title": step.title, "location": step.location}
+        if recomputed:
+            record["recomputed"] = True
+        self.step_records.append(record)
+        if "when" in step.compiled and not self.evaluate(step.compiled["when"], f"step '{step.id}' when"):
+            record["status"] = "skipped"
+            self.step_outputs[step.id] = {}
+            return
+        getattr(self, "do_" + step.kind)(step, record)
+
+    def _inputs(self, step: Step, names) -> dict[str, Any]:
+        out = {}
+        for name in names:
+            if name in step.compiled:
+                out[name] = self.evaluate(step.compiled[name], f"step '{step.id}' input '{name}'")
+        return out
+
+    def do_compute(self, step: Step, record: dict) -> None:
+        algorithm = ALGORITHMS[step.spec["compute"]]
+        arguments = self._inputs(step, algorithm.inputs)
+        for name, value in arguments.items():
+            port = algorithm.inputs[name]
+            if port.kind == "number":
+                shape = np.shape(value)
+                if len(shape) != len(port.shape) or any(e is not None and e != f for f, e in zip(shape, port.shape)):
+                    raise InvalidInput(Problem(step.location, None, None,
+                        f"step '{step.id}' input '{name}': expected shape {port.shape_text()}, got {shape}"))
+        try:
+            outputs = algorithm.call(arguments)
+        except AlgorithmInputError as exc:
+            raise InvalidInput(Problem(step.location, None, None, f"step '{step.id}' ({algorithm.name}): {exc}")) from None
+        self.step_outputs[step.id] = outputs
+        record.update(status="done", algorithm=algorithm.name,
+                      inputs={k: {"binding": _source(step.compiled[k]), "value": v, "unit": algorithm.inputs[k].unit} for k, v in arguments.items()},
+                      outputs={k: {"value": v, "unit": algorithm.outputs[k].unit} for k, v in outputs.items()})
+
+    def do_define(self, step: Step, record: dict) -> None:
+        outputs = {name: self.evaluate(expr, f"step '{step.id}' define '{name}'") for name, expr in step.compiled.items() if name != "when"}
+        self.step_outputs[step.id] = outputs
+        units = {name: str(st.unit) if st.unit is not None else None for name, st in step.outputs.items()}
+        record.update(status="done", outputs={k: {"value": v, "binding": _source(step.compiled[k]), "unit": units.get(k)} for k, v in outputs.items()})
+
+    def do_check(self, step: Step, record: dict) -> None:
+        spec = step.spec["check"]
+        op = next(k for k in ("lt", "le", "gt", "ge", "eq", "ne", "between") if k in spec)
+        value = self.evaluate(step.compiled["value"], f"check '{step.id}' value")
+        limits = [self.evaluate(step.compiled[f"limit{i}"], f"check '{step.id}' limit") for i in range(2 if op == "between" else 1)]
+        unit = spec.get("unit") or (str(step.outputs["value"].unit) if step.outputs["value"].unit is not None and not step.outputs["value"].literal else None)
+        passed, worst, margin = _compare(value, op, limits)
+        check = {"id": step.id, "phase": step.phase, "title": step.title, "severity": step.spec.get("severity", "hold"),
+                 "expression": spec["value"], "value": value, "worst": worst, "comparison": op,
+                 "limit": limits if op == "between" else limits[0], "unit": unit, "margin": margin,
+                 "passed": passed, "why": step.spec.get("why"), "location": step.location}
+        self._judge(step, check, record)
+        self.step_outputs[step.id] = {"passed": passed, "value": value}
+
+    def _judge(self, step: Step, check: dict, record: dict) -> None:
+        check["status"] = "passed" if check["passed"] else "failed"
+        if not check["passed"] and step.id in self.o.waivers:
+            check["status"] = "waived"
+            check["waiver"] = {"reason": self.o.waivers[step.id], "operator": self.o.operator}
+            self.waivers_used.append({"check": step.id, "reason": self.o.waivers[step.id], "operator": self.o.operator})
+        self.checks.append(check)
+        record.update(status=check["status"], check=check)
+        if check["status"] == "failed" and check["severity"] == "hold":
+            raise _Stop(check)
+
+    def do_tc(self, step: Step, record: dict) -> None:
+        command = self.p.mission.commands[step.spec["tc"]]
+        parameters = []
+        for p in command.parameters:
+            value = self.evaluate(step.compiled[p.name], f"TC {command.name} parameter '{p.name}'")
+            if isinstance(value, np.ndarray) and value.shape == ():
+                value = float(value)
+            if p.type in ("float", "integer"):
+                value = float(value)
+                if not math.isfinite(value):
+                    raise InvalidInput(Problem(step.location, None, None, f"TC {command.name} parameter '{p.name}' is {value}"))
+                low = p.minimum if p.minimum is not None else -math.inf
+                high = p.maximum if p.maximum is not None else math.inf
+                if not low <= value <= high:
+                    check = {"id": f"{step.id}.{p.name}.range", "phase": step.phase,
+                             "title": f"TC {command.name} parameter {p.name} within its range", "severity": "hold",
+                             "expression": _source(step.compiled[p.name]), "value": value, "worst": value,
+                             "comparison": "between", "limit": [p.minimum, p.maximum], "unit": str(p.unit),
+                             "margin": min(value - low, high - value), "passed": False,
+                             "why": p.range_source or "range of the TC database", "location": step.location}
+                    self._judge(step, check, record)
+            try:
+                encoded = encode(int(value) if p.type == "integer" else value, p.encoding, p.values)
+            except (EncodingError, AlgorithmInputError) as exc:
+                raise InvalidInput(Problem(step.location, None, None, f"TC {command.name} parameter '{p.name}': {exc}")) from None
+            parameters.append({"name": p.name, "value": value, "unit": str(p.unit), "description": p.description,
+                               "binding": _source(step.compiled[p.name]), **{k: v for k, v in encoded.items() if k != "value"},
+                               "value_sent": encoded["value"]})
+        release = None
+        if "release" in step.compiled:
+            release = self.evaluate(step.compiled["release"], f"TC {command.name} release")
+        entry = {"order": len(self.stack) + 1, "step": step.id, "phase": step.phase, "command": command.name,
+                 "id": command.id, "description": command.description,
+                 "service": {"type": command.service[0], "subtype": command.service[1]} if command.service else None,
+                 "release": release, "parameters": parameters}
+        if step.spec.get("go_no_go"):
+            entry["go_no_go"] = step.spec["go_no_go"]
+        self.stack.append(entry)
+        self.step_outputs[step.id] = {}
+        record.update(status="stacked", tc=entry)
+
+    def do_manual(self, step: Step, record: dict) -> None:
+        self.step_outputs[step.id] = {}
+        record.update(status="manual", action=step.spec["manual"], expect=step.spec.get("expect"))
+
+    def do_wait(self, step: Step, record: dict) -> None:
+        self.step_outputs[step.id] = {}
+        record.update(status="manual", wait_s=float(self.evaluate(step.compiled["wait"], f"wait '{step.id}'")))
+
+    def do_verify(self, step: Step, record: dict) -> None:
+        spec = step.spec["verify"]
+        op = next(k for k in ("eq", "ne", "lt", "le", "gt", "ge") if k in spec)
+        test_fn, symbol = _OPS[op]
+        limit = spec[op]
+        within = float(self.evaluate(step.compiled["within"], f"verify '{step.id}' within")) if "within" in step.compiled else None
+        after = self.evaluate(step.compiled["after"], f"verify '{step.id}' after") if "after" in step.compiled else None
+        condition = f"{spec['tm']} {symbol} {limit}"
+        check = {"id": step.id, "phase": step.phase, "title": step.title, "severity": step.spec.get("severity", "hold"),
+                 "expression": condition, "comparison": "within", "unit": "s", "limit": within, "why": step.spec.get("why"),
+                 "location": step.location}
+        if self.current_phase not in self.tm_by_phase:
+            check.update(value=None, worst=None, margin=None, passed=False, status_detail="no TM for this phase")
+            self.telemetry(self.current_phase)  # raises the clear message
+        tm = self.tm_by_phase[self.current_phase]
+        try:
+            sample = tm.event(spec["tm"], lambda v: bool(test_fn(v, limit)), f"verify '{step.id}': {condition}", after)
+        except TelemetryError as exc:
+            if "never seen" not in str(exc):
+                raise
+            check.update(value=None, worst=None, margin=None, passed=False, seen=None)
+            self._judge(step, check, record)
+            self.step_outputs[step.id] = {"passed": False, "time": None}
+            return
+        reference = after if after is not None else TimePoint(float(tm.files[0].times[0]), tm.base)
+        elapsed = sample.time - reference
+        passed = within is None or elapsed <= within
+        check.update(value=elapsed, worst=elapsed, margin=None if within is None else within - elapsed,
+                     passed=passed, seen=sample.provenance(), reference=reference)
+        self._judge(step, check, record)
+        self.step_outputs[step.id] = {"passed": passed, "time": sample.time}
+
+    # -- plots and result -----------------------------------------------------------------------------
+    def plots(self) -> list[dict]:
+        out = []
+        self.current_step = None
+        for plot in self.p.plots:
+            exprs = self.p.plot_exprs[plot["id"]]
+            needed = {ref.split(".")[1] for e in exprs.values() for ref in _refs(e) if ref.startswith("steps.")}
+            if not all(s in self.step_outputs and self.step_outputs[s] for s in needed):
+                continue
+            data = {k: np.asarray(self.evaluate(v, f"plot '{plot['id']}' {k}"), dtype=float) for k, v in exprs.items()}
+            out.append({"id": plot["id"], "title": plot["title"], "x": data["x"], "y": data["y"],
+                        "markers": data.get("markers"), "xlabel": plot["x"].get("label", ""),
+                        "ylabel": plot["y"].get("label", ""), "xlim": plot.get("xlim")})
+        return out
+
+    def result(self, selected: list[str], stopped: dict | None, plots: list[dict]) -> RunResult:
+        p = self.p
+        header = {"id": p.id, "title": p.title if hasattr(p, "title") else p.raw["title"], "version": p.version,
+                  "mission": p.mission.name, "spacecraft": p.mission.spacecraft, "sha256": p.sha256,
+                  "file": Path(p.display).name}
+        stack = None
+        if stopped is None:
+            body = {"procedure": header, "dry_run": self.o.dry_run, "phases": selected,
+                    "parameters": {k: v for k, (v, _) in self.params.items()}, "commands": self.stack}
+            body = canonical.plain(body)
+            stack = {"schema": "fcp/tc_stack", "schema_version": SCHEMA_VERSION, **body, "sha256": canonical.sha256(body)}
+        used_sc = sorted({".".join(ref.split(".")[1:]) for s in p.steps for ref in s.refs if ref.startswith("sc.")}
+                         | {".".join(ref.split(".")[1:]) for n in p.telemetry.values() for ref in n.refs if ref.startswith("sc.")})
+        sc_entries = {}
+        for dotted in used_sc:
+            for path, entry in p.mission.sc_entries.items():
+                joined = ".".join(path)
+                if joined == dotted or joined.startswith(dotted + "."):
+                    sc_entries[joined] = {"value": entry.value, "unit": str(entry.unit), "source": entry.source,
+                                          "representative": entry.representative, "location": entry.location}
+        status = "stopped" if stopped else "completed"
+        exit_code = EXIT_HOLD if stopped else EXIT_OK
+        warnings = [c for c in self.checks if c["status"] == "failed" and c["severity"] == "warn"]
+        report = {
+            "schema": "fcp/report", "schema_version": SCHEMA_VERSION,
+            "procedure": header, "dry_run": self.o.dry_run, "phases": selected, "status": status, "exit_code": exit_code,
+            "stopped_by": None if not stopped else {"check": stopped["id"], "value": stopped["worst"], "limit": stopped["limit"],
+                                                    "unit": stopped["unit"], "margin": stopped["margin"]},
+            "operator": self.o.operator,
+            "parameters": {k: {"value": v, "source": src, "unit": str(p.parameters[k].unit)} for k, (v, src) in self.params.items()},
+            "telemetry": {"files": [f.provenance() for f in self.tm_files.values()], "items": self.tm_provenance,
+                          "simulated": sorted(self.simulated)},
+            "spacecraft": sc_entries,
+            "steps": self.step_records,
+            "checks": self.checks,
+            "waivers": self.waivers_used,
+            "warnings": [c["id"] for c in warnings],
+            "tc_stack_sha256": stack["sha256"] if stack else None,
+            "plots": [f"plots/{pl['id']}.png" for pl in plots],
+        }
+        report = canonical.plain(report)
+        return RunResult(p, report, stack, {}, plots, dict(self.simulated), exit_code, stopped, self.workdir)
+
+
+def _refs(compiled: Compiled) -> list[str]:
+    from .expressions import parse
+    from jinja2 import nodes
+
+    out = []
+    for node in parse(compiled.source).find_all(nodes.Getattr):
+        if isinstance(node.node, nodes.Getattr) and isinstance(node.node.node, nodes.Name):
+            out.append(f"{node.node.node.name}.{node.node.attr}.{node.attr}")
+    return out
+
+
+def _source(value: Any) -> Any:
+    return value.source if isinstance(value, Compiled) else canonical.plain(value)
+
+
+def _compare(value, op: str, limits: list) -> tuple[bool, Any, float | None]:
+    """(passed, worst element, margin) of ``value op limit``; margin > 0 means inside."""
+    if op in ("eq", "ne"):
+        fn = _OPS[op][0]
+        passed = bool(np.all(fn(np.asarray(value), limits[0]))) if not isinstance(value, str) else bool(fn(value, limits[0]))
+        return passed, value, None
+    array = np.asarray(value, dtype=float)
+    if op == "between":
+        low, high = float(limits[0]), float(limits[1])
+        margins = np.minimum(array - low, high - array)
+        k = int(np.argmin(margins)) if margins.size > 1 else 0
+        worst = float(array.flat[k])
+        return bool(np.all((array >= low) & (array <= high))), worst, float(margins.flat[k])
+    limit = float(limits[0])
+    if op in ("lt", "le"):
+        worst = float(np.max(array))
+        margin = limit - worst
+    else:
+        worst = float(np.min(array))
+        margin = worst - limit
+    passed = bool(_OPS[op][0](worst, limit))
+    return passed, worst, margin
+
+
+def execute(procedure: Procedure, options: RunOptions) -> RunResult:
+    return Runner(procedure, options).run()

@@ -1,0 +1,189 @@
+# Rosetta spacecraft database: every value fcp's Rosetta procedures use, with its source.
+# Leaves are {value, unit, source, description}; `representative: true` marks a value that no seed
+# gives (chosen to be plausible, to be replaced by the flight value).
+mission: rosetta
+spacecraft: Rosetta
+description: Rosetta AOCMS data for the on-ground processing of seed 000 (RO-MMT-TN-2180 issue 3)
+data:
+  solar_arrays:
+    participation_sa:
+      value:
+        # eps*sqrt(M) X, Y, Z (sqrt(kg)) then eps*sqrt(I) X, Y, Z (sqrt(kg).m), SA frame, wrt attachment point
+        - [0.0, -0.002, 7.311, 80.055, -0.045, 0.004]     # 1st out-of-plane
+        - [-0.174, 0.006, -3.934, -11.068, -0.044, 1.777] # 2nd out-of-plane
+        - [7.942, -0.001, -0.086, -0.239, 0.022, -81.144] # 1st in-plane
+        - [0.09, 0.0, 0.022, 0.042, 5.218, -0.882]        # 1st torsion
+      unit: "1"
+      source: seed 000 §14.2.1 Table 14.2-1
+      description: >-
+        Modal participation factors L_A/SA of the Y+ solar array (rows: 1st out-of-plane,
+        2nd out-of-plane, 1st in-plane, 1st torsion), in the SA frame wrt the attachment point A.
+        Mixed units (sqrt(kg) then sqrt(kg).m) kept as the seed tabulates them.
+    sa_to_sc:
+      value: [[0, 0, 1], [0, 1, 0], [-1, 0, 0]]
+      unit: "1"
+      source: seed 000 §14.2.1 (M_SA->SC, Y+ wing in canonical position)
+      description: Transformation matrix from the Y+ SA frame to the spacecraft frame
+    attachment_point:
+      value: [0.0, 1.0645, 1.32113]
+      unit: m
+      source: seed 000 §14.2.1 (Y+ SA attachment point A, mechanical frame)
+      description: Mean coordinates of the Y+ SA attachment point wrt the launcher interface plane
+    cantilever_frequency:
+      nominal:
+        value: [0.064, 0.42, 0.296, 0.55]
+        unit: Hz
+        source: seed 000 §14.2.1 Table 14.2-1
+        description: Nominal cantilever frequencies (1st OOP, 2nd OOP, 1st IP, 1st torsion)
+      min:
+        value: [0.059, 0.39, 0.25, 0.51]
+        unit: Hz
+        source: seed 000 §14.2.2 Table 14.2-4
+        description: Minimum cantilever frequencies (dispersion -7.5 %, -15 % in-plane)
+      max:
+        value: [0.069, 0.45, 0.34, 0.59]
+        unit: Hz
+        source: seed 000 §14.2.2 Table 14.2-4
+        description: Maximum cantilever frequencies (dispersion +7.5 %, +15 % in-plane)
+    cantilever_damping_ratio:
+      value: 2.5e-3
+      unit: "1"
+      source: seed 000 §14.2.4
+      description: Cantilever damping ratio of every SA flexible mode
+    wing_frequency_difference:
+      value: [0.075, 0.05, 0.05, 0.05]
+      unit: "1"
+      source: seed 000 §14.2.3 Table 14.2-7
+      description: >-
+        Maximum cantilever frequency difference alpha between the two wings, as Table 14.2-7
+        prints it (7.5 % on the 1st out-of-plane row; the text gives 7.5 % to the in-plane mode).
+  mass_properties:
+    com_bol:
+      value: [0.028, 0.009, 1.2545]
+      unit: m
+      source: seed 000 §14.2.1 (G at BOL)
+      description: Spacecraft centre of mass in the mechanical frame, at BOL
+    inertia_without_sa:
+      mean:
+        value: [2863.5, 2917.7, 1906.6]
+        unit: kg.m^2
+        source: seed 000 §14.2.1 ((max + min) / 2, stowed spacecraft at BOL)
+        description: Principal inertias of the spacecraft without the solar arrays, mean values
+      min:
+        value: [2317.04, 2365.1, 1701.3]
+        unit: kg.m^2
+        source: seed 000 §14.2.2
+        description: Minimum inertias of the spacecraft without the solar arrays
+      max:
+        value: [3409.97, 3470.38, 2111.98]
+        unit: kg.m^2
+        source: seed 000 §14.2.2
+        description: Maximum inertias of the spacecraft without the solar arrays
+  rwa:
+    sc_to_rw:
+      value: [[0, 1, 0.82], [0.82, -1, 0], [0.82, 0, -0.82]]
+      unit: "1"
+      source: seed 000 §14.3.1
+      description: Matrix from the spacecraft frame to the reaction wheel frame (RWA A, B, C axes)
+    max_delta_h_per_offloading:
+      value: 2.0
+      unit: N.m.s
+      source: seed 000 §14.3.1
+      description: Largest wheel momentum variation per wheel that keeps one off-loading cycle (one thruster actuation)
+    h_w_max_warning:
+      value: 37.8
+      unit: N.m.s
+      source: seed 000 §4.2.1 (H_Wmax, warning limit)
+      description: Maximum allowable reaction wheel angular momentum
+  imp:
+    tm_rate:
+      value: 8.0
+      unit: Hz
+      source: seed 000 §14.3.1
+      description: TM storage frequency of the IMP ORB rates during the calibration
+  flexible_mode_calibration:
+    t_calib:
+      value: 100.0
+      unit: s
+      source: seed 000 §14.3.1
+      description: Duration of the rate acquisition (frequency resolution 0.01 Hz)
+    rcs_not_on_extra_margin:
+      value: 10.0
+      unit: s
+      source: seed 000 §14.3.1
+      description: Added to the margin when the RCS ORB was not switched on before the WOL
+    wol_entry_timeout:
+      value: 60.0
+      unit: s
+      representative: true
+      source: representative (no seed value)
+      description: Time allowed between WOL_MGR.switch_on and the entry into WOLP
+    wol_exit_timeout:
+      value: 120.0
+      unit: s
+      representative: true
+      source: representative (no seed value)
+      description: Time allowed between the entry into WOLP and the automatic return to NM/GSEP
+    out_of_plane:
+      delta_h_sc:
+        value: [0.0, 0.0, 1.0]
+        unit: N.m.s
+        source: seed 000 §14.3.1
+        description: Momentum variation about S/C Z, exciting the two out-of-plane modes
+      margin:
+        value: 10.0
+        unit: s
+        source: seed 000 §14.3.1
+        description: Delta t between the WOL entry and the start of the acquisition
+      mode_rows:
+        value: [0, 1]
+        unit: "1"
+        source: seed 000 §14.2 (rows of Tables 14.2-1..14.2-8)
+        description: Table rows of the calibrated modes (1st and 2nd out-of-plane)
+      axis:
+        value: 2
+        unit: "1"
+        source: seed 000 §14.3.1 (rate about S/C Z)
+        description: Spacecraft axis index (0 X, 1 Y, 2 Z) of the rate TM and of the inertia
+    in_plane:
+      delta_h_sc:
+        value: [1.0, 0.0, 0.0]
+        unit: N.m.s
+        source: seed 000 §14.3.1
+        description: Momentum variation about S/C X, exciting the 1st in-plane mode
+      margin:
+        value: 10.0
+        unit: s
+        source: seed 000 §14.3.1
+        description: Delta t between the WOL entry and the start of the acquisition
+      mode_rows:
+        value: [2]
+        unit: "1"
+        source: seed 000 §14.2
+        description: Table row of the calibrated mode (1st in-plane)
+      axis:
+        value: 0
+        unit: "1"
+        source: seed 000 §14.3.1 (rate about S/C X)
+        description: Spacecraft axis index (0 X, 1 Y, 2 Z) of the rate TM and of the inertia
+    torsion:
+      delta_h_sc:
+        value: [0.0, 2.0, 0.0]
+        unit: N.m.s
+        source: seed 000 §14.3.1
+        description: Largest momentum variation about S/C Y, exciting the 1st torsion mode
+      margin:
+        value: 40.0
+        unit: s
+        source: seed 000 §14.3.1
+        description: Delta t between the WOL entry and the start of the acquisition (lowest inertia axis)
+      mode_rows:
+        value: [3]
+        unit: "1"
+        source: seed 000 §14.2
+        description: Table row of the calibrated mode (1st torsion)
+      axis:
+        value: 1
+        unit: "1"
+        source: seed 000 §14.3.1 (rate about S/C Y)
+        description: Spacecraft axis index (0 X, 1 Y, 2 Z) of the rate TM and of the inertia

@@ -1,0 +1,50 @@
+# Rosetta TC database (the telecommands fcp's Rosetta procedures send).
+# Floats sent to the AOCMS are MIL-STD-1750A 32-bit (seed 000 §5.2.4.9).
+# Service type/subtype are given where a seed gives them; `representative: true` marks values
+# chosen for fcp.
+mission: rosetta
+commands:
+  RWA_A.set_cmd_ang_mom:
+    id: ZAC20035
+    description: Set the off-loading reference angular momentum of RWA A
+    source: seed 000 §14.3.1
+    parameters:
+      - name: ang_mom
+        description: Reference angular momentum of RWA A (wheel frame)
+        type: float
+        unit: N.m.s
+        encoding: mil1750a32
+        min: -37.8
+        max: 37.8
+        range_source: seed 000 §4.2.1 (H_Wmax warning limit 37.8 N.m.s)
+  RWA_B.set_cmd_ang_mom:
+    id: ZAC20038
+    description: Set the off-loading reference angular momentum of RWA B
+    source: seed 000 §14.3.1
+    parameters:
+      - name: ang_mom
+        description: Reference angular momentum of RWA B (wheel frame)
+        type: float
+        unit: N.m.s
+        encoding: mil1750a32
+        min: -37.8
+        max: 37.8
+        range_source: seed 000 §4.2.1 (H_Wmax warning limit 37.8 N.m.s)
+  RWA_C.set_cmd_ang_mom:
+    id: ZAC20041
+    description: Set the off-loading reference angular momentum of RWA C
+    source: seed 000 §14.3.1
+    parameters:
+      - name: ang_mom
+        description: Reference angular momentum of RWA C (wheel frame)
+        type: float
+        unit: N.m.s
+        encoding: mil1750a32
+        min: -37.8
+        max: 37.8
+        range_source: seed 000 §4.2.1 (H_Wmax warning limit 37.8 N.m.s)
+  WOL_MGR.switch_on:
+    id: ZAC20188
+    description: Trigger the reaction wheel off-loading phase (WOLP)
+    source: seed 000 §14.3.1
+    parameters: []
