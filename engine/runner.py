@@ -409,9 +409,7 @@ class Runner:
         entry = {"order": len(self.stack) + 1, "step": step.id, "phase": step.phase, "command": command.name,
                  "id": command.id, "description": command.description,
                  "service": {"type": command.service[0], "subtype": command.service[1]} if command.service else None,
-                 "release": release, "parameters": parameters}
-        if step.spec.get("go_no_go"):
-            entry["go_no_go"] = step.spec["go_no_go"]
+                 "release": release, "parameters": parameters, "go_no_go": step.spec.get("go_no_go")}
         self.stack.append(entry)
         self.step_outputs[step.id] = {}
         record.update(status="stacked", tc=entry)
