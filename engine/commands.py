@@ -77,8 +77,10 @@ def run_procedure(procedure: str, dry_run: bool, params, params_file, tm, phases
     options = RunOptions(params=parse_cli_params(params), params_file=params_file, tm=tm_files,
                          phases=list(phases) or None, waivers=dict(zip(waive, reasons)), dry_run=dry_run, operator=operator)
     result = execute(proc, options)
-    root = Path("fcp-runs")
-    folder = artefacts.write_run_folder(result, out or artefacts.default_output_dir(result, root))
+    try:
+        folder = artefacts.write_run_folder(result, out or artefacts.default_output_dir(result, Path("fcp-runs")))
+    finally:
+        result.cleanup()
     ended = datetime.now(timezone.utc).isoformat(timespec="seconds").replace("+00:00", "Z")
     label = "DRY RUN " if dry_run else ""
     report = result.report

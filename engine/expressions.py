@@ -18,6 +18,7 @@ unknown references before anything runs.  Rules:
 """
 from __future__ import annotations
 
+import difflib
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
@@ -259,7 +260,9 @@ def parse(source: str) -> nodes.Expr:
         if not parser.stream.eos:
             raise ExpressionProblem(f"unexpected text after the expression: '{parser.stream.current.value}'")
     except TemplateSyntaxError as exc:
-        raise ExpressionProblem(f"invalid expression '{source}': {exc.message}") from None
+        # Jinja speaks of a template; an fcp author wrote an expression
+        message = (exc.message or "").replace("end of template", "end of the expression").rstrip(".")
+        raise ExpressionProblem(f"invalid expression '{source}': {message}") from None
     return expr
 
 
@@ -269,7 +272,10 @@ class Compiled:
     def __init__(self, source: str):
         self.source = source
         parse(source)  # the same syntax errors as the analysis
-        self._expression = ENV.compile_expression(source, undefined_to_none=False)
+        try:
+            self._expression = ENV.compile_expression(source, undefined_to_none=False)
+        except TemplateSyntaxError as exc:  # e.g. a filter ('x|abs'): the sandbox has none
+            raise ExpressionProblem(f"invalid expression '{source}': {exc.message}") from None
 
     def evaluate(self, context: Mapping[str, Any]):
         try:
@@ -378,7 +384,9 @@ class _Analyser:
             return SType("function", None, None, path=node.name)
         if node.name in CONSTANTS:
             return SType("number", DIMENSIONLESS, (), literal=True)
-        raise ExpressionProblem(f"unknown name '{node.name}': expressions reach params, sc, tm, steps and the helpers ({', '.join(sorted(RUNTIME_HELPERS))})")
+        close = difflib.get_close_matches(node.name, [*NAMESPACES, *RUNTIME_HELPERS, *CONSTANTS], n=1)
+        hint = f" (did you mean '{close[0]}'?)" if close else ""
+        raise ExpressionProblem(f"unknown name '{node.name}'{hint}: expressions reach params, sc, tm, steps and the helpers ({', '.join(sorted(RUNTIME_HELPERS))})")
 
     # -- references ---------------------------------------------------------------------------------
     def visit_Getattr(self, node):
@@ -420,7 +428,8 @@ class _Analyser:
 
     def _member(self, base: SType, key: str) -> SType:
         if base.kind != "namespace":
-            raise ExpressionProblem(f"'.{key}': {base.describe()} has no members (use [index] for arrays)")
+            raise ExpressionProblem(f"'.{key}' is not available on a value ({base.describe()}): '.' reaches only the entries "
+                                    "of params, sc, tm and steps (use [index] for array elements)")
         path = f"{base.path}.{key}"
         parts = path.split(".")
         root = parts[0]
@@ -569,7 +578,11 @@ class _Analyser:
     # -- helper calls -------------------------------------------------------------------------------
     def visit_Call(self, node):
         if not isinstance(node.node, nodes.Name) or node.node.name not in RUNTIME_HELPERS:
-            raise ExpressionProblem("only the helper functions can be called: " + ", ".join(sorted(RUNTIME_HELPERS)))
+            called = node.node.name if isinstance(node.node, nodes.Name) else None
+            close = difflib.get_close_matches(called, list(RUNTIME_HELPERS), n=1) if called else []
+            what = f"'{called}()' is not a helper function" if called else "only names of helper functions can be called"
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            raise ExpressionProblem(f"{what}{hint}: the helpers are " + ", ".join(sorted(RUNTIME_HELPERS)))
         if node.kwargs or node.dyn_args or node.dyn_kwargs:
             raise ExpressionProblem(f"{node.node.name}(): pass arguments by position")
         name = node.node.name

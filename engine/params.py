@@ -141,7 +141,8 @@ def resolve_parameters(procedure, cli: dict[str, str], from_file: dict[str, Any]
         elif param.spec.get("default") is not None:
             raw, source, where = param.spec["default"], "default", procedure.display
         elif param.default_expr is not None:
-            values[name] = (evaluate_default(param, values), "default_expr")
+            if not problems:  # a default computed from a missing or invalid parameter would only add noise
+                values[name] = (evaluate_default(param, values), "default_expr")
             continue
         else:
             example = _EXAMPLES.get(param.type, "...")

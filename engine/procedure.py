@@ -20,7 +20,7 @@ from .expressions import (ANY, BOOL, STRING, Compiled, ExpressionProblem, Scope,
 from .mission import Mission, find_mission_folder, load_mission
 from .registry import ALGORITHMS, SIMULATORS, Port
 from .schema_check import STEP_KINDS, schema_problems
-from .units import DIMENSIONLESS, SECOND, Unit, UnitSyntaxError
+from .units import DEG, DIMENSIONLESS, RAD, SECOND, Unit, UnitSyntaxError
 from .yaml_source import SourceMap, load_yaml
 
 HERTZ = Unit.parse("Hz")
@@ -82,6 +82,7 @@ class Procedure:
     simulation: dict | None
     simulation_bindings: dict[str, dict[str, Any]]
     simulation_refs: dict[str, set[str]] = field(default_factory=dict)
+    plot_refs: dict[str, set[str]] = field(default_factory=dict)
 
     @property
     def id(self) -> str:
@@ -151,6 +152,27 @@ def shape_text(shape) -> str:
     return "(" + ", ".join("n" if d is None else str(d) for d in shape) + ("," if len(shape) == 1 else "") + ")"
 
 
+def _shape_phrase(shape) -> str:
+    """'a scalar' or 'shape (3,)', to read well after 'expected' and 'found'."""
+    return "a scalar" if shape == () else f"shape {shape_text(shape)}"
+
+
+def conversion_hint(found: Unit, expected: Unit, noun: str = "the value") -> str:
+    """How to fix ``noun`` in ``found`` where ``expected`` is needed ('' if the dimensions differ).
+
+    deg <-> rad is converted in the expression (``rad(x)``, ``deg(x)``); any other unit of the right
+    dimension (mN.m.s for N.m.s, min for s) is best stated in the expected unit.
+    """
+    if found.same_as(DEG) and expected.same_as(RAD):
+        return f" (convert {noun} explicitly with rad(...))"
+    if found.same_as(RAD) and expected.same_as(DEG):
+        return f" (convert {noun} explicitly with deg(...))"
+    factor = found.factor_to(expected)
+    if factor is None:
+        return ""
+    return f" (1 {found} = {factor:g} {expected}: state {noun} in {expected})"
+
+
 class _Validator(Scope):
     def __init__(self, path: Path, display: str, data: dict, smap: SourceMap, mission: Mission):
         self.path = path
@@ -167,6 +189,8 @@ class _Validator(Scope):
         self.current_tm_refs: set[str] = set()
         self.current_refs: set[str] = set()
         self.simulation_refs: dict[str, set[str]] = {}
+        self.unknown_outputs: set[str] = set()  # steps whose outputs cannot be known (already reported)
+        self.plot_refs: dict[str, set[str]] = {}
 
     # -- Scope interface ------------------------------------------------------------------------------
     def param(self, name: str) -> SType:
@@ -213,6 +237,8 @@ class _Validator(Scope):
             known = list(self.produced)
             raise ExpressionProblem(f"unknown step 'steps.{step}'{_suggest(step, known)}")
         outputs = self.produced[step]
+        if step in self.unknown_outputs:
+            return ANY
         if output not in outputs:
             raise ExpressionProblem(f"step '{step}' has no output '{output}'{_suggest(output, outputs)}; its outputs are {', '.join(outputs) or 'none'}")
         return outputs[output]
@@ -275,10 +301,9 @@ class _Validator(Scope):
         if found.literal and not port_unit.is_dimensionless:
             self.problem(path, f"{what}: a bare number for an input in {port_unit}: write {{value: ..., unit: {port_unit}}} (or q(x, '{port_unit}') in an expression) so the unit is stated")
         elif found.unit is not None and not found.literal and not found.unit.same_as(port_unit):
-            hint = " (convert explicitly with rad(...) or deg(...))" if found.unit.factor_to(port_unit) is not None else ""
-            self.problem(path, f"{what}: unit mismatch: expected {port_unit}, found {found.unit}{hint}")
+            self.problem(path, f"{what}: unit mismatch: expected {port_unit}, found {found.unit}{conversion_hint(found.unit, port_unit)}")
         if not shape_compatible(found.shape, port_shape):
-            self.problem(path, f"{what}: expected shape {shape_text(port_shape)}, found {shape_text(found.shape)}")
+            self.problem(path, f"{what}: expected {_shape_phrase(port_shape)}, found {_shape_phrase(found.shape)}")
 
     # -- sections -------------------------------------------------------------------------------------
     def run(self) -> Procedure:
@@ -291,7 +316,7 @@ class _Validator(Scope):
         raw_bytes = self.path.read_bytes()
         return Procedure(self.path, self.display, self.data, self.smap, hashlib.sha256(raw_bytes).hexdigest(),
                          self.mission, self.params, self.tm_needs, steps, list(self.data["phases"]),
-                         plots, plot_exprs, self.data.get("simulation"), sim_bindings, self.simulation_refs)
+                         plots, plot_exprs, self.data.get("simulation"), sim_bindings, self.simulation_refs, self.plot_refs)
 
     def parameters(self) -> None:
         for name, spec in (self.data.get("parameters") or {}).items():
@@ -539,6 +564,7 @@ class _Validator(Scope):
         algorithm = ALGORITHMS.get(name)
         if algorithm is None:
             self.problem(path + ("compute",), f"step '{step.id}': algorithm '{name}' is not registered{_suggest(name, ALGORITHMS)}; see 'fcp algorithms'")
+            self.unknown_outputs.add(step.id)
             return
         bindings = spec.get("with") or {}
         self.bind_ports(step, bindings, algorithm.inputs, algorithm.required_inputs(), path, f"step '{step.id}' ({name})")
@@ -598,12 +624,12 @@ class _Validator(Scope):
                 if result[1].literal and vu is not None and not vu.is_dimensionless and not value[1].literal:
                     self.problem(lpath, f"{what}: the limit is a bare number but the value is in {vu}: write {{value: ..., unit: {vu}}} or add unit: {vu} to the check")
                 elif vu is not None and lu is not None and not result[1].literal and not value[1].literal and not vu.same_as(lu):
-                    self.problem(lpath, f"{what}: the value is in {vu} but the limit in {lu}")
+                    self.problem(lpath, f"{what}: the value is in {vu} but the limit in {lu}{conversion_hint(lu, vu, 'the limit')}")
             elif value and op in ("eq", "ne") and value[1].kind == "string" and value[1].values and result[1].kind == "string":
                 if isinstance(limit, str) and limit.strip("'\"") not in value[1].values:
                     pass
         if value and unit is not None and value[1].unit is not None and not value[1].literal and not value[1].unit.same_as(unit):
-            self.problem(path + ("unit",), f"{what}: unit {unit} given, but the value is in {value[1].unit}")
+            self.problem(path + ("unit",), f"{what}: unit {unit} given, but the value is in {value[1].unit}{conversion_hint(value[1].unit, unit)}")
         step.outputs = {"passed": BOOL, "value": value[1] if value else ANY}
 
     def step_tc(self, step: Step) -> None:
@@ -613,6 +639,8 @@ class _Validator(Scope):
         if command is None:
             self.problem(path + ("tc",), f"unknown TC '{name}'{_suggest(name, self.mission.commands)} (not in {self.mission.files['tc']})")
             return
+        if "title" not in spec:
+            step.title = f"Send {command.id} {name}: {command.description}"
         bindings = spec.get("with") or {}
         params = {p.name: p for p in command.parameters}
         for key, value in bindings.items():
@@ -627,7 +655,9 @@ class _Validator(Scope):
             kind = {"boolean": "bool", "enum": "string"}.get(p.type, "number")
             self.check_against_port(result[1], p.unit, (), kind, path + ("with", key), f"TC {name} parameter '{key}'")
             literal = result[0]
-            if not isinstance(literal, Compiled) and p.type in ("float", "integer") and not isinstance(literal, (np.ndarray, bool)):
+            # a literal in another unit is reported as a unit mismatch; its number is not in p.unit
+            same_unit = result[1].unit is None or result[1].literal or result[1].unit.same_as(p.unit)
+            if not isinstance(literal, Compiled) and p.type in ("float", "integer") and not isinstance(literal, (np.ndarray, bool)) and same_unit:
                 if (p.minimum is not None and literal < p.minimum) or (p.maximum is not None and literal > p.maximum):
                     self.problem(path + ("with", key), f"TC {name} parameter '{key}': {literal} is outside its range [{p.minimum}, {p.maximum}] {p.unit}")
                 if p.type == "integer" and float(literal) != int(literal):
@@ -681,6 +711,7 @@ class _Validator(Scope):
         for i, plot in enumerate(plots):
             path = ("plots", i)
             exprs[plot["id"]] = {}
+            self.current_refs = set()
             for key in ("x", "y"):
                 result = self.expression(plot[key]["value"], path + (key, "value"), f"plot '{plot['id']}' {key}")
                 if result:
@@ -691,6 +722,7 @@ class _Validator(Scope):
                 result = self.expression(plot["markers"], path + ("markers",), f"plot '{plot['id']}' markers")
                 if result:
                     exprs[plot["id"]]["markers"] = result[0]
+            self.plot_refs[plot["id"]] = set(self.current_refs)
         return plots, exprs
 
     def simulation(self) -> dict[str, dict[str, Any]]:

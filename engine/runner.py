@@ -8,6 +8,7 @@ anything is written.
 from __future__ import annotations
 
 import math
+import shutil
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -57,7 +58,11 @@ class RunResult:
     simulated_tm: dict[str, Path]
     exit_code: int
     stopped_by: dict | None = None
-    workdir: tempfile.TemporaryDirectory | None = None
+    workdir: Path | None = None
+
+    def cleanup(self) -> None:
+        if self.workdir is not None:
+            shutil.rmtree(self.workdir, ignore_errors=True)
 
 
 class _Stop(Exception):
@@ -73,7 +78,7 @@ class Runner:
     def __init__(self, procedure: Procedure, options: RunOptions):
         self.p = procedure
         self.o = options
-        self.workdir = tempfile.TemporaryDirectory(prefix="fcp-run-")
+        self.workdir = Path(tempfile.mkdtemp(prefix="fcp-run-"))  # simulated TM; removed by cleanup()
         self.params: dict[str, tuple[Any, str]] = {}
         self.step_outputs: dict[str, dict[str, Any]] = {}
         self.step_records: list[dict] = []
@@ -201,7 +206,7 @@ class Runner:
         if missing:
             raise InvalidInput(Problem(self.p.display, None, None,
                 f"simulation of phase '{phase}': the simulator has no channel {', '.join(missing)} (channels: {', '.join(channels)})"))
-        path = Path(self.workdir.name) / f"tm_simulated_{phase}.csv"
+        path = self.workdir / f"tm_simulated_{phase}.csv"
         write_tm_csv(path, OBT, channels["obt"], {m: channels[c] for m, c in mapping.items()})
         tm_file = read_tm_csv(path, self.p.mission.tm, f"tm_simulated_{phase}.csv")
         self.tm_files[tm_file.path] = tm_file
@@ -460,7 +465,7 @@ class Runner:
         self.current_step = None
         for plot in self.p.plots:
             exprs = self.p.plot_exprs[plot["id"]]
-            needed = {ref.split(".")[1] for e in exprs.values() for ref in _refs(e) if ref.startswith("steps.")}
+            needed = {ref.split(".")[1] for ref in self.p.plot_refs[plot["id"]] if ref.startswith("steps.")}
             if not all(s in self.step_outputs and self.step_outputs[s] for s in needed):
                 continue
             data = {k: np.asarray(self.evaluate(v, f"plot '{plot['id']}' {k}"), dtype=float) for k, v in exprs.items()}
@@ -513,17 +518,6 @@ class Runner:
         return RunResult(p, report, stack, {}, plots, dict(self.simulated), exit_code, stopped, self.workdir)
 
 
-def _refs(compiled: Compiled) -> list[str]:
-    from .expressions import parse
-    from jinja2 import nodes
-
-    out = []
-    for node in parse(compiled.source).find_all(nodes.Getattr):
-        if isinstance(node.node, nodes.Getattr) and isinstance(node.node.node, nodes.Name):
-            out.append(f"{node.node.node.name}.{node.node.attr}.{node.attr}")
-    return out
-
-
 def _source(value: Any) -> Any:
     return value.source if isinstance(value, Compiled) else canonical.plain(value)
 
@@ -553,4 +547,10 @@ def _compare(value, op: str, limits: list) -> tuple[bool, Any, float | None]:
 
 
 def execute(procedure: Procedure, options: RunOptions) -> RunResult:
-    return Runner(procedure, options).run()
+    """Run ``procedure``; the caller writes the result and then calls ``result.cleanup()``."""
+    runner = Runner(procedure, options)
+    try:
+        return runner.run()
+    except BaseException:
+        shutil.rmtree(runner.workdir, ignore_errors=True)
+        raise

@@ -99,7 +99,9 @@ def _explain(error: jsonschema.ValidationError):
     if kind == "type":
         expected = error.validator_value
         expected = " or ".join(expected) if isinstance(expected, list) else expected
-        yield path, None, f"{where}: expected {expected}, found {_found(instance)}"
+        # YAML reads an unquoted 1.0 or true as a number or a boolean
+        hint = ": put the value in quotes" if expected == "string" and isinstance(instance, (int, float, bool)) else ""
+        yield path, None, f"{where}: expected {expected}, found {_found(instance)}{hint}"
         return
     if kind == "enum":
         yield path, None, f"{where}: expected one of {', '.join(map(str, error.validator_value))}, found {_found(instance)}"

@@ -288,16 +288,18 @@ class Telemetry:
             raise TelemetryError(Problem(tm_file.path, None, None, f"{where}: fewer than 2 samples"))
         t = tm_file.times[sel]
         steps = np.diff(t)
-        worst = int(np.argmax(steps))
-        if steps[worst] > 1.5 * period:
-            raise TelemetryError(Problem(tm_file.path, int(tm_file.lines[sel[worst + 1]]), None,
-                f"{where}: gap of {steps[worst]:.3f} s after {row_time(t[worst], tm_file.base)} "
-                f"(expected a sample every {period:.3f} s at {rate_hz:g} Hz): the TM has missing samples"))
+        # The rate first: TM stored at a lower rate than the procedure needs (4 Hz for 8 Hz) has
+        # every step longer than 1.5 periods and must be reported as a wrong rate, not as a gap.
         median = float(np.median(steps))
         if abs(median - period) > 0.01 * period:
             raise TelemetryError(Problem(tm_file.path, int(tm_file.lines[sel[0]]), None,
                 f"{where}: {mnemonic} is sampled every {median:.4f} s ({1 / median:.3f} Hz) but the procedure "
                 f"expects {rate_hz:g} Hz; fcp never resamples silently: export the TM at {rate_hz:g} Hz"))
+        worst = int(np.argmax(steps))
+        if steps[worst] > 1.5 * period:
+            raise TelemetryError(Problem(tm_file.path, int(tm_file.lines[sel[worst + 1]]), None,
+                f"{where}: gap of {steps[worst]:.3f} s after {row_time(t[worst], tm_file.base)} "
+                f"(expected a sample every {period:.3f} s at {rate_hz:g} Hz): the TM has missing samples"))
         values = tm_file.columns[mnemonic].values[sel]
         if values.dtype.kind == "f":
             bad = np.flatnonzero(np.isnan(values))

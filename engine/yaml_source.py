@@ -142,7 +142,15 @@ def parse_yaml(text: str, name: str) -> tuple[Any, SourceMap]:
         mark = exc.problem_mark or exc.context_mark
         detail = exc.problem or "invalid YAML"
         if exc.context:
-            detail = f"{exc.context}, {detail}"
+            started = exc.context_mark
+            # an unclosed [ { or quote is found lines later (often at the end of the file): say where it was opened
+            if ("flow" in exc.context or "quoted" in exc.context) and started is not None and mark is not None \
+                    and started.line != mark.line:
+                detail = f"{exc.context} (started at line {started.line + 1}, column {started.column + 1}), {detail}"
+            else:
+                detail = f"{exc.context}, {detail}"
+        if "expected <block end>" in detail:
+            detail += ": check the indentation of this line"
         line, col = (mark.line + 1, mark.column + 1) if mark else (None, None)
         raise InvalidInput(Problem(name, line, col, f"invalid YAML: {detail}")) from None
     except yaml.YAMLError as exc:

@@ -1,0 +1,387 @@
+"""TM CSV files (engine/telemetry.py): the header and every cell checked against the Rosetta TM
+database, OBT and UTC dating, and snapshots, windows and events read without ever resampling.
+
+Every bad-input test asserts the whole message, ``file:line:col: message`` where the reader knows
+the position.  Files are written in a temporary working directory and read by a relative name so
+that the messages are the ones an operator sees.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from engine.errors import InvalidInput, Problem, TelemetryError
+from engine.mission import load_mission
+from engine.telemetry import Telemetry, TmFile, read_tm_csv
+from engine.timebase import OBT, UTC, TimePoint, parse_utc
+
+REPO = Path(__file__).resolve().parents[1]
+TM_DEFS = load_mission((REPO / "procedures" / "rosetta").resolve()).tm
+
+F_TM_HZ = 8.0  # IMP ORB rate storage, seed 000 §14.3.1
+PERIOD_S = 1.0 / F_TM_HZ
+T0_OBT_S = 1000.0
+PHASES = "SHM_EPP, SHM_WOLP, GSEP, WOLP"
+
+
+@pytest.fixture(autouse=True)
+def in_tmp(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
+def write(name: str, text: str) -> Path:
+    path = Path(name)
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def read(name: str, text: str) -> TmFile:
+    return read_tm_csv(write(name, text), TM_DEFS)
+
+
+def refused(name: str, text: str) -> TelemetryError:
+    with pytest.raises(TelemetryError) as info:
+        read(name, text)
+    return info.value
+
+
+def obt(seconds: float) -> TimePoint:
+    return TimePoint(seconds, OBT)
+
+
+def rate_file(name: str = "rate.csv", duration_s: float = 200.0, rate_hz: float = F_TM_HZ,
+              drop_s: tuple[float, ...] = (), nan_s: tuple[float, ...] = ()) -> TmFile:
+    """NACW0P02 sampled at ``rate_hz`` from OBT 1000 s over ``duration_s`` (inclusive): row k
+    (time 1000 + k / rate) is on line k + 2 unless rows were dropped before it."""
+    n = int(round(duration_s * rate_hz)) + 1
+    lines = ["obt,NACW0P02"]
+    for k in range(n):
+        t = T0_OBT_S + k / rate_hz
+        if any(abs(t - d) < 1e-9 for d in drop_s):
+            continue
+        value = "nan" if any(abs(t - d) < 1e-9 for d in nan_s) else f"{1e-4 * np.sin(0.3 * t):.9e}"
+        lines.append(f"{t!r},{value}")
+    return read(name, "\n".join(lines) + "\n")
+
+
+def phase_file(name: str = "tm.csv") -> TmFile:
+    """AOCMS_PHASE at 1 Hz: GSEP, WOLP from OBT 1003 s to 1006 s, then GSEP."""
+    rows = ["obt,AOCMS_PHASE,NACW0G06"]
+    for k in range(10):
+        phase = "WOLP" if 3 <= k <= 6 else "GSEP"
+        rows.append(f"{T0_OBT_S + k},{phase},{8.74 + 0.1 * k:.2f}")
+    return read(name, "\n".join(rows) + "\n")
+
+
+def test_telemetry_error_is_invalid_input_and_prints_file_line_col():
+    error = TelemetryError(Problem("tm.csv", 3, 1, "bad"))
+    assert isinstance(error, InvalidInput)
+    assert str(error) == "tm.csv:3:1: bad"
+    assert error.problems == [Problem("tm.csv", 3, 1, "bad")]
+
+
+# -- the header ------------------------------------------------------------------------------------
+def test_unknown_mnemonics_are_all_reported_with_their_column_and_a_suggestion():
+    error = refused("tm.csv", "obt,NACW0G6,NACW0P00,AOCMS_PHASES\n1000,1,2,GSEP\n")
+    assert str(error) == (
+        "tm.csv:1:5: unknown mnemonic 'NACW0G6': not in the mission TM database (did you mean 'NACW0G06'?)\n"
+        "tm.csv:1:22: unknown mnemonic 'AOCMS_PHASES': not in the mission TM database (did you mean 'AOCMS_PHASE'?)")
+    assert len(error.problems) == 2
+
+
+def test_unknown_mnemonic_without_a_close_name_has_no_suggestion():
+    error = refused("tm.csv", "obt,TEMPERATURE\n1000,20\n")
+    assert str(error) == "tm.csv:1:5: unknown mnemonic 'TEMPERATURE': not in the mission TM database"
+
+
+def test_duplicated_column_names_both_columns():
+    error = refused("tm.csv", "obt,NACW0P00,NACW0G06,NACW0P00\n1000,1,2,3\n")
+    assert str(error) == "tm.csv:1:23: column 'NACW0P00' appears twice (columns 2 and 4)"
+
+
+@pytest.mark.parametrize("first", ["time", "OBT_s", "NACW0P00"])
+def test_first_column_must_be_obt_or_utc(first):
+    error = refused("tm.csv", f"{first},NACW0P01\n1000,1\n")
+    assert str(error) == (
+        f"tm.csv:1:1: the first column must be 'obt' (on-board time, s) or 'utc' (ISO 8601, Z), found '{first}'")
+
+
+@pytest.mark.parametrize("text", ["", "\n\n", " , \n"])
+def test_empty_file(text):
+    error = refused("tm.csv", text)
+    assert str(error) == "tm.csv:1:1: empty TM file: expected a header row 'obt,<mnemonic>,...' or 'utc,<mnemonic>,...'"
+
+
+@pytest.mark.parametrize("text", ["obt,NACW0P00\n", "obt,NACW0P00\n\n,\n"])
+def test_header_only(text):
+    error = refused("tm.csv", text)
+    assert str(error) == "tm.csv:2:1: the TM file has a header but no samples"
+
+
+def test_missing_file_and_non_utf8_file():
+    with pytest.raises(TelemetryError) as info:
+        read_tm_csv(Path("absent.csv"), TM_DEFS)
+    assert str(info.value) == "absent.csv: TM file not found"
+    Path("latin1.csv").write_bytes("obt,NACW0P00\n1000,1 \xb0\n".encode("latin-1"))
+    with pytest.raises(TelemetryError) as info:
+        read_tm_csv(Path("latin1.csv"), TM_DEFS)
+    assert str(info.value) == "latin1.csv: not UTF-8 text (byte 20): export the TM as UTF-8 CSV"
+
+
+# -- the rows --------------------------------------------------------------------------------------
+def test_wrong_field_count_names_the_line():
+    error = refused("tm.csv", "obt,NACW0P00,NACW0P01\n1000,1,2\n1000.125,1\n")
+    assert str(error) == "tm.csv:3:1: expected 3 fields as in the header, found 2"
+
+
+def test_non_numeric_value_names_line_column_and_type():
+    error = refused("tm.csv", "obt,NACW0P00,NACW0P01\n1000,1,2\n1000.125,1,fast\n")
+    assert str(error) == "tm.csv:3: NACW0P01 (column 3) is float, found 'fast'"
+
+
+def test_non_numeric_time():
+    error = refused("tm.csv", "obt,NACW0P00\n1000,1\nnoon,1\n")
+    assert str(error) == "tm.csv:3:1: on-board time must be a number of seconds, found 'noon'"
+    error = refused("tm.csv", "obt,NACW0P00\nnan,1\n")
+    assert str(error) == "tm.csv:2:1: on-board time must be finite, found 'nan'"
+
+
+def test_enum_value_not_in_the_list():
+    error = refused("tm.csv", "obt,AOCMS_PHASE\n1000,GSEP\n1001,NM\n")
+    assert str(error) == f"tm.csv:3: AOCMS_PHASE (column 2) must be one of {PHASES}, found 'NM'"
+
+
+def test_enum_values_are_case_sensitive_and_never_booleans():
+    # YAML 1.1 would read ON as true; the TM CSV keeps the database's strings exactly.
+    tm = read("tm.csv", "obt,RCS_ORB_STATUS\n1000,ON\n1001,OFF\n")
+    assert list(tm.columns["RCS_ORB_STATUS"].values) == ["ON", "OFF"]
+    error = refused("tm.csv", "obt,RCS_ORB_STATUS\n1000,on\n")
+    assert str(error) == "tm.csv:2: RCS_ORB_STATUS (column 2) must be one of ON, OFF, found 'on'"
+
+
+def test_time_going_backwards_names_both_lines():
+    error = refused("tm.csv", "obt,NACW0P00\n1000,1\n1002,1\n1001,1\n")
+    assert str(error) == (
+        "tm.csv:4:1: time goes backwards: OBT 1001.000 s after OBT 1002.000 s at line 3; "
+        "TM time must be strictly increasing (sort the file and remove repeated rows)")
+
+
+def test_duplicated_time_names_both_lines():
+    error = refused("tm.csv", "obt,NACW0P00\n1000,1\n1000.125,1\n\n1000.125,1\n")
+    assert str(error) == (
+        "tm.csv:5:1: time duplicated: OBT 1000.125 s after OBT 1000.125 s at line 3; "
+        "TM time must be strictly increasing (sort the file and remove repeated rows)")
+
+
+def test_empty_cells_are_not_sampled_and_blank_lines_keep_line_numbers():
+    tm = read("tm.csv", "obt,NACW0P00,NACW0G06\n1000,1e-5,8.74\n\n1000.125,2e-5,\n1000.25,3e-5,8.75\n")
+    assert tm.base == OBT
+    assert list(tm.times) == [1000.0, 1000.125, 1000.25]
+    assert list(tm.lines) == [2, 4, 5]
+    assert list(tm.columns["NACW0G06"].present) == [True, False, True]
+    sample = Telemetry([tm]).snapshot("NACW0G06", "latest")
+    assert (sample.value, sample.line, sample.time) == (8.75, 5, obt(1000.25))
+
+
+# -- UTC ---------------------------------------------------------------------------------------------
+def test_utc_dates_with_z_are_read_as_seconds_since_1970():
+    tm = read("utc.csv", "utc,NACW0P00\n2004-03-02T07:17:44.5Z,1\n2004-03-02T07:17:44.625Z,2\n")
+    assert tm.base == UTC
+    assert tm.times[0] == 1078211864.5  # 2004-03-02T07:17:44.5Z, Rosetta's launch day
+    assert tm.times[1] - tm.times[0] == pytest.approx(0.125, abs=1e-6)
+    sample = Telemetry([tm]).snapshot("NACW0P00", "latest")
+    assert str(sample.time) == "2004-03-02T07:17:44.625Z"
+
+
+def test_utc_date_without_z_is_refused():
+    error = refused("utc.csv", "utc,NACW0P00\n2004-03-02T07:17:44.5Z,1\n2004-03-02T07:17:44.625,2\n")
+    assert str(error) == (
+        "utc.csv:3:1: UTC date '2004-03-02T07:17:44.625' must end with Z (ISO 8601, e.g. 2004-03-02T07:17:44.5Z)")
+
+
+def test_utc_column_with_an_obt_number_is_refused():
+    error = refused("utc.csv", "utc,NACW0P00\n1000.0,1\n")
+    assert str(error) == "utc.csv:2:1: UTC date '1000.0' must end with Z (ISO 8601, e.g. 2004-03-02T07:17:44.5Z)"
+
+
+def test_unparsable_utc_date_is_refused():
+    error = refused("utc.csv", "utc,NACW0P00\n2004-13-02T07:17:44Z,1\n")
+    assert str(error) == "utc.csv:2:1: '2004-13-02T07:17:44Z' is not an ISO 8601 date (expected e.g. 2004-03-02T07:17:44.5Z)"
+
+
+def test_mixing_obt_and_utc_files_in_one_run_is_refused():
+    obt_file = read("obt.csv", "obt,NACW0P00\n1000,1\n")
+    utc_file = read("utc.csv", "utc,NACW0P01\n2004-03-02T07:17:44.5Z,1\n")
+    with pytest.raises(TelemetryError) as info:
+        Telemetry([obt_file, utc_file])
+    assert str(info.value) == (
+        "obt.csv:1:1: the TM files of one run mix OBT and UTC dating: obt.csv (OBT), utc.csv (UTC); "
+        "export them with one time base")
+
+
+# -- snapshots ---------------------------------------------------------------------------------------
+def test_snapshot_latest_first_and_at():
+    tm = Telemetry([phase_file()])
+    latest = tm.snapshot("NACW0G06", "latest")
+    first = tm.snapshot("NACW0G06", "first")
+    assert (latest.value, latest.time, latest.line) == (9.64, obt(1009.0), 11)
+    assert (first.value, first.time, first.line) == (8.74, obt(1000.0), 2)
+    # "at": the last sample at or before the date, never an interpolation
+    at = tm.snapshot("NACW0G06", "at", obt(1004.6))
+    assert (at.value, at.time, at.line) == (9.14, obt(1004.0), 6)
+    exact = tm.snapshot("NACW0G06", "at", obt(1005.0))
+    assert (exact.value, exact.line) == (9.24, 7)
+    assert latest.provenance() == {"tm": "NACW0G06", "file": "tm.csv", "line": 11,
+                                   "time": {"base": "obt", "seconds": 1009.0}}
+
+
+def test_snapshot_before_the_first_sample():
+    with pytest.raises(TelemetryError) as info:
+        Telemetry([phase_file()]).snapshot("NACW0G06", "at", obt(999.0))
+    assert str(info.value) == "tm.csv: NACW0G06: no sample at or before OBT 999.000 s (the file starts at OBT 1000.000 s)"
+
+
+def test_snapshot_of_a_nan_sample_is_refused():
+    tm = Telemetry([read("tm.csv", "obt,NACW0G06\n1000,8.74\n1001,nan\n")])
+    assert tm.snapshot("NACW0G06", "first").value == 8.74
+    with pytest.raises(TelemetryError) as info:
+        tm.snapshot("NACW0G06", "latest")
+    assert str(info.value) == "tm.csv:3: NACW0G06 is NaN at OBT 1001.000 s: the sample is invalid"
+
+
+def test_snapshot_of_a_mnemonic_never_sampled():
+    tm = Telemetry([read("tm.csv", "obt,NACW0G06,NACW0G0I\n1000,8.74,\n1001,8.75,\n")])
+    with pytest.raises(TelemetryError) as info:
+        tm.snapshot("NACW0G0I", "latest")
+    assert str(info.value) == "tm.csv: mnemonic NACW0G0I is needed but has no sample in the TM: add it to the TM export"
+
+
+# -- windows -----------------------------------------------------------------------------------------
+def test_window_holds_every_sample_of_start_to_start_plus_duration_inclusive():
+    tm = rate_file()
+    window = Telemetry([tm]).window("NACW0P02", obt(1010.0), 100.0, F_TM_HZ)
+    assert window.times.size == 801  # 100 s at 8 Hz, both ends included
+    assert window.times[0] == 1010.0 and window.times[-1] == 1110.0
+    assert (window.first_line, window.last_line) == (82, 882)
+    assert np.all(np.diff(window.times) == PERIOD_S)
+    assert window.values.dtype == np.float64
+    assert window.provenance() == {"tm": "NACW0P02", "file": "rate.csv", "lines": [82, 882], "samples": 801,
+                                   "start": {"base": "obt", "seconds": 1010.0},
+                                   "end": {"base": "obt", "seconds": 1110.0}}
+
+
+def test_window_start_between_two_samples_takes_the_samples_inside():
+    window = Telemetry([rate_file()]).window("NACW0P02", obt(1010.05), 100.0, F_TM_HZ)
+    assert window.times.size == 800
+    assert window.times[0] == 1010.125 and window.times[-1] == 1110.0
+
+
+def test_window_with_a_missing_sample_names_the_time_and_line():
+    # the sample of OBT 1050 s (line 402) is missing: the next sample moves up to line 402
+    tm = rate_file(drop_s=(1050.0,))
+    with pytest.raises(TelemetryError) as info:
+        Telemetry([tm]).window("NACW0P02", obt(1010.0), 100.0, F_TM_HZ)
+    assert str(info.value) == (
+        "rate.csv:402: NACW0P02 window OBT 1010.000 s + 100 s: gap of 0.250 s after OBT 1049.875 s "
+        "(expected a sample every 0.125 s at 8 Hz): the TM has missing samples")
+
+
+def test_gap_outside_the_window_does_not_matter():
+    window = Telemetry([rate_file(drop_s=(1150.0,))]).window("NACW0P02", obt(1010.0), 100.0, F_TM_HZ)
+    assert window.times.size == 801
+
+
+@pytest.mark.parametrize("rate_hz, every, line", [(10.0, "0.1000 s (10.000 Hz)", 102), (4.0, "0.2500 s (4.000 Hz)", 42),
+                                                  (1.0, "1.0000 s (1.000 Hz)", 12)])
+def test_window_at_the_wrong_rate_is_refused(rate_hz, every, line):
+    tm = rate_file(rate_hz=rate_hz)
+    with pytest.raises(TelemetryError) as info:
+        Telemetry([tm]).window("NACW0P02", obt(1010.0), 100.0, F_TM_HZ)
+    assert str(info.value) == (
+        f"rate.csv:{line}: NACW0P02 window OBT 1010.000 s + 100 s: NACW0P02 is sampled every {every} but the "
+        "procedure expects 8 Hz; fcp never resamples silently: export the TM at 8 Hz")
+
+
+@pytest.mark.parametrize("start_s", [1150.0, 900.0])
+def test_window_outside_the_file(start_s):
+    with pytest.raises(TelemetryError) as info:
+        Telemetry([rate_file()]).window("NACW0P02", obt(start_s), 100.0, F_TM_HZ)
+    assert str(info.value) == (
+        f"rate.csv: NACW0P02 window OBT {start_s:.3f} s + 100 s is outside the file, which holds NACW0P02 "
+        "from OBT 1000.000 s to OBT 1200.000 s: record TM covering the window")
+
+
+def test_nan_in_the_window_names_the_first_and_counts_them():
+    tm = rate_file(nan_s=(1020.0, 1030.0))
+    with pytest.raises(TelemetryError) as info:
+        Telemetry([tm]).window("NACW0P02", obt(1010.0), 100.0, F_TM_HZ)
+    assert str(info.value) == "rate.csv:162: NACW0P02 window OBT 1010.000 s + 100 s: NACW0P02 is NaN at OBT 1020.000 s (2 NaN samples)"
+    # a NaN outside the window is never used
+    assert Telemetry([rate_file(nan_s=(1190.0,))]).window("NACW0P02", obt(1010.0), 100.0, F_TM_HZ).times.size == 801
+
+
+def test_window_in_utc():
+    rows = ["utc,NACW0P02"] + [f"2004-03-02T07:17:{k * PERIOD_S:06.3f}Z,0.0" for k in range(161)]
+    tm = read("utc.csv", "\n".join(rows) + "\n")
+    window = Telemetry([tm]).window("NACW0P02", TimePoint(parse_utc("2004-03-02T07:17:05Z"), UTC), 10.0, F_TM_HZ)
+    assert window.times.size == 81
+    assert window.provenance()["end"] == {"base": "utc", "seconds": 1078211835.0, "utc": "2004-03-02T07:17:15.000Z"}
+
+
+# -- events ------------------------------------------------------------------------------------------
+def test_event_is_the_first_sample_satisfying_the_condition():
+    tm = Telemetry([phase_file()])
+    entry = tm.event("AOCMS_PHASE", lambda v: v == "WOLP", "WOL entry")
+    assert (entry.value, entry.time, entry.line) == ("WOLP", obt(1003.0), 5)
+    exit_ = tm.event("AOCMS_PHASE", lambda v: v == "GSEP", "WOL exit", after=entry.time)
+    assert (exit_.time, exit_.line) == (obt(1007.0), 9)
+    momentum = tm.event("NACW0G06", lambda v: v >= 9.0, "momentum above 9 N.m.s")
+    assert (momentum.value, momentum.time) == (9.04, obt(1003.0))
+
+
+def test_event_never_seen():
+    tm = Telemetry([phase_file()])
+    with pytest.raises(TelemetryError) as info:
+        tm.event("AOCMS_PHASE", lambda v: v == "SHM_EPP", "tm.shm (AOCMS_PHASE == SHM_EPP)")
+    assert str(info.value) == "tm.csv: tm.shm (AOCMS_PHASE == SHM_EPP): never seen in the TM"
+    with pytest.raises(TelemetryError) as info:
+        tm.event("AOCMS_PHASE", lambda v: v == "WOLP", "WOL entry", after=obt(1007.0))
+    assert str(info.value) == "tm.csv: WOL entry: never seen in the TM after OBT 1007.000 s"
+
+
+def test_event_skips_nan_samples():
+    tm = Telemetry([read("tm.csv", "obt,NACW0G06\n1000,8.74\n1001,nan\n1002,9.5\n")])
+    assert tm.event("NACW0G06", lambda v: not v < 9.0, "momentum not below 9").line == 4
+
+
+# -- time bases ----------------------------------------------------------------------------------------
+def test_utc_date_against_obt_tm_is_refused():
+    tm = Telemetry([rate_file()])
+    utc_start = TimePoint(parse_utc("2004-03-02T07:17:44.5Z"), UTC)
+    with pytest.raises(TelemetryError) as info:
+        tm.window("NACW0P02", utc_start, 100.0, F_TM_HZ)
+    assert str(info.value) == (
+        "rate.csv: the start of the NACW0P02 window is an UTC date but the TM is dated in OBT: "
+        "give the date in the TM's time base")
+    with pytest.raises(TelemetryError) as info:
+        tm.snapshot("NACW0P02", "at", utc_start)
+    assert str(info.value) == (
+        "rate.csv: the snapshot date of NACW0P02 is an UTC date but the TM is dated in OBT: "
+        "give the date in the TM's time base")
+    with pytest.raises(TelemetryError) as info:
+        tm.event("NACW0P02", lambda v: v > 0, "positive rate", after=utc_start)
+    assert str(info.value) == (
+        "rate.csv: the search start of positive rate is an UTC date but the TM is dated in OBT: "
+        "give the date in the TM's time base")
+
+
+def test_obt_date_against_utc_tm_is_refused():
+    tm = Telemetry([read("utc.csv", "utc,NACW0P00\n2004-03-02T07:17:44.5Z,1\n")])
+    with pytest.raises(TelemetryError) as info:
+        tm.snapshot("NACW0P00", "at", obt(1000.0))
+    assert str(info.value) == (
+        "utc.csv: the snapshot date of NACW0P00 is an OBT date but the TM is dated in UTC: "
+        "give the date in the TM's time base")
