@@ -552,9 +552,11 @@ class _Analyser:
                 continue
             if left.kind == "number" and right.kind == "number":
                 _same_unit(left, right, f"comparison '{operand.op}'")
-            elif left.kind == "string" and right.kind == "string" and left.values and right.values and len(right.values) == 1:
-                if right.values[0] not in left.values:
-                    raise ExpressionProblem(f"'{right.values[0]}' is never a value here: expected one of {', '.join(left.values)}")
+            elif left.kind == "string" and right.kind == "string" and left.values and right.values:
+                # either side may be the literal: params.mode == 'x' and 'x' == params.mode
+                for literal, other in ((right, left), (left, right)):
+                    if len(literal.values) == 1 and literal.values[0] not in other.values:
+                        raise ExpressionProblem(f"'{literal.values[0]}' is never a value here: expected one of {', '.join(other.values)}")
             left = right
         return BOOL
 

@@ -626,8 +626,8 @@ class _Validator(Scope):
                 elif vu is not None and lu is not None and not result[1].literal and not value[1].literal and not vu.same_as(lu):
                     self.problem(lpath, f"{what}: the value is in {vu} but the limit in {lu}{conversion_hint(lu, vu, 'the limit')}")
             elif value and op in ("eq", "ne") and value[1].kind == "string" and value[1].values and result[1].kind == "string":
-                if isinstance(limit, str) and limit.strip("'\"") not in value[1].values:
-                    pass
+                if result[1].values and len(result[1].values) == 1 and result[1].values[0] not in value[1].values:
+                    self.problem(lpath, f"{what}: the value is never '{result[1].values[0]}': expected one of {', '.join(value[1].values)}")
         if value and unit is not None and value[1].unit is not None and not value[1].literal and not value[1].unit.same_as(unit):
             self.problem(path + ("unit",), f"{what}: unit {unit} given, but the value is in {value[1].unit}{conversion_hint(value[1].unit, unit)}")
         step.outputs = {"passed": BOOL, "value": value[1] if value else ANY}

@@ -90,7 +90,7 @@ def _build(node: yaml.Node, path: tuple, loader: _CoreLoader, smap: SourceMap, p
                 problems.append(Problem(smap.file, *_mark(key_node), "a mapping key must be a plain scalar"))
                 continue
             key = loader.construct_object(key_node)
-            if key == "<<" and key_node.tag == "tag:yaml.org,2002:merge":
+            if key == "<<":
                 problems.append(Problem(smap.file, *_mark(key_node),
                                         "YAML merge keys (<<) are not supported: write the keys out"))
                 continue

@@ -272,3 +272,26 @@ def test_algorithms_command(invoke):
 def test_show_unknown_run(invoke):
     result = invoke("show", 99)
     assert result.exit_code == 1 and "no run 99 in" in result.output
+
+
+def test_outputs_follow_their_schemas(invoke, tmp_path):
+    import jsonschema
+    from referencing import Registry, Resource
+
+    from engine.resources import schema_path
+
+    schemas = {name: json.loads(schema_path(name).read_text()) for name in ("tc_stack", "report")}
+    registry = Registry().with_resources(
+        [(s["$id"], Resource.from_contents(s)) for s in schemas.values()]
+        + [("tc_stack.schema.json", Resource.from_contents(schemas["tc_stack"]))])
+    assert invoke("dry-run", AC0600, "--param", "mode=out_of_plane", "--out", tmp_path / "ok").exit_code == 0
+    assert invoke("dry-run", AC0600, "--param", "mode=torsion", "--param", "delta_h_sc=0,3,0", "--out", tmp_path / "stop").exit_code == 3
+    for folder in ("ok", "stop"):
+        report = _report(tmp_path / folder)
+        jsonschema.Draft202012Validator(schemas["report"], registry=registry).validate(report)
+    stack = json.loads((tmp_path / "ok" / "tc_stack.json").read_text())
+    jsonschema.Draft202012Validator(schemas["tc_stack"], registry=registry).validate(stack)
+    from engine import canonical
+
+    body = {k: v for k, v in stack.items() if k not in ("schema", "schema_version", "sha256")}
+    assert canonical.sha256(body) == stack["sha256"]
