@@ -151,7 +151,8 @@ def parse_tm_csv(text: str, definitions: dict[str, TmDefinition], name: str, sha
         lines[i] = line
         for j, cell in enumerate(row[1:]):
             cells[j].append(cell.strip())
-    steps = np.diff(times)
+    with np.errstate(over="ignore"):  # OBT near +-1e308: an infinite step still compares right
+        steps = np.diff(times)
     if steps.size and np.min(steps) <= 0:
         k = int(np.argmax(steps <= 0))
         what = "duplicated" if steps[k] == 0 else "goes backwards"

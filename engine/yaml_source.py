@@ -133,7 +133,14 @@ def load_yaml(path: str | Path, display_name: str | None = None) -> tuple[Any, S
 def parse_yaml(text: str, name: str) -> tuple[Any, SourceMap]:
     """Like :func:`load_yaml` for text already read; ``name`` is used in messages."""
     smap = SourceMap(name)
-    loader = _CoreLoader(text)
+    try:
+        loader = _CoreLoader(text)
+    except yaml.reader.ReaderError as exc:
+        # PyYAML checks the whole text for control characters before parsing anything
+        line = text.count("\n", 0, exc.position) + 1
+        col = exc.position - text.rfind("\n", 0, exc.position)
+        raise InvalidInput(Problem(name, line, col, f"invalid YAML: unacceptable character #x{exc.character:04x}: "
+                                                    f"{exc.reason}: remove it")) from None
     problems: list[Problem] = []
     try:
         node = loader.get_single_node()

@@ -295,3 +295,22 @@ def test_outputs_follow_their_schemas(invoke, tmp_path):
 
     body = {k: v for k, v in stack.items() if k not in ("schema", "schema_version", "sha256")}
     assert canonical.sha256(body) == stack["sha256"]
+
+
+def test_internal_error_gives_exit_70_and_a_log_file(invoke, tmp_path, monkeypatch):
+    from algorithms import flexible_modes
+    from engine import registry
+
+    def broken(**kwargs):
+        raise RuntimeError("simulated bug")
+
+    entry = registry.ALGORITHMS["flexible_modes.wheel_momentum_variation"]
+    monkeypatch.setitem(registry.ALGORITHMS, entry.name, registry.Algorithm(
+        entry.name, broken, entry.summary, entry.reference, entry.inputs, entry.outputs))
+    result = invoke("dry-run", AC0600, "--param", "mode=torsion", "--out", tmp_path / "run")
+    assert result.exit_code == 70
+    assert result.output.startswith("internal error in fcp (a bug, not your input): the details are in ")
+    log = Path(result.output.split("the details are in ")[1].split(";")[0])
+    assert "RuntimeError: simulated bug" in log.read_text()
+    assert "Traceback" not in result.output and not (tmp_path / "run").exists()
+    assert flexible_modes.wheel_momentum_variation is not broken

@@ -170,21 +170,46 @@ phases:
         f_tm: sc.imp.tm_rate
         f_est: steps.freq.frequencies[0]
         xi_th: steps.prediction.damping_nominal[sc.flexible_mode_calibration[params.mode].mode_rows[0]]
+    - id: freq_seed
+      title: Free-free frequencies by the seed's DFT peak picking (for comparison)
+      compute: flexible_modes.free_free_frequencies
+      with:
+        rate: tm.rate
+        f_tm: sc.imp.tm_rate
+        t_calib: sc.flexible_mode_calibration.t_calib
+        second_mode: params.mode == 'out_of_plane'
+        method: "'seed'"
+      remarks: >-
+        Seed 000 §14.3.4 picks the peak of abs(real(DFT)), biased by up to a DFT bin (0.01 Hz);
+        the estimate above fits damped sinusoids. A large difference deserves a look at the plot.
+    - id: damping_seed
+      title: Damping ratio by the seed's amplitude ratio (for comparison)
+      compute: flexible_modes.damping_ratio
+      with:
+        rate: tm.rate
+        f_tm: sc.imp.tm_rate
+        f_est: steps.freq.frequencies[0]
+        xi_th: steps.prediction.damping_nominal[sc.flexible_mode_calibration[params.mode].mode_rows[0]]
+        method: "'seed'"
     - id: f1_in_predicted_range
-      title: 1st mode frequency within the predicted range (Table 14.2-6)
+      title: 1st mode frequency within the predicted range (Tables 14.2-6 and 14.2-7)
       check:
         value: steps.freq.frequencies[0]
         between:
-          - steps.prediction.f_min[sc.flexible_mode_calibration[params.mode].mode_rows[0]]
-          - steps.prediction.f_max[sc.flexible_mode_calibration[params.mode].mode_rows[0]]
+          - min(steps.prediction.f_min[sc.flexible_mode_calibration[params.mode].mode_rows[0]], steps.prediction.f_min_wings[sc.flexible_mode_calibration[params.mode].mode_rows[0]])
+          - max(steps.prediction.f_max[sc.flexible_mode_calibration[params.mode].mode_rows[0]], steps.prediction.f_max_wings[sc.flexible_mode_calibration[params.mode].mode_rows[0]])
       severity: warn
-      why: Outside the range allowed by the cantilever and inertia dispersions, the SA deployment or the model is in question.
+      why: >-
+        Outside the envelope of the cantilever and inertia dispersions (Table 14.2-6) and of the
+        wing-to-wing frequency difference (Table 14.2-7), the SA deployment or the model is in question.
     - id: f2_in_predicted_range
-      title: 2nd out-of-plane frequency within the predicted range (Table 14.2-6)
+      title: 2nd out-of-plane frequency within the predicted range (Tables 14.2-6 and 14.2-7)
       when: params.mode == 'out_of_plane'
       check:
         value: steps.freq.frequencies[1]
-        between: ["steps.prediction.f_min[1]", "steps.prediction.f_max[1]"]
+        between:
+          - min(steps.prediction.f_min[1], steps.prediction.f_min_wings[1])
+          - max(steps.prediction.f_max[1], steps.prediction.f_max_wings[1])
       severity: warn
     - id: damping_order_of_magnitude
       title: Damping ratio of the same order of magnitude as predicted (Table 14.2-8)
