@@ -88,6 +88,10 @@ def checklist_model(result: RunResult) -> dict:
             if step.kind in ("compute", "define") and "outputs" in record:
                 item["outputs"] = record["outputs"]
                 item["inputs"] = record.get("inputs", {})
+            if step.kind == "procedure":
+                item["call"] = {"procedure": step.spec["procedure"], "parameters": record.get("parameters", {}),
+                                "outputs": record.get("outputs", {})}
+                item["substeps"] = [_substep(r) for r in record.get("substeps", [])]
             steps.append(item)
         phases.append({"name": phase, "steps": steps})
     warnings = [c for c in report["checks"] if c["status"] == "failed" and c["severity"] == "warn"]
@@ -98,6 +102,15 @@ def checklist_model(result: RunResult) -> dict:
         "stack_sha256": report["tc_stack_sha256"], "plots": report["plots"],
         "telemetry": report["telemetry"], "operator": report["operator"],
     }
+
+
+def _substep(record: dict) -> dict:
+    """A step of a sub-procedure, for the checklist (from its report record)."""
+    item = {"id": record["id"], "kind": record["kind"], "title": record["title"], "status": record.get("status", "not run")}
+    for key in ("tc", "check", "action", "expect", "outputs"):
+        if record.get(key) is not None:
+            item[key] = record[key]
+    return item
 
 
 def _plot(plot: dict, path: Path) -> None:

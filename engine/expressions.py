@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any, Callable
@@ -273,9 +274,15 @@ class Compiled:
         self.source = source
         parse(source)  # the same syntax errors as the analysis
         try:
-            self._expression = ENV.compile_expression(source, undefined_to_none=False)
+            with warnings.catch_warnings():
+                # Python's compiler warns about code that can only fail ('2.5[0:1]' compiles to a
+                # subscript of a float literal): a mistake of the author, never a printed warning
+                warnings.simplefilter("error", SyntaxWarning)
+                self._expression = ENV.compile_expression(source, undefined_to_none=False)
         except TemplateSyntaxError as exc:  # e.g. a filter ('x|abs'): the sandbox has none
             raise ExpressionProblem(f"invalid expression '{source}': {exc.message}") from None
+        except SyntaxError as exc:
+            raise ExpressionProblem(f"invalid expression '{source}': {exc.msg}") from None
 
     def evaluate(self, context: Mapping[str, Any]):
         try:
@@ -421,9 +428,12 @@ class _Analyser:
             raise ExpressionProblem("cannot index a scalar")
         if base.shape is None:
             return replace(base, shape=None, literal=base.literal)
-        if isinstance(node.arg, nodes.Const) and isinstance(node.arg.value, int) and base.shape[0] is not None:
-            if not -base.shape[0] <= node.arg.value < base.shape[0]:
-                raise ExpressionProblem(f"index {node.arg.value} is out of range for an array of shape {_shape_text(base.shape)}")
+        constant = node.arg.value if isinstance(node.arg, nodes.Const) else None
+        if isinstance(node.arg, nodes.Neg) and isinstance(node.arg.node, nodes.Const):  # Jinja parses -1 as Neg(1)
+            constant = -node.arg.node.value if isinstance(node.arg.node.value, int) else None
+        if isinstance(constant, int) and not isinstance(constant, bool) and base.shape[0] is not None:
+            if not -base.shape[0] <= constant < base.shape[0]:
+                raise ExpressionProblem(f"index {constant} is out of range for an array of shape {_shape_text(base.shape)}")
         return replace(base, shape=base.shape[1:])
 
     def _member(self, base: SType, key: str) -> SType:
@@ -551,7 +561,7 @@ class _Analyser:
             if operand.op in ("in", "notin"):
                 continue
             if left.kind == "number" and right.kind == "number":
-                _same_unit(left, right, f"comparison '{operand.op}'")
+                _same_unit(left, right, f"comparison '{_COMPARISONS.get(operand.op, operand.op)}'")
             elif left.kind == "string" and right.kind == "string" and left.values and right.values:
                 # either side may be the literal: params.mode == 'x' and 'x' == params.mode
                 for literal, other in ((right, left), (left, right)):
@@ -579,6 +589,8 @@ class _Analyser:
 
     # -- helper calls -------------------------------------------------------------------------------
     def visit_Call(self, node):
+        if not isinstance(node.node, nodes.Name):
+            self.visit(node.node)  # 'x.method()' is refused as the attribute it reaches
         if not isinstance(node.node, nodes.Name) or node.node.name not in RUNTIME_HELPERS:
             called = node.node.name if isinstance(node.node, nodes.Name) else None
             close = difflib.get_close_matches(called, list(RUNTIME_HELPERS), n=1) if called else []
@@ -604,6 +616,9 @@ class _Analyser:
         except UnitSyntaxError as exc:
             raise ExpressionProblem(str(exc)) from None
         return SType("number", unit, value.shape)
+
+
+_COMPARISONS = {"eq": "==", "ne": "!=", "lt": "<", "lteq": "<=", "gt": ">", "gteq": ">="}  # Jinja's names
 
 
 def _union(options: list[SType], what: str) -> SType:

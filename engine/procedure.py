@@ -83,6 +83,9 @@ class Procedure:
     simulation_bindings: dict[str, dict[str, Any]]
     simulation_refs: dict[str, set[str]] = field(default_factory=dict)
     plot_refs: dict[str, set[str]] = field(default_factory=dict)
+    outputs: dict[str, Compiled] = field(default_factory=dict)  # exported to a calling procedure
+    output_types: dict[str, SType] = field(default_factory=dict)
+    calls: dict[str, "Procedure"] = field(default_factory=dict)  # step id -> sub-procedure
 
     @property
     def id(self) -> str:
@@ -97,8 +100,9 @@ class Procedure:
 
 
 # ------------------------------------------------------------------------------------------------
-def load_procedure(path: str | Path) -> Procedure:
-    """Load, schema-check and statically validate one procedure file."""
+def load_procedure(path: str | Path, _calling: tuple[Path, ...] = ()) -> Procedure:
+    """Load, schema-check and statically validate one procedure file (and the sub-procedures it
+    calls, each reported in its own file)."""
     path = Path(path)
     display = str(path)
     data, smap = load_yaml(path, display)
@@ -109,7 +113,7 @@ def load_procedure(path: str | Path) -> Procedure:
         mission = load_mission(find_mission_folder(data["mission"], path.resolve().parent))
     except InvalidInput as exc:
         raise InvalidInput([smap.problem(("mission",), f"mission '{data['mission']}': {p}") for p in exc.problems]) from None
-    validator = _Validator(path, display, data, smap, mission)
+    validator = _Validator(path, display, data, smap, mission, _calling + (path.resolve(),))
     procedure = validator.run()
     if validator.problems:
         raise InvalidInput(sorted(set(validator.problems), key=lambda p: (p.line or 0, p.col or 0, p.message)))
@@ -174,7 +178,10 @@ def conversion_hint(found: Unit, expected: Unit, noun: str = "the value") -> str
 
 
 class _Validator(Scope):
-    def __init__(self, path: Path, display: str, data: dict, smap: SourceMap, mission: Mission):
+    def __init__(self, path: Path, display: str, data: dict, smap: SourceMap, mission: Mission,
+                 calling: tuple[Path, ...] = ()):
+        self.calling = calling
+        self.calls: dict[str, Procedure] = {}
         self.path = path
         self.display = display
         self.data = data
@@ -312,11 +319,13 @@ class _Validator(Scope):
         steps = self.steps()
         self.telemetry_expressions()
         plots, plot_exprs = self.plots()
-        sim_bindings = self.simulation()
+        outputs, output_types = self.exported_outputs()
+        sim_bindings = self.simulation()  # last: it narrows self.produced phase by phase
         raw_bytes = self.path.read_bytes()
         return Procedure(self.path, self.display, self.data, self.smap, hashlib.sha256(raw_bytes).hexdigest(),
                          self.mission, self.params, self.tm_needs, steps, list(self.data["phases"]),
-                         plots, plot_exprs, self.data.get("simulation"), sim_bindings, self.simulation_refs, self.plot_refs)
+                         plots, plot_exprs, self.data.get("simulation"), sim_bindings, self.simulation_refs, self.plot_refs,
+                         outputs, output_types, self.calls)
 
     def parameters(self) -> None:
         for name, spec in (self.data.get("parameters") or {}).items():
@@ -703,6 +712,55 @@ class _Validator(Scope):
             step.compiled["wait"] = result[0]
             self.check_against_port(result[1], SECOND, (), "number", step.path + ("wait",), f"wait step '{step.id}'")
         step.outputs = {}
+
+    def step_procedure(self, step: Step) -> None:
+        spec, path = step.spec, step.path
+        self.unknown_outputs.add(step.id)  # until the sub-procedure is loaded and typed
+        name = spec["procedure"]
+        target = self.mission.folder / f"{name}.yaml"
+        if not target.is_file():
+            known = sorted(p.stem for p in self.mission.folder.glob("FCP-*.yaml"))
+            self.problem(path + ("procedure",), f"step '{step.id}': no procedure {name} in {self.mission.folder}{_suggest(name, known)}")
+            return
+        if target.resolve() in self.calling:
+            chain = " -> ".join(p.stem for p in self.calling + (target.resolve(),))
+            self.problem(path + ("procedure",), f"step '{step.id}': {name} calls itself ({chain}): remove the cycle")
+            return
+        try:
+            child = load_procedure(target, self.calling)
+        except InvalidInput as exc:
+            self.problem(path + ("procedure",), f"step '{step.id}': sub-procedure {name} is invalid (run fcp validate {target}): {exc.problems[0]}")
+            return
+        if child.mission.name != self.mission.name:
+            self.problem(path + ("procedure",), f"step '{step.id}': {name} is a {child.mission.name} procedure, this one is {self.mission.name}")
+            return
+        self.calls[step.id] = child
+        bindings = spec.get("with") or {}
+        for key, value in bindings.items():
+            if key not in child.parameters:
+                self.key_problem(path + ("with",), key, f"step '{step.id}' ({name}): unknown parameter '{key}'{_suggest(key, child.parameters)}; parameters are {', '.join(child.parameters) or 'none'}")
+                continue
+            param = child.parameters[key]
+            result = self.binding(value, path + ("with", key), f"step '{step.id}' ({name}) parameter '{key}'")
+            if result:
+                step.compiled[key] = result[0]
+                kind = "number" if param.stype.kind == "number" else param.stype.kind
+                self.check_against_port(result[1], param.unit, param.stype.shape or (), kind, path + ("with", key), f"step '{step.id}' ({name}) parameter '{key}'")
+        for key, param in child.parameters.items():
+            if key not in bindings and param.spec.get("default") is None and param.default_expr is None:
+                self.problem(path, f"step '{step.id}' ({name}): missing parameter '{key}' ({param.description.strip()})")
+        step.outputs = dict(child.output_types)
+        self.unknown_outputs.discard(step.id)
+
+    def exported_outputs(self) -> tuple[dict[str, Compiled], dict[str, SType]]:
+        compiled: dict[str, Compiled] = {}
+        types: dict[str, SType] = {}
+        self.current_number = 10**9
+        for name, source in (self.data.get("outputs") or {}).items():
+            result = self.expression(source, ("outputs", name), f"output '{name}'")
+            if result:
+                compiled[name], types[name] = result
+        return compiled, types
 
     def plots(self):
         plots = self.data.get("plots") or []

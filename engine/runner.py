@@ -92,6 +92,7 @@ class Runner:
         self.current_step: Step | None = None
         self.sc_namespace = self._sc_namespace()
         self.waivers_used: list[dict] = []
+        self.preset_params: dict[str, Any] = {}  # parameters given by a calling procedure
 
     # -- context ------------------------------------------------------------------------------------
     def _sc_namespace(self) -> Namespace:
@@ -265,10 +266,11 @@ class Runner:
             self._default_expr)
         selected, recomputed = self.plan()
         simulate = self.o.dry_run and not self.o.tm
-        unknown_waivers = [w for w in self.o.waivers if w not in {s.id for s in p.steps if s.kind in ("check", "verify")}]
+        waivable = waivable_checks(p)
+        unknown_waivers = [w for w in self.o.waivers if w not in waivable]
         if unknown_waivers:
             raise InvalidInput(Problem("--waive", None, None,
-                f"no check or verify step '{unknown_waivers[0]}' in {p.id} (checks: {', '.join(s.id for s in p.steps if s.kind in ('check', 'verify'))})"))
+                f"no check or verify step '{unknown_waivers[0]}' in {p.id} (checks: {', '.join(waivable)})"))
         if not simulate:
             self.load_tm(p.phases)
         stopped = None
@@ -419,6 +421,73 @@ class Runner:
         self.step_outputs[step.id] = {}
         record.update(status="stacked", tc=entry)
 
+    def do_procedure(self, step: Step, record: dict) -> None:
+        """Run the sub-procedure with its bound parameters on this phase's TM; its TCs join this
+        stack, its checks these checks (ids prefixed with the call step's id)."""
+        child = self.p.calls[step.id]
+        values = {}
+        for name in child.parameters:
+            if name in step.compiled:
+                values[name] = self.evaluate(step.compiled[name], f"step '{step.id}' parameter '{name}'")
+        options = RunOptions(params={}, phases=None, waivers={k.split(".", 1)[1]: v for k, v in self.o.waivers.items()
+                                                               if k.startswith(step.id + ".")},
+                             dry_run=self.o.dry_run, operator=self.o.operator)
+        sub = Runner(child, options)
+        sub.workdir = self.workdir
+        sub.preset_params = values
+        phase_tm = self.tm_by_phase.get(self.current_phase)
+        if phase_tm is not None:
+            sub.tm_by_phase = {phase: phase_tm for phase in child.phases}
+        stopped = None
+        try:
+            sub.params = sub.resolve_preset()
+            for phase in child.phases:
+                sub.current_phase = phase
+                for inner in child.steps:
+                    if inner.phase == phase:
+                        sub.run_step(inner, recomputed=False)
+        except _Stop as stop:
+            stopped = stop.record
+        for entry in sub.stack:
+            self.stack.append({**entry, "order": len(self.stack) + 1, "step": f"{step.id}.{entry['step']}",
+                               "via": child.id})
+        for check in sub.checks:
+            merged = {**check, "id": f"{step.id}.{check['id']}", "via": child.id}
+            self.checks.append(merged)
+        self.waivers_used.extend({**w, "check": f"{step.id}.{w['check']}"} for w in sub.waivers_used)
+        for name, info in sub.tm_provenance.items():
+            self.tm_provenance[f"{step.id}.{name}"] = info
+        outputs = {name: sub.evaluate(expr, f"{child.id} output '{name}'") for name, expr in child.outputs.items()} if stopped is None else {}
+        self.step_outputs[step.id] = outputs
+        record.update(status="stopped" if stopped else "done", procedure=child.id, version=child.version,
+                      parameters={k: {"value": v, "binding": _source(step.compiled[k])} for k, v in values.items()},
+                      outputs={k: {"value": v, "unit": str(child.output_types[k].unit) if child.output_types[k].unit else None}
+                               for k, v in outputs.items()},
+                      substeps=sub.step_records)
+        if stopped is not None:
+            raise _Stop({**stopped, "id": f"{step.id}.{stopped['id']}"})
+
+    def resolve_preset(self) -> dict[str, tuple[Any, str]]:
+        """Parameters given by a calling procedure (already typed values), then defaults."""
+        from .params import ParameterValueError, coerce_parameter
+
+        values: dict[str, tuple[Any, str]] = {}
+        for name, param in self.p.parameters.items():
+            try:
+                if name in self.preset_params:
+                    value = self.preset_params[name]
+                    if param.type in ("vector3", "quaternion", "matrix"):
+                        value = np.asarray(value, dtype=float)
+                    values[name] = (coerce_parameter(param, value.tolist() if isinstance(value, np.ndarray) else value), "caller")
+                elif param.spec.get("default") is not None:
+                    values[name] = (coerce_parameter(param, param.spec["default"]), "default")
+                elif param.default_expr is not None:
+                    values[name] = (self._default_expr(param, values), "default_expr")
+            except ParameterValueError as exc:
+                raise InvalidInput(Problem(self.p.display, None, None, f"parameter '{name}' given by the calling procedure: {exc}")) from None
+        self.params = values
+        return values
+
     def do_manual(self, step: Step, record: dict) -> None:
         self.step_outputs[step.id] = {}
         record.update(status="manual", action=step.spec["manual"], expect=step.spec.get("expect"))
@@ -516,6 +585,22 @@ class Runner:
         }
         report = canonical.plain(report)
         return RunResult(p, report, stack, {}, plots, dict(self.simulated), exit_code, stopped, self.workdir)
+
+
+def waivable_checks(procedure: Procedure) -> list[str]:
+    """Ids an operator can waive: check and verify steps, TC parameter ranges
+    (``<tc step>.<parameter>.range``) and those of the sub-procedures (``<call step>.<id>``)."""
+    ids: list[str] = []
+    for step in procedure.steps:
+        if step.kind in ("check", "verify"):
+            ids.append(step.id)
+        elif step.kind == "tc":
+            command = procedure.mission.commands[step.spec["tc"]]
+            ids.extend(f"{step.id}.{p.name}.range" for p in command.parameters
+                       if p.minimum is not None or p.maximum is not None)
+        elif step.kind == "procedure":
+            ids.extend(f"{step.id}.{inner}" for inner in waivable_checks(procedure.calls[step.id]))
+    return ids
 
 
 def _source(value: Any) -> Any:

@@ -21,7 +21,7 @@ _PATTERN_HINTS = {
     "^[a-z0-9_]+\\.[a-z0-9_]+$": "module.function, e.g. flexible_modes.wheel_momentum_variation",
     "^[a-z0-9-]+$": "a mission folder name such as rosetta",
 }
-STEP_KINDS = ("compute", "define", "check", "tc", "manual", "verify", "wait")
+STEP_KINDS = ("compute", "define", "check", "tc", "manual", "verify", "wait", "procedure")
 
 
 @lru_cache(maxsize=None)

@@ -41,9 +41,16 @@ class Unit:
 
     # -- algebra ----------------------------------------------------------------------------------
     def __mul__(self, other: "Unit") -> "Unit":
+        # keep the author's spelling when one side is dimensionless (N.m.s, not pint's m.N.s)
+        if other.is_dimensionless:
+            return self
+        if self.is_dimensionless:
+            return other
         return _from_pint(self._pint * other._pint)
 
     def __truediv__(self, other: "Unit") -> "Unit":
+        if other.is_dimensionless:
+            return self
         return _from_pint(self._pint / other._pint)
 
     def __pow__(self, exponent: float) -> "Unit":
