@@ -14,13 +14,15 @@ from click.testing import CliRunner
 
 from engine.cli import cli
 from engine.errors import InvalidInput, Problem
+from engine.expressions import RUNTIME_HELPERS
+from engine.mission import load_mission
 from engine.procedure import load_procedure
 from engine.resources import data_dir
+from engine.schema_check import STEP_KINDS
 
 REPO = Path(__file__).resolve().parents[1]
 ROSETTA = data_dir("procedures") / "rosetta"  # the databases of any procedure with mission: rosetta
-HELPERS = ("abs, acos, all, any, array, asin, atan2, cos, cross, deg, dot, exp, len, log, max, mean, min, "
-           "norm, q, rad, round, sin, sqrt, sum, tan, transpose")
+HELPERS = ", ".join(sorted(RUNTIME_HELPERS))  # listed in messages about names and calls
 
 HEADER = """\
 id: FCP-AC9001
@@ -167,8 +169,8 @@ def test_schema_missing_required_key_points_at_the_document(tmp_path):
 
 def test_schema_step_without_kind(tmp_path):
     text = procedure_text((DH, "    - id: nothing\n      title: A step that does nothing\n", CHECK, H_REF, TC))
-    check(tmp_path, text, ("id: nothing", "phases.preparation[1]: a step needs one of compute, define, check, tc, "
-                                          "manual, verify, wait; found keys id, title"))
+    check(tmp_path, text, ("id: nothing", f"phases.preparation[1]: a step needs one of {', '.join(STEP_KINDS)}; "
+                                          "found keys id, title"))
 
 
 # -- 2. duplicate step ids -------------------------------------------------------------------------
@@ -180,7 +182,8 @@ def test_duplicate_step_id(tmp_path):
 
 
 # -- 3. references ---------------------------------------------------------------------------------
-SC_RWA = "h_w_max_warning, max_delta_h_per_offloading, sc_to_rw"
+# the entries of sc.rwa the message lists, read from the database rather than copied
+SC_RWA = ", ".join(sorted(path[-1] for path in load_mission(ROSETTA).sc_entries if path[:-1] == ("rwa",)))
 
 
 @pytest.mark.parametrize("old,new,message", [

@@ -1,0 +1,337 @@
+"""The expression sandbox (engine/expressions.py): native values at run time, nothing of Python
+reachable, and the static rules of units and shapes ``fcp validate`` relies on."""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from engine.expressions import (BOOL, RUNTIME_HELPERS, STRING, Compiled, EvaluationError, ExpressionProblem,
+                                Namespace, Scope, SType, analyse, number)
+from engine.units import DEG, DIMENSIONLESS, RAD, SECOND, Unit
+
+NMS = Unit.parse("N.m.s")
+HELPERS = ", ".join(sorted(RUNTIME_HELPERS))  # listed in messages about names and calls
+
+
+class FakeScope(Scope):
+    """Declared types of a small procedure, without a procedure file."""
+
+    PARAMS = {
+        "angle": number(DEG),
+        "angle_rad": number(RAD),
+        "duration": number(SECOND),
+        "gain": number(DIMENSIONLESS),
+        "h": number(NMS, (3,)),
+        "quat": number(DIMENSIONLESS, (4,)),
+        "matrix": number(DIMENSIONLESS, (3, 3)),
+        "rate": number(Unit.parse("rad/s"), (None,)),
+        "mode": replace(STRING, values=("out_of_plane", "in_plane", "torsion")),
+        "flag": BOOL,
+    }
+    SC = {("rwa", "sc_to_rw"): number(DIMENSIONLESS, (3, 3)), ("rwa", "h_max"): number(NMS)}
+    TM = {"t_wol": SType("time", SECOND, ()), "phase": replace(STRING, values=("GSEP", "WOLP"))}
+    STEPS = {("dh", "delta_h_rw"): number(NMS, (3,))}
+
+    def param(self, name):
+        if name not in self.PARAMS:
+            raise ExpressionProblem(f"unknown parameter '{name}'")
+        return self.PARAMS[name]
+
+    def sc(self, path):
+        if path in self.SC:
+            return self.SC[path]
+        if any(p[:len(path)] == path for p in self.SC):
+            return {}
+        raise ExpressionProblem(f"unknown spacecraft entry 'sc.{'.'.join(path)}'")
+
+    def tm(self, name):
+        if name not in self.TM:
+            raise ExpressionProblem(f"unknown telemetry item '{name}'")
+        return self.TM[name]
+
+    def step_output(self, step, output):
+        if (step, output) not in self.STEPS:
+            raise ExpressionProblem(f"unknown step output 'steps.{step}.{output}'")
+        return self.STEPS[(step, output)]
+
+
+SCOPE = FakeScope()
+
+
+def typed(source: str) -> SType:
+    return analyse(source, SCOPE).stype
+
+
+def static_problem(source: str) -> str:
+    with pytest.raises(ExpressionProblem) as caught:
+        analyse(source, SCOPE)
+    return str(caught.value)
+
+
+def context(**params):
+    return {"params": Namespace("params", params),
+            "steps": Namespace("steps", {"dh": Namespace("dh", {"delta_h_rw": np.array([1.0, -2.0, 0.5])})}),
+            "sc": Namespace("sc", {"rwa": Namespace("rwa", {"h_max": 37.8})}),
+            "tm": Namespace("tm", {})}
+
+
+def evaluate(source: str, **params):
+    return Compiled(source).evaluate(context(**params))
+
+
+def evaluation_problem(source: str, **params) -> str:
+    with pytest.raises(EvaluationError) as caught:
+        evaluate(source, **params)
+    return str(caught.value)
+
+
+# -- evaluation: native values ---------------------------------------------------------------------
+def test_evaluation_returns_native_python_and_numpy_values():
+    assert evaluate("params.x + 1", x=2.0) == 3.0 and type(evaluate("params.x + 1", x=2.0)) is float
+    assert type(evaluate("max(abs(steps.dh.delta_h_rw))")) is float
+    assert evaluate("max(abs(steps.dh.delta_h_rw))") == 2.0
+    doubled = evaluate("steps.dh.delta_h_rw * 2")
+    assert isinstance(doubled, np.ndarray)
+    np.testing.assert_array_equal(doubled, [2.0, -4.0, 1.0])
+    assert evaluate("params.mode == 'torsion'", mode="torsion") is True
+    assert evaluate("steps.dh.delta_h_rw[1]") == -2.0
+    assert evaluate("sc.rwa.h_max - abs(steps.dh.delta_h_rw[1])") == pytest.approx(35.8)
+    assert evaluate("sc['rwa']['h_max']") == 37.8
+
+
+def test_evaluation_of_helpers():
+    assert evaluate("deg(pi)") == pytest.approx(180.0)
+    assert evaluate("rad(180)") == pytest.approx(np.pi)
+    assert evaluate("norm(params.v)", v=np.array([3.0, 4.0])) == 5.0
+    np.testing.assert_array_equal(evaluate("cross(params.a, params.b)", a=np.array([1.0, 0, 0]), b=np.array([0, 1.0, 0])),
+                                  [0, 0, 1.0])
+    np.testing.assert_array_equal(evaluate("q([1, 2], 's')"), [1.0, 2.0])
+    assert evaluate("q(10, 's')") == 10
+    assert evaluate("params.x if params.flag else 0", x=2.0, flag=False) == 0
+
+
+def test_evaluation_errors_are_messages():
+    assert evaluation_problem("params.v[5]", v=np.zeros(3)) == (
+        "'params.v[5]' could not be evaluated: IndexError: index 5 is out of bounds for axis 0 with size 3")
+    assert evaluation_problem("1 / params.x", x=0) == "'1 / params.x' could not be evaluated: ZeroDivisionError: division by zero"
+    assert evaluation_problem("steps.dh.delta_h_rw[0.5]") == (
+        "'steps.dh.delta_h_rw[0.5]' could not be evaluated: IndexError: index 0.5 is not an integer")
+
+
+def test_database_integers_stored_as_floats_index_arrays():
+    assert evaluate("steps.dh.delta_h_rw[params.row]", row=2.0) == 0.5
+
+
+# -- sandbox: nothing of Python is reachable ----------------------------------------------------------
+@pytest.mark.parametrize("source,params,message", [
+    pytest.param("steps.dh.delta_h_rw.tofile", {}, "'.tofile' is not available on a ndarray in fcp expressions",
+                 id="array-method"),
+    pytest.param("params.x.__class__", {"x": 1.0}, "'.__class__' is not available on a float in fcp expressions",
+                 id="dunder-of-a-parameter"),
+    pytest.param("().__class__", {}, "'.__class__' is not available on a tuple in fcp expressions", id="dunder-of-a-tuple"),
+    pytest.param("params.v.__class__.__mro__", {"v": np.zeros(3)},
+                 "'.__class__' is not available on a ndarray in fcp expressions", id="mro"),
+    pytest.param("params.s.upper()", {"s": "on"}, "'.upper' is not available on a str in fcp expressions",
+                 id="string-method"),
+    pytest.param("params.f(1)", {"f": print}, "only the fcp helper functions can be called in expressions",
+                 id="callable-in-a-namespace"),
+    pytest.param("range(3)", {}, "only the fcp helper functions can be called in expressions", id="jinja-global"),
+    pytest.param("lipsum()", {}, "only the fcp helper functions can be called in expressions", id="jinja-lipsum"),
+])
+def test_sandbox_refuses_python_objects(source, params, message):
+    assert evaluation_problem(source, **params) == f"'{source}': {message}"
+
+
+def test_sandbox_namespaces_hide_their_python_attributes():
+    # a.b on a namespace is a key lookup: its methods (keys, items, _data) are not reachable
+    assert evaluation_problem("params.keys") == "'params.keys' is undefined"
+    assert evaluation_problem("params._data") == "'params._data' is undefined"
+
+
+def test_sandbox_has_no_filters():
+    with pytest.raises(ExpressionProblem) as caught:
+        Compiled("params.x|abs")
+    assert str(caught.value) == "invalid expression 'params.x|abs': No filter named 'abs'."
+    assert static_problem("params.h|abs") == "filters ('|abs') are not available: use the helper functions, e.g. abs(x)"
+    assert static_problem("params.h|attr('__class__')") == (
+        "filters ('|attr') are not available: use the helper functions, e.g. abs(x)")
+
+
+@pytest.mark.parametrize("source,message", [
+    pytest.param("steps.dh.delta_h_rw.tofile", "'.tofile' is not available on a value (array of shape (3,) in N.m.s): "
+                 "'.' reaches only the entries of params, sc, tm and steps (use [index] for array elements)",
+                 id="array-method"),
+    pytest.param("params.angle.__class__", "'.__class__' is not available on a value (scalar in deg): '.' reaches "
+                 "only the entries of params, sc, tm and steps (use [index] for array elements)", id="dunder"),
+    pytest.param("().__class__", "'.__class__' is not available on a value (array of shape (0,) unit unknown): '.' "
+                 "reaches only the entries of params, sc, tm and steps (use [index] for array elements)", id="tuple"),
+    pytest.param("params.h.x", "'.x' is not available on a value (array of shape (3,) in N.m.s): '.' reaches only "
+                 "the entries of params, sc, tm and steps (use [index] for array elements)", id="member-of-a-parameter"),
+    pytest.param("tm.phase.value", "'.value' is not available on a value (a string): '.' reaches only the entries of "
+                 "params, sc, tm and steps (use [index] for array elements)", id="member-of-a-tm-item"),
+    pytest.param("params.__class__", "unknown parameter '__class__'", id="dunder-of-params"),
+    pytest.param("sc.rwa.__dict__", "unknown spacecraft entry 'sc.rwa.__dict__'", id="dunder-of-sc"),
+    pytest.param("open('x')", f"'open()' is not a helper function: the helpers are {HELPERS}", id="builtin"),
+    pytest.param("maximum(params.h)", f"'maximum()' is not a helper function (did you mean 'max'?): the helpers are "
+                 f"{HELPERS}", id="not-a-helper"),
+    pytest.param("steps.dh.delta_h_rw.sum()", "'.sum' is not available on a value (array of shape (3,) in N.m.s): "
+                 "'.' reaches only the entries of params, sc, tm and steps (use [index] for array elements)",
+                 id="method-call"),
+    pytest.param("sc.rwa.h_max(1)", f"only names of helper functions can be called: the helpers are {HELPERS}",
+                 id="call-of-a-value"),
+    pytest.param("max(params.h, axis=0)", "max(): pass arguments by position", id="keyword-argument"),
+    pytest.param("foo + 1", f"unknown name 'foo': expressions reach params, sc, tm, steps and the helpers ({HELPERS})",
+                 id="unknown-name"),
+    pytest.param("param.angle", f"unknown name 'param' (did you mean 'params'?): expressions reach params, sc, tm, "
+                 f"steps and the helpers ({HELPERS})", id="unknown-name-suggestion"),
+    pytest.param("params.h is defined", "only the test 'is none' is available, not 'is defined'", id="jinja-test"),
+    pytest.param("sc.rwa", "'sc.rwa' names sc.rwa, not a value: reference an entry inside it", id="a-group"),
+    pytest.param("max", "'max' names max, not a value: reference an entry inside it", id="a-function"),
+])
+def test_static_analysis_refuses(source, message):
+    assert static_problem(source) == message
+
+
+# -- static types: units -------------------------------------------------------------------------
+def test_units_of_addition_and_subtraction():
+    assert typed("params.h + steps.dh.delta_h_rw") == number(NMS, (3,))
+    assert typed("params.duration - params.duration").unit == SECOND
+    assert static_problem("params.h + params.duration") == "'+' mixes N.m.s and s"
+    assert static_problem("params.duration - params.gain") == "'-' mixes s and 1"
+    assert static_problem("params.angle + params.angle_rad") == "'+' mixes deg and rad: convert explicitly with rad(...) or deg(...)"
+
+
+def test_units_of_products_quotients_and_powers():
+    assert typed("params.h * params.duration").unit == Unit.parse("N.m.s^2")
+    assert typed("params.h / params.duration").unit == Unit.parse("N.m")
+    assert typed("params.duration ** 2").unit == Unit.parse("s^2")
+    assert typed("params.gain ** params.gain").unit == DIMENSIONLESS
+    assert static_problem("params.duration ** params.duration") == "an exponent must be dimensionless, got scalar in s"
+    assert static_problem("params.duration ** params.gain") == "a number with a unit can only be raised to a constant power"
+
+
+def test_sqrt_halves_the_unit_powers():
+    assert typed("sqrt(params.duration ** 2)").unit == SECOND
+    assert typed("sqrt(params.h * params.h)").unit == NMS
+
+
+def test_deg_and_rad_conversions_are_explicit():
+    assert typed("deg(params.angle_rad)") == number(DEG)
+    assert typed("rad(params.angle)") == number(RAD)
+    assert typed("rad(params.angle) + params.angle_rad") == number(RAD)
+    assert typed("rad(30)") == number(RAD)  # a literal is taken as in degrees
+    assert static_problem("deg(params.angle)") == "deg() converts rad to deg, but its argument is in deg"
+    assert static_problem("rad(params.duration)") == "rad() converts deg to rad, but its argument is in s"
+    assert static_problem("sin(params.angle)") == "sin() needs rad or 1, got deg: convert with rad(...)"
+    assert typed("sin(params.angle_rad)") == number(DIMENSIONLESS)
+    assert typed("atan2(params.gain, params.gain)") == number(RAD)
+    assert static_problem("exp(params.duration)") == "exp() needs 1, got s"
+
+
+def test_q_gives_a_literal_its_unit():
+    ten_seconds = typed("q(10, 's')")
+    assert ten_seconds == number(SECOND) and not ten_seconds.literal
+    assert typed("q([1, 2, 3], 'N.m.s')") == number(NMS, (3,))
+    assert typed("params.duration + q(10, 's')").unit == SECOND
+    assert static_problem("params.duration + q(10, 'min')") == "'+' mixes s and min"
+    assert static_problem("q(params.duration, 's')") == (
+        "q(value, 'unit') gives a unit to a literal number; for a computed value the unit comes from its sources")
+    assert static_problem("q(10, params.mode)") == (
+        "q(value, 'unit') takes a number (or list) and a unit string, e.g. q(10, 's')")
+    assert static_problem("q(10, 'furlongs_per_fortnight')").startswith("unknown unit 'furlongs_per_fortnight' "
+                                                                       "(write units as N.m.s, rad/s, kg.m^2, Hz, deg, 1)")
+
+
+def test_bare_literals_adopt_the_unit_of_the_other_side():
+    assert typed("params.duration + 10") == number(SECOND)
+    assert not typed("params.duration + 10").literal
+    assert typed("10 + 2").literal
+    assert typed("max(abs(params.h)) < 2") == BOOL
+    assert typed("params.h * 2") == number(NMS, (3,))
+    assert static_problem("params.duration < params.angle") == "comparison '<' mixes s and deg"
+
+
+def test_dates_and_durations():
+    assert typed("tm.t_wol + 10").kind == "time"
+    assert typed("tm.t_wol + params.duration").kind == "time"
+    assert typed("tm.t_wol - tm.t_wol") == number(SECOND)
+    assert static_problem("tm.t_wol + tm.t_wol") == "cannot add two dates: add a duration in s to a date"
+    assert static_problem("params.duration - tm.t_wol") == "cannot subtract a date from a duration"
+    assert static_problem("tm.t_wol + params.angle") == "a date + scalar in deg: add or subtract a duration in s"
+
+
+# -- static types: enum strings --------------------------------------------------------------------
+def test_comparisons_of_enum_strings_against_impossible_values():
+    assert typed("params.mode == 'torsion'") == BOOL
+    assert typed("tm.phase != 'WOLP'") == BOOL
+    modes = "expected one of out_of_plane, in_plane, torsion"
+    assert static_problem("params.mode == 'torsoin'") == f"'torsoin' is never a value here: {modes}"
+    assert static_problem("'torsoin' == params.mode") == f"'torsoin' is never a value here: {modes}"
+    assert static_problem("tm.phase == 'WOL'") == "'WOL' is never a value here: expected one of GSEP, WOLP"
+    assert typed("tm.phase in ['GSEP', 'WOLP']") == BOOL
+
+
+def test_an_enum_indexes_a_namespace_with_every_value():
+    # sc.table[params.mode] is typed once for each mode: every mode needs an entry
+    assert static_problem("sc.rwa[params.mode]") == "unknown spacecraft entry 'sc.rwa.out_of_plane'"
+
+
+def test_the_branches_of_a_conditional_must_agree():
+    assert typed("params.duration if params.flag else q(10, 's')") == number(SECOND)
+    assert static_problem("params.duration if params.flag else params.angle") == (
+        "the two branches of 'if ... else' mixes s and deg")
+    assert static_problem("params.duration if params.flag else params.mode") == (
+        "the two branches of 'if ... else' give different kinds of values: scalar in s and a string")
+
+
+# -- static types: shapes --------------------------------------------------------------------------
+def test_shapes_of_dot_and_cross():
+    assert typed("dot(sc.rwa.sc_to_rw, params.h)") == number(NMS, (3,))
+    assert typed("dot(params.h, params.h)") == number(NMS * NMS, ())
+    assert typed("dot(params.matrix, sc.rwa.sc_to_rw)") == number(DIMENSIONLESS, (3, 3))
+    assert typed("cross(params.h, steps.dh.delta_h_rw)") == number(NMS * NMS, (3,))
+    assert static_problem("dot(params.h, params.quat)") == "dot() of shapes (3,) and (4,): inner dimensions differ"
+    assert static_problem("dot(params.matrix, params.quat)") == "dot() of shapes (3, 3) and (4,): inner dimensions differ"
+    assert static_problem("cross(params.h, params.quat)") == "cross() needs 3-vectors, got shape (4,)"
+
+
+def test_shapes_of_indexing():
+    assert typed("params.h[0]") == number(NMS, ())
+    assert typed("params.h[-3]") == number(NMS, ())
+    assert typed("sc.rwa.sc_to_rw[1]") == number(DIMENSIONLESS, (3,))
+    assert typed("sc.rwa.sc_to_rw[1][2]") == number(DIMENSIONLESS, ())
+    assert typed("params.rate[0]") == number(Unit.parse("rad/s"), ())  # a free length is not checked
+    assert static_problem("params.h[3]") == "index 3 is out of range for an array of shape (3,)"
+    assert static_problem("params.h[-4]") == "index -4 is out of range for an array of shape (3,)"
+    assert static_problem("params.duration[0]") == "cannot index a scalar"
+    assert static_problem("params.h[params.duration]") == "an index must be a dimensionless integer, got scalar in s"
+    assert static_problem("params.mode[0]") == "cannot index a string"
+
+
+def test_shapes_of_elementwise_operations_and_reductions():
+    assert typed("params.h + 1") == number(NMS, (3,))
+    assert typed("params.rate * 2").shape == (None,)
+    assert typed("params.rate + params.rate[0:3]").shape == (None,)
+    assert static_problem("params.h + q([1, 2, 3, 4], 'N.m.s')") == "'+' combines shapes (3,) and (4,)"
+    assert typed("max(abs(params.h))") == number(NMS, ())
+    assert typed("norm(params.h)") == number(NMS, ())
+    assert typed("transpose(params.matrix)").shape == (3, 3)
+    assert typed("[1, 2, 3]").shape == (3,)
+    assert typed("[params.duration, 10]") == number(SECOND, (2,))
+    assert static_problem("[params.duration, params.angle]") == "a list mixes s and deg"
+
+
+def test_expression_syntax_errors():
+    assert static_problem("max(params.h") == "invalid expression 'max(params.h': unexpected end of the expression, expected ','"
+    assert static_problem("params.h +") == "invalid expression 'params.h +': unexpected 'end of the expression'"
+    assert static_problem("params.h 2") == "unexpected text after the expression: '2'"
+    assert static_problem("{{ params.h }}").startswith("invalid expression '{{ params.h }}': ")
+    assert static_problem("   ") == "empty expression"
+    assert static_problem("params.h if params.flag") == "a conditional expression needs an else branch"
+
+
+def test_references_are_collected_in_order():
+    analysis = analyse("dot(sc.rwa.sc_to_rw, params.h) + steps.dh.delta_h_rw", SCOPE)
+    assert analysis.refs == ["sc.rwa.sc_to_rw", "params.h", "steps.dh.delta_h_rw"]
