@@ -45,6 +45,7 @@ class TcParameter:
     maximum: float | None
     values: dict[str, int] | None
     range_source: str | None
+    shape: tuple = ()  # () scalar; (None,) one value per segment; (None, 8) ... (None: any length)
 
 
 @dataclass(frozen=True)
@@ -113,7 +114,8 @@ def load_mission(folder: Path) -> Mission:
         for i, p in enumerate(cmd["parameters"]):
             unit = _unit(p.get("unit", "1"), smap, ("commands", name, "parameters", i, "unit"), problems)
             params.append(TcParameter(p["name"], p["description"], p["type"], unit, p.get("encoding"),
-                                      p.get("min"), p.get("max"), p.get("values"), p.get("range_source")))
+                                      p.get("min"), p.get("max"), p.get("values"), p.get("range_source"),
+                                      tuple(p.get("shape", ()))))
         service = tuple(cmd["service"]) if "service" in cmd else None
         commands[name] = TcCommand(name, cmd["id"], cmd["description"], cmd["source"], service, tuple(params),
                                    bool(cmd.get("representative", False)))

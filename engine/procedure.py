@@ -662,7 +662,9 @@ class _Validator(Scope):
                 continue
             step.compiled[key] = result[0]
             kind = {"boolean": "bool", "enum": "string"}.get(p.type, "number")
-            self.check_against_port(result[1], p.unit, (), kind, path + ("with", key), f"TC {name} parameter '{key}'")
+            if p.shape and kind == "bool":
+                kind = "number"  # an array of flags is bound as an array of 0/1
+            self.check_against_port(result[1], p.unit, p.shape, kind, path + ("with", key), f"TC {name} parameter '{key}'")
             literal = result[0]
             # a literal in another unit is reported as a unit mismatch; its number is not in p.unit
             same_unit = result[1].unit is None or result[1].literal or result[1].unit.same_as(p.unit)

@@ -387,6 +387,9 @@ class Runner:
         parameters = []
         for p in command.parameters:
             value = self.evaluate(step.compiled[p.name], f"TC {command.name} parameter '{p.name}'")
+            if p.shape:
+                parameters.append(self._array_parameter(step, record, command, p, value))
+                continue
             if isinstance(value, np.ndarray) and value.shape == ():
                 value = float(value)
             if p.type in ("float", "integer"):
@@ -420,6 +423,48 @@ class Runner:
         self.stack.append(entry)
         self.step_outputs[step.id] = {}
         record.update(status="stacked", tc=entry)
+
+    def _array_parameter(self, step: Step, record: dict, command, p, value) -> dict:
+        """An array TC parameter: shape checked, every element range-checked and encoded."""
+        array = np.asarray(value, dtype=float)
+        where = f"TC {command.name} parameter '{p.name}'"
+        if array.ndim != len(p.shape) or any(e is not None and e != f for f, e in zip(array.shape, p.shape)):
+            raise InvalidInput(Problem(step.location, None, None, f"{where}: expected shape {p.shape}, got {array.shape}"))
+        if not np.all(np.isfinite(array)):
+            raise InvalidInput(Problem(step.location, None, None, f"{where}: contains NaN or infinity"))
+        low = p.minimum if p.minimum is not None else -math.inf
+        high = p.maximum if p.maximum is not None else math.inf
+        if array.size and (array.min() < low or array.max() > high):
+            margins = np.minimum(array - low, high - array)
+            k = int(np.argmin(margins))
+            check = {"id": f"{step.id}.{p.name}.range", "phase": step.phase,
+                     "title": f"TC {command.name} parameter {p.name} within its range", "severity": "hold",
+                     "expression": _source(step.compiled[p.name]), "value": array, "worst": float(array.flat[k]),
+                     "comparison": "between", "limit": [p.minimum, p.maximum], "unit": str(p.unit),
+                     "margin": float(margins.flat[k]), "passed": False,
+                     "why": p.range_source or "range of the TC database", "location": step.location}
+            self._judge(step, check, record)
+        flat = array.ravel()
+        try:
+            if p.encoding == "mil1750a32":
+                from algorithms.mil1750a import encode1750_array, fvalue1750
+
+                _, _, words = encode1750_array(flat)
+                raw = [int(w) for w in words]
+                hexes = [f"0x{w:08X}" for w in raw]
+                sent = np.asarray(fvalue1750(flat), dtype=float).tolist()
+            else:
+                items = [encode(int(v) if p.type in ("integer", "boolean") else v, p.encoding, p.values) for v in flat]
+                raw = [e["raw"] for e in items]
+                hexes = [e["hex"] for e in items]
+                sent = [e["value"] for e in items]
+        except (EncodingError, AlgorithmInputError) as exc:
+            raise InvalidInput(Problem(step.location, None, None, f"{where}: {exc}")) from None
+        shape = array.shape
+        reshape = (lambda xs: np.asarray(xs, dtype=object).reshape(shape).tolist()) if len(shape) > 1 else (lambda xs: list(xs))
+        return {"name": p.name, "value": array, "unit": str(p.unit), "description": p.description,
+                "binding": _source(step.compiled[p.name]), "encoding": p.encoding, "shape": list(shape),
+                "raw": reshape(raw), "hex": reshape(hexes), "value_sent": reshape(sent)}
 
     def do_procedure(self, step: Step, record: dict) -> None:
         """Run the sub-procedure with its bound parameters on this phase's TM; its TCs join this

@@ -1,0 +1,618 @@
+"""Earth, Sun and spacecraft positions for the ephemerides upload TC(172,97) (seed 000 §5.2.2.1).
+
+The on-board ephemerides are Chebyshev segments of the Earth->S/C and Sun->S/C position vectors in
+km (seed 000 §5.2.3.1).  This module makes the profile ``X = [X_Ex, X_Ey, X_Ez, X_Sx, X_Sy, X_Sz]``
+those segments are fitted to: :func:`relative_directions` returns exactly the ``values`` that
+``algorithms.chebyshev.fit_segments(..., kind="ephemeris")`` takes.
+
+Conventions
+-----------
+Frame
+    J2000 equatorial, realised by DE421's ICRF axes.  EME2000 (the dynamical J2000 frame the TC is
+    defined in) and the ICRF differ by a frame bias of about 20 mas (~1e-7 rad); at the 0.01 deg
+    (1.7e-4 rad) direction thresholds of §5.2.2.1 it is negligible, so no rotation is applied.
+Units
+    Positions in km (the unit of the TC, an exception to SI made by the seed), velocities in km/s,
+    times in s, angles in rad.
+Time
+    The time variable is TDB seconds since J2000, i.e. since 2000-01-01T12:00:00 TDB (the SPICE
+    "ephemeris time"): ``jd_tdb = 2451545.0 + tdb_s / 86400``.  UTC enters only through
+    :func:`utc_to_tdb_seconds` (see its docstring for the approximation and its accuracy).
+Positions
+    Geometric positions: light-time and aberration are not modelled.  For an Earth->S/C distance of
+    1 au the light-time (500 s) moves the apparent Earth by ~15,000 km, i.e. ~1e-4 rad; this is the
+    geometry the on-board guidance expects (it propagates the polynomials as positions), not an
+    apparent direction for an instrument.
+Spacecraft trajectory
+    Heliocentric: the S/C position w.r.t. the centre of the Sun (not the solar system barycentre),
+    J2000 equatorial, km, from a CSV file (:func:`read_trajectory_csv`) or from heliocentric
+    Keplerian elements (:func:`keplerian_positions`).
+"""
+from __future__ import annotations
+
+import atexit
+import bisect
+import csv
+import datetime as _dt
+import functools
+import importlib.resources
+import math
+import re
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+from jplephem.exceptions import OutOfRangeError
+from jplephem.spk import SPK
+
+from algorithms.errors import AlgorithmInputError
+
+__all__ = [
+    "MU_SUN_KM3_S2", "OBLIQUITY_J2000_RAD", "SSB", "SUN", "EMB", "EARTH", "MOON",
+    "De421", "load_de421", "SunEarthPositions", "sun_earth_positions",
+    "tai_minus_utc_s", "utc_to_tdb_seconds",
+    "Trajectory", "read_trajectory_csv",
+    "KeplerianElements", "KeplerState", "keplerian_state", "keplerian_positions",
+    "relative_directions",
+]
+
+#: Heliocentric gravitational parameter (km^3/s^2), IAU 2009 / DE421 value.
+MU_SUN_KM3_S2 = 1.32712440018e11
+#: Obliquity of the ecliptic at J2000, 84381.448 arcsec (IAU 1976), in rad.
+OBLIQUITY_J2000_RAD = math.radians(84381.448 / 3600.0)
+#: NAIF integer codes of the DE421 bodies used here.
+SSB, EMB, SUN, MOON, EARTH = 0, 3, 10, 301, 399
+
+_J2000_JD = 2451545.0
+_DAY_S = 86400.0
+_TT_MINUS_TAI_S = 32.184
+_J2000_ORDINAL = _dt.date(2000, 1, 1).toordinal()
+
+# TAI - UTC (s) from each UTC date on (IERS Bulletin C).  1972-01-01 starts the integer-second UTC;
+# the last leap second was inserted at the end of 2016-12-31.  A date after the last entry keeps
+# its value: add a row here when the IERS announces the next leap second.
+_LEAP_SECONDS = (
+    ((1972, 1, 1), 10), ((1972, 7, 1), 11), ((1973, 1, 1), 12), ((1974, 1, 1), 13),
+    ((1975, 1, 1), 14), ((1976, 1, 1), 15), ((1977, 1, 1), 16), ((1978, 1, 1), 17),
+    ((1979, 1, 1), 18), ((1980, 1, 1), 19), ((1981, 7, 1), 20), ((1982, 7, 1), 21),
+    ((1983, 7, 1), 22), ((1985, 7, 1), 23), ((1988, 1, 1), 24), ((1990, 1, 1), 25),
+    ((1991, 1, 1), 26), ((1992, 7, 1), 27), ((1993, 7, 1), 28), ((1994, 7, 1), 29),
+    ((1996, 1, 1), 30), ((1997, 7, 1), 31), ((1999, 1, 1), 32), ((2006, 1, 1), 33),
+    ((2009, 1, 1), 34), ((2012, 7, 1), 35), ((2015, 7, 1), 36), ((2017, 1, 1), 37),
+)
+_LEAP_ORDINALS = [_dt.date(*ymd).toordinal() for ymd, _ in _LEAP_SECONDS]
+_LEAP_VALUES = [value for _, value in _LEAP_SECONDS]
+
+_ISO_UTC = re.compile(
+    r"^(\d{4})-(\d{2})-(\d{2})[T ](\d{2}):(\d{2}):(\d{2}(?:\.\d+)?)(Z|[+-]00:?00)$")
+
+
+# --------------------------------------------------------------------------------------------
+# DE421
+# --------------------------------------------------------------------------------------------
+
+class De421:
+    """JPL DE421 (ICRF axes, positions in km) over ``jplephem.spk.SPK``.
+
+    Attributes
+    ----------
+    path : pathlib.Path
+        The packaged ``skyfield_data/data/de421.bsp``.
+    kernel : jplephem.spk.SPK
+        The opened kernel; its segments are type 2 (Chebyshev position) relative to a centre.
+    start_tdb_s, end_tdb_s : float
+        Coverage of the kernel (1899-07-29 .. 2053-10-09), TDB seconds since J2000.
+    """
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.kernel = SPK.open(str(path))
+        segment = self.kernel[SSB, SUN]
+        self.start_tdb_s = (segment.start_jd - _J2000_JD) * _DAY_S
+        self.end_tdb_s = (segment.end_jd - _J2000_JD) * _DAY_S
+
+    def position_km(self, center: int, target: int, tdb_s: np.ndarray) -> np.ndarray:
+        """Position of ``target`` w.r.t. ``center`` (one DE421 segment), shape (N, 3), km.
+
+        ``tdb_s`` has shape (N,), TDB seconds since J2000.  Split into whole days and fraction
+        (``tdb`` + ``tdb2``) so that no precision is lost in the Julian date.
+        """
+        days = np.floor(tdb_s / _DAY_S)
+        fraction = (tdb_s - days * _DAY_S) / _DAY_S
+        try:
+            xyz = self.kernel[center, target].compute(_J2000_JD + days, fraction)
+        except OutOfRangeError as exc:
+            bad = np.atleast_1d(tdb_s)[np.atleast_1d(exc.out_of_range_times)]
+            raise AlgorithmInputError(
+                f"tdb_s: expected times within DE421 coverage [{self.start_tdb_s:.0f}, "
+                f"{self.end_tdb_s:.0f}] s TDB from J2000 (1899-07-29 .. 2053-10-09), got "
+                f"{bad.size} outside, first {bad[0]:.0f} s (use times within the coverage)"
+            ) from None
+        return np.asarray(xyz, dtype=float).reshape(3, -1).T
+
+    def __repr__(self) -> str:
+        return f"De421({str(self.path)!r})"
+
+
+@functools.lru_cache(maxsize=1)
+def load_de421() -> De421:
+    """The DE421 ephemeris packaged by ``skyfield-data`` (opened once, then cached).
+
+    Located with ``importlib.resources.files("skyfield_data")``; nothing is downloaded.
+    (``skyfield_data.get_skyfield_data_path()`` is not used: it emits a RuntimeWarning.)
+    """
+    path = Path(str(importlib.resources.files("skyfield_data") / "data" / "de421.bsp"))
+    if not path.is_file():
+        raise AlgorithmInputError(
+            f"DE421: expected the file {path}, found nothing (reinstall the skyfield-data "
+            "package: pip install --force-reinstall skyfield-data)")
+    de421 = De421(path)
+    # The kernel stays open (memory-mapped) for the life of the process; close it explicitly at
+    # exit rather than leave it to the garbage collector, which reports an unclosed file.
+    atexit.register(de421.kernel.close)
+    return de421
+
+
+class SunEarthPositions(NamedTuple):
+    """Sun and Earth w.r.t. the solar system barycentre, ICRF/J2000 equatorial.
+
+    Attributes
+    ----------
+    sun_ssb_km : ndarray, shape (N, 3), km
+    earth_ssb_km : ndarray, shape (N, 3), km
+    """
+
+    sun_ssb_km: np.ndarray
+    earth_ssb_km: np.ndarray
+
+
+def sun_earth_positions(tdb_seconds_from_j2000) -> SunEarthPositions:
+    """Sun and Earth (geocentre) positions w.r.t. the solar system barycentre from DE421.
+
+    Parameters
+    ----------
+    tdb_seconds_from_j2000 : array_like, shape (N,) (a scalar counts as N = 1)
+        TDB seconds since 2000-01-01T12:00:00 TDB.
+
+    Returns
+    -------
+    SunEarthPositions
+        ``(sun_ssb_km, earth_ssb_km)``, each shape (N, 3), km, ICRF axes.  Earth is the sum of
+        the DE421 segments SSB->EMB (0, 3) and EMB->Earth (3, 399); Sun is segment (0, 10).
+    """
+    tdb = _times("tdb_seconds_from_j2000", tdb_seconds_from_j2000)
+    de = load_de421()
+    sun = de.position_km(SSB, SUN, tdb)
+    earth = de.position_km(SSB, EMB, tdb) + de.position_km(EMB, EARTH, tdb)
+    return SunEarthPositions(sun, earth)
+
+
+# --------------------------------------------------------------------------------------------
+# Time
+# --------------------------------------------------------------------------------------------
+
+def _utc_fields(value, name: str) -> tuple[int, float]:
+    """(UTC date ordinal, seconds of that UTC day) of an ISO string or an aware datetime.
+
+    Seconds of day may reach 86400 <= s < 86401 on a leap-second day (``23:59:60``)."""
+    if isinstance(value, _dt.datetime):
+        if value.tzinfo is None or value.utcoffset() is None:
+            raise AlgorithmInputError(
+                f"{name}: expected a timezone-aware UTC datetime, got the naive "
+                f"{value.isoformat()} (UTC and on-board time are distinct: pass "
+                "tzinfo=datetime.timezone.utc)")
+        value = value.astimezone(_dt.timezone.utc)
+        seconds = value.hour * 3600 + value.minute * 60 + value.second + value.microsecond * 1e-6
+        return value.date().toordinal(), float(seconds)
+    text = value.strip() if isinstance(value, str) else None
+    match = _ISO_UTC.match(text) if text is not None else None
+    if match is None:
+        raise AlgorithmInputError(
+            f"{name}: expected an ISO 8601 UTC time such as '2020-01-05T07:48:00Z', got {value!r} "
+            "(write the date and time with a trailing Z)")
+    year, month, day, hour, minute = (int(g) for g in match.groups()[:5])
+    second = float(match.group(6))
+    try:
+        ordinal = _dt.date(year, month, day).toordinal()
+    except ValueError as exc:
+        raise AlgorithmInputError(f"{name}: expected a valid calendar date, got {text!r} ({exc})") \
+            from None
+    leap_day = ordinal + 1 in _LEAP_ORDINALS[1:]
+    if hour > 23 or minute > 59 or second >= (61.0 if leap_day and hour == 23 and minute == 59
+                                              else 60.0):
+        raise AlgorithmInputError(
+            f"{name}: expected a valid UTC time of day, got {text!r} (seconds = 60 exist only in "
+            "the last minute of a leap-second day such as 2016-12-31T23:59:60Z)")
+    return ordinal, hour * 3600.0 + minute * 60.0 + second
+
+
+def _tai_minus_utc(ordinal: int, name: str, text) -> int:
+    index = bisect.bisect_right(_LEAP_ORDINALS, ordinal) - 1
+    if index < 0:
+        raise AlgorithmInputError(
+            f"{name}: expected a UTC time on or after 1972-01-01T00:00:00Z (start of the "
+            f"leap-second table), got {text!r} (before 1972 UTC had fractional-second steps and "
+            "a rate offset; give TDB seconds directly)")
+    return _LEAP_VALUES[index]
+
+
+def _as_list(values) -> tuple[list, bool]:
+    if isinstance(values, (str, _dt.datetime)):
+        return [values], True
+    if isinstance(values, np.ndarray):
+        return list(values.ravel()), values.ndim == 0
+    if isinstance(values, Iterable):
+        return list(values), False
+    return [values], True
+
+
+def tai_minus_utc_s(utc):
+    """TAI - UTC (s) from the embedded leap-second table (1972-01-01 .. 2017-01-01, 37 s since).
+
+    The value is that of the UTC *date*, so ``2016-12-31T23:59:59Z`` and ``2016-12-31T23:59:60Z``
+    give 36 s and ``2017-01-01T00:00:00Z`` gives 37 s.
+
+    Parameters
+    ----------
+    utc : str, datetime or sequence of them
+        ISO 8601 UTC (``...Z``) strings or timezone-aware datetimes.
+
+    Returns
+    -------
+    int for one value, ndarray of int, shape (N,), for a sequence.
+    """
+    items, scalar = _as_list(utc)
+    out = [_tai_minus_utc(_utc_fields(v, "utc")[0], "utc", v) for v in items]
+    return out[0] if scalar else np.array(out, dtype=int)
+
+
+def utc_to_tdb_seconds(iso_utc_strings_or_datetimes):
+    """TDB seconds since J2000 (2000-01-01T12:00:00 TDB) of UTC times.
+
+    ``TT = UTC + (TAI - UTC) + 32.184 s`` with TAI - UTC from the embedded leap-second table
+    (:func:`tai_minus_utc_s`), then ``TDB = TT + 0.001657 s * sin(g)``, with
+    ``g = 357.53 deg + 0.98560028 deg/day * d`` the Earth's mean anomaly and d the TT days from
+    J2000 (Explanatory Supplement to the Astronomical Almanac; USNO Circular 179 eq. 2.6 without
+    its 22 us term).  The neglected periodic terms are below ~30 us; the Earth moves at 30 km/s,
+    so they shift positions by < 1 m: irrelevant for km-level ephemerides.  Dates after the last
+    table entry (2017-01-01) keep TAI - UTC = 37 s until a new leap second is added to the table.
+
+    Parameters
+    ----------
+    iso_utc_strings_or_datetimes : str, datetime, or sequence of them
+        ISO 8601 UTC with a trailing ``Z`` (``2020-01-05T07:48:00Z``, fractional seconds and
+        ``23:59:60`` on a leap-second day allowed) or timezone-aware datetimes.  Naive datetimes
+        are refused: UTC is never assumed silently.
+
+    Returns
+    -------
+    float for one value, ndarray, shape (N,), s, for a sequence.
+
+    Raises
+    ------
+    AlgorithmInputError
+        On a malformed time, a naive datetime or a date before 1972-01-01.
+    """
+    items, scalar = _as_list(iso_utc_strings_or_datetimes)
+    name = "utc"
+    tt = np.empty(len(items))
+    for k, value in enumerate(items):
+        ordinal, seconds = _utc_fields(value, name)
+        dat = _tai_minus_utc(ordinal, name, value)
+        tt[k] = ((ordinal - _J2000_ORDINAL) * _DAY_S - 43200.0 + seconds) + dat + _TT_MINUS_TAI_S
+    g = np.radians(357.53 + 0.98560028 * tt / _DAY_S)
+    tdb = tt + 0.001657 * np.sin(g)
+    return float(tdb[0]) if scalar else tdb
+
+
+# --------------------------------------------------------------------------------------------
+# Spacecraft trajectory from a CSV file
+# --------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A spacecraft trajectory, heliocentric J2000 equatorial.
+
+    Attributes
+    ----------
+    tdb_s : ndarray, shape (N,), s
+        TDB seconds since J2000, strictly increasing.
+    sc_helio_km : ndarray, shape (N, 3), km
+        S/C position w.r.t. the centre of the Sun.
+    source : str
+        Where it came from (file path), for messages and reports.
+    """
+
+    tdb_s: np.ndarray
+    sc_helio_km: np.ndarray
+    source: str = ""
+
+
+_CSV_COLUMNS = ("x_km", "y_km", "z_km")
+_CSV_TIME_COLUMNS = ("utc", "tdb_s")
+
+
+def read_trajectory_csv(path) -> Trajectory:
+    """Read a spacecraft trajectory: position w.r.t. the SUN (heliocentric), J2000 equatorial, km.
+
+    Format: a header ``utc,x_km,y_km,z_km`` (ISO 8601 UTC with Z) or ``tdb_s,x_km,y_km,z_km``
+    (TDB seconds since J2000), then one row per time.  Blank lines and lines starting with ``#``
+    are ignored.  Times must be strictly increasing (no duplicates), values finite, at least two
+    rows.
+
+    Returns
+    -------
+    Trajectory
+
+    Raises
+    ------
+    AlgorithmInputError
+        With ``file:line:`` in front of what was expected, what was found and how to fix it.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise AlgorithmInputError(
+            f"{path}: expected a readable trajectory CSV file, got {exc.strerror or exc} "
+            "(check the path)") from None
+    except UnicodeDecodeError:
+        raise AlgorithmInputError(
+            f"{path}: expected a UTF-8 text CSV file, got undecodable bytes (export it as CSV)") \
+            from None
+    rows = [(n, line) for n, line in enumerate(text.splitlines(), start=1)
+            if line.strip() and not line.lstrip().startswith("#")]
+    if not rows:
+        raise AlgorithmInputError(
+            f"{path}: expected a header 'utc,x_km,y_km,z_km' or 'tdb_s,x_km,y_km,z_km', found an "
+            "empty file")
+    header_line, header_text = rows[0]
+    header = tuple(c.strip() for c in next(csv.reader([header_text])))
+    if len(header) != 4 or header[0] not in _CSV_TIME_COLUMNS or header[1:] != _CSV_COLUMNS:
+        raise AlgorithmInputError(
+            f"{path}:{header_line}: expected the header 'utc,x_km,y_km,z_km' or "
+            f"'tdb_s,x_km,y_km,z_km', found {','.join(header)!r} (positions are heliocentric "
+            "J2000 equatorial in km; rename the columns)")
+    time_column = header[0]
+    lines, raw_times, times, xyz = [], [], [], []
+    for number, line in rows[1:]:
+        where = f"{path}:{number}"
+        fields = [f.strip() for f in next(csv.reader([line]))]
+        if len(fields) != 4:
+            raise AlgorithmInputError(
+                f"{where}: expected 4 fields ({','.join(header)}), found {len(fields)} "
+                f"in {line.strip()!r} (one time and three coordinates per row)")
+        if time_column == "utc":
+            try:
+                times.append(utc_to_tdb_seconds(fields[0]))
+            except AlgorithmInputError as exc:
+                raise AlgorithmInputError(f"{where}: {exc}") from None
+        else:
+            times.append(_csv_float(fields[0], "tdb_s", where))
+        xyz.append([_csv_float(f, c, where) for f, c in zip(fields[1:], _CSV_COLUMNS)])
+        lines.append(number)
+        raw_times.append(fields[0])
+    if len(times) < 2:
+        raise AlgorithmInputError(
+            f"{path}: expected at least 2 trajectory rows, found {len(times)} (give the "
+            "trajectory over the whole ephemerides window)")
+    tdb = np.array(times)
+    steps = np.diff(tdb)
+    for k in np.flatnonzero(steps <= 0.0):
+        previous, current, raw = lines[k], lines[k + 1], raw_times[k + 1]
+        if steps[k] == 0.0:
+            raise AlgorithmInputError(
+                f"{path}:{current}: expected strictly increasing times, found the duplicate "
+                f"time {raw} (same as line {previous}; remove one of the two rows)")
+        raise AlgorithmInputError(
+            f"{path}:{current}: expected strictly increasing times, found {raw} before the time "
+            f"of line {previous} (sort the rows by time)")
+    return Trajectory(tdb, np.array(xyz, dtype=float), str(path))
+
+
+def _csv_float(text: str, column: str, where: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise AlgorithmInputError(
+            f"{where}: expected a number in column {column}, found {text!r}") from None
+    if not math.isfinite(value):
+        raise AlgorithmInputError(
+            f"{where}: expected a finite number in column {column}, found {text!r} "
+            "(fill the gap or remove the row)")
+    return value
+
+
+# --------------------------------------------------------------------------------------------
+# Spacecraft trajectory from heliocentric Keplerian elements
+# --------------------------------------------------------------------------------------------
+
+class KeplerianElements(NamedTuple):
+    """Heliocentric osculating elements, mean ecliptic and equinox of J2000.
+
+    Attributes
+    ----------
+    a_km : float
+        Semi-major axis (km), > 0.
+    e : float
+        Eccentricity, 0 <= e < 1 (elliptic orbits only).
+    i_rad : float
+        Inclination to the ecliptic (rad).
+    raan_rad : float
+        Longitude of the ascending node Omega (rad).
+    argp_rad : float
+        Argument of perihelion omega (rad).
+    mean_anomaly_rad : float
+        Mean anomaly M0 at the epoch (rad).
+    epoch_tdb_s : float
+        Epoch of M0, TDB seconds since J2000.
+    """
+
+    a_km: float
+    e: float
+    i_rad: float
+    raan_rad: float
+    argp_rad: float
+    mean_anomaly_rad: float
+    epoch_tdb_s: float
+
+
+class KeplerState(NamedTuple):
+    """Heliocentric J2000 equatorial state: position_km (N, 3), km; velocity_km_s (N, 3), km/s."""
+
+    position_km: np.ndarray
+    velocity_km_s: np.ndarray
+
+
+def _elements(elements) -> KeplerianElements:
+    if isinstance(elements, Mapping):
+        missing = [f for f in KeplerianElements._fields if f not in elements]
+        unknown = [k for k in elements if k not in KeplerianElements._fields]
+        if missing or unknown:
+            raise AlgorithmInputError(
+                f"elements: expected the keys {', '.join(KeplerianElements._fields)}, got "
+                f"missing {missing} and unknown {unknown} (angles in rad, a in km, epoch in TDB s)")
+        elements = KeplerianElements(**{f: elements[f] for f in KeplerianElements._fields})
+    elif not isinstance(elements, KeplerianElements):
+        raise AlgorithmInputError(
+            f"elements: expected KeplerianElements or a mapping of its fields, got "
+            f"{type(elements).__name__}")
+    try:
+        values = KeplerianElements(*(float(v) for v in elements))
+    except (TypeError, ValueError):
+        raise AlgorithmInputError(f"elements: expected numbers, got {tuple(elements)}") from None
+    bad = [f for f, v in zip(values._fields, values) if not math.isfinite(v)]
+    if bad:
+        raise AlgorithmInputError(f"elements: expected finite values, got non-finite {bad}")
+    if not values.a_km > 0.0:
+        raise AlgorithmInputError(
+            f"elements.a_km: expected a positive semi-major axis in km, got {values.a_km:g}")
+    if not 0.0 <= values.e < 1.0:
+        raise AlgorithmInputError(
+            f"elements.e: expected an elliptic orbit, 0 <= e < 1, got e = {values.e:g} "
+            "(parabolic and hyperbolic orbits are not propagated here: give the trajectory as a "
+            "CSV file instead)")
+    return values
+
+
+def _solve_kepler(mean_anomaly: np.ndarray, e: float) -> np.ndarray:
+    """Eccentric anomaly E with ``E - e sin E = M``, vectorised Newton iteration.
+
+    Start at ``E = M`` (e < 0.8) or ``E = pi`` with the sign of M (Danby's choice for high e),
+    M reduced to [-pi, pi]; Newton converges monotonically from there for every e < 1."""
+    m = np.remainder(mean_anomaly + np.pi, 2.0 * np.pi) - np.pi
+    ecc = np.where(m >= 0.0, np.pi, -np.pi) if e >= 0.8 else m.copy()
+    for _ in range(50):
+        step = (ecc - e * np.sin(ecc) - m) / (1.0 - e * np.cos(ecc))
+        ecc = ecc - step
+        if np.all(np.abs(step) < 1e-14):
+            break
+    return ecc
+
+
+def keplerian_state(elements, tdb_seconds) -> KeplerState:
+    """Heliocentric two-body state from Keplerian elements, J2000 equatorial.
+
+    ``M = M0 + n (t - epoch)``, ``n = sqrt(mu_sun / a^3)`` with ``mu_sun = 1.32712440018e11``
+    km^3/s^2; Kepler's equation by Newton's method.  The perifocal state is rotated to the
+    ecliptic by ``R3(-Omega) R1(-i) R3(-omega)``, then to the equator by ``R1(-eps)``, with
+    ``eps = 84381.448 arcsec`` (obliquity of J2000): ``y_eq = y cos eps - z sin eps``,
+    ``z_eq = y sin eps + z cos eps``.
+
+    Parameters
+    ----------
+    elements : KeplerianElements or mapping with its field names
+    tdb_seconds : array_like, shape (N,), s
+        TDB seconds since J2000.
+
+    Returns
+    -------
+    KeplerState
+        ``position_km`` (N, 3) km and ``velocity_km_s`` (N, 3) km/s.
+    """
+    el = _elements(elements)
+    t = _times("tdb_seconds", tdb_seconds)
+    n = math.sqrt(MU_SUN_KM3_S2 / el.a_km**3)
+    ecc = _solve_kepler(el.mean_anomaly_rad + n * (t - el.epoch_tdb_s), el.e)
+    cos_e, sin_e = np.cos(ecc), np.sin(ecc)
+    root = math.sqrt(1.0 - el.e**2)
+    p_perifocal = np.stack([el.a_km * (cos_e - el.e), el.a_km * root * sin_e], axis=1)
+    rate = n * el.a_km / (1.0 - el.e * cos_e)
+    v_perifocal = np.stack([-rate * sin_e, rate * root * cos_e], axis=1)
+    # columns: perihelion direction P and Q (perpendicular, in the orbit plane), ecliptic frame
+    co, so = math.cos(el.raan_rad), math.sin(el.raan_rad)
+    cw, sw = math.cos(el.argp_rad), math.sin(el.argp_rad)
+    ci, si = math.cos(el.i_rad), math.sin(el.i_rad)
+    pq_ecliptic = np.array([
+        [co * cw - so * sw * ci, -co * sw - so * cw * ci],
+        [so * cw + co * sw * ci, -so * sw + co * cw * ci],
+        [sw * si, cw * si],
+    ])
+    ce, se = math.cos(OBLIQUITY_J2000_RAD), math.sin(OBLIQUITY_J2000_RAD)
+    ecliptic_to_equatorial = np.array([[1.0, 0.0, 0.0], [0.0, ce, -se], [0.0, se, ce]])
+    pq = ecliptic_to_equatorial @ pq_ecliptic
+    return KeplerState(p_perifocal @ pq.T, v_perifocal @ pq.T)
+
+
+def keplerian_positions(elements, tdb_seconds) -> np.ndarray:
+    """Heliocentric J2000 equatorial positions (N, 3), km, of :func:`keplerian_state`."""
+    return keplerian_state(elements, tdb_seconds).position_km
+
+
+# --------------------------------------------------------------------------------------------
+# The profile of TC(172,97)
+# --------------------------------------------------------------------------------------------
+
+def relative_directions(times_tdb, sc_helio_km) -> np.ndarray:
+    """Earth->S/C and Sun->S/C positions: the profile X of seed 000 §5.2.2.1.
+
+    ``Earth->S/C = sc_helio - (earth_ssb - sun_ssb)`` (both heliocentric) and
+    ``Sun->S/C = sc_helio``, DE421 geometric positions (no light-time), J2000 equatorial.
+
+    Parameters
+    ----------
+    times_tdb : array_like, shape (N,), s
+        TDB seconds since J2000.
+    sc_helio_km : array_like, shape (N, 3), km
+        S/C position w.r.t. the centre of the Sun at those times.
+
+    Returns
+    -------
+    ndarray, shape (N, 6), km
+        ``[X_Ex, X_Ey, X_Ez, X_Sx, X_Sy, X_Sz]`` per time: the ``values`` taken by
+        ``algorithms.chebyshev.fit_segments(..., kind="ephemeris")``.
+    """
+    t = _times("times_tdb", times_tdb)
+    sc = np.asarray(sc_helio_km, dtype=float)
+    if sc.ndim == 1 and sc.shape == (3,) and t.size == 1:
+        sc = sc[None, :]
+    if sc.shape != (t.size, 3):
+        raise AlgorithmInputError(
+            f"sc_helio_km: expected shape ({t.size}, 3) (one position per time), got {sc.shape}")
+    if not np.all(np.isfinite(sc)):
+        rows = np.flatnonzero(~np.all(np.isfinite(sc), axis=1))
+        raise AlgorithmInputError(
+            f"sc_helio_km: expected finite positions, got non-finite values in {rows.size} rows, "
+            f"first row {rows[0]} (fill the gaps in the trajectory)")
+    sun, earth = sun_earth_positions(t)
+    return np.hstack([sc - (earth - sun), sc])
+
+
+def _times(name: str, values) -> np.ndarray:
+    """A finite 1-D float array of times (a scalar becomes shape (1,))."""
+    try:
+        t = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise AlgorithmInputError(
+            f"{name}: expected TDB seconds since J2000 as numbers, got {values!r} (convert UTC "
+            "with utc_to_tdb_seconds)") from None
+    if t.ndim == 0:
+        t = t[None]
+    if t.ndim != 1:
+        raise AlgorithmInputError(f"{name}: expected shape (N,), got {t.shape}")
+    if not np.all(np.isfinite(t)):
+        raise AlgorithmInputError(
+            f"{name}: expected finite times, got {int(np.sum(~np.isfinite(t)))} non-finite")
+    return t
