@@ -14,7 +14,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from algorithms import flexible_modes, gyro_simulator
+from algorithms import flexible_modes, gyro_simulator, pointing
 
 from .units import Unit
 
@@ -171,6 +171,35 @@ ALGORITHMS: dict[str, Algorithm] = {a.name: a for a in [
         outputs={"xi": Port("1", (), "estimated damping ratio")},
     ),
 ]}
+
+_ATTITUDE = Port("1", (4,), "attitude quaternion of the S/C body frame wrt J2000, scalar first")
+
+ALGORITHMS.update({a.name: a for a in [
+    Algorithm(
+        "pointing.solar_array_angle", pointing.solar_array_angle,
+        "SA rotation angle facing the Sun at an attitude, and the remaining solar aspect angle",
+        "seed 000 §4.2.2.5 (FCP-AC0410); SADM frame representative",
+        inputs={"q_attitude": _ATTITUDE, "sun_direction": Port("1", (3,), "S/C-to-Sun direction, J2000")},
+        outputs={"angle": Port("rad", (), "SA rotation about +Y (0: SA normal along +X)"),
+                 "solar_aspect_angle": Port("rad", (), "Sun angle out of the SA rotation plane")},
+    ),
+    Algorithm(
+        "pointing.antenna_angles", pointing.antenna_angles,
+        "HGA azimuth and elevation pointing at the Earth at an attitude",
+        "seed 000 §4.2.2.5 (FCP-AC0450), §8.2.1; APME frame representative",
+        inputs={"q_attitude": _ATTITUDE, "earth_direction": Port("1", (3,), "S/C-to-Earth direction, J2000")},
+        outputs={"azimuth": Port("rad", (), "about +Z from +X towards +Y"),
+                 "elevation": Port("rad", (), "from the XY plane towards +Z")},
+    ),
+    Algorithm(
+        "pointing.zone_margin", pointing.zone_margin,
+        "Margin of an angle to prohibited zones (modulo 2 pi)", "seed 000 §4.2.2.5",
+        inputs={"angle": Port("rad", (), "mechanism angle"),
+                "zones": Port("rad", (None, 2), "prohibited zones [low, high]")},
+        outputs={"inside": Port("1", (), "inside a prohibited zone", kind="bool"),
+                 "margin": Port("rad", (), "distance to the nearest zone edge, negative inside")},
+    ),
+]})
 
 SIMULATORS: dict[str, Algorithm] = {a.name: a for a in [
     Algorithm(

@@ -6,3 +6,7 @@ FCP-AC0600:
   in_plane: {mode: in_plane}
   torsion: {mode: torsion}
   rcs_orb_off: {mode: out_of_plane, rcs_orb_switched_on: "false"}
+FCP-AC0410:
+  sun_ahead: {q_target: "1,0,0,0", sun_direction: "0.9,0.1,-0.3"}
+FCP-AC0450:
+  earth_below: {q_target: "0.9238795325112867,0,0.3826834323650898,0", earth_direction: "0.2,0.1,-0.97"}

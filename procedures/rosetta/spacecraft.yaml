@@ -187,3 +187,28 @@ data:
         unit: "1"
         source: seed 000 §14.3.1 (rate about S/C Y)
         description: Spacecraft axis index (0 X, 1 Y, 2 Z) of the rate TM and of the inertia
+  sadm:
+    prohibited_zones:
+      value: [[165.0, 195.0]]
+      unit: deg
+      representative: true
+      source: representative (no seed value; cable wrap around 180 deg)
+      description: SADM angles the SA must not be driven to, [low, high]
+    solar_aspect_limit:
+      value: 10.0
+      unit: deg
+      source: seed 000 §4.2.2.5
+      description: Largest solar aspect angle seen by the SA-mounted Sun sensor (linear range Sun pointing surveillance)
+  hga:
+    prohibited_azimuth_zones:
+      value: [[100.0, 140.0]]
+      unit: deg
+      representative: true
+      source: representative (no seed value; body blockage)
+      description: HGA azimuths the APME must not be driven to, [low, high]
+    prohibited_elevation_zones:
+      value: [[30.0, 90.0]]
+      unit: deg
+      representative: true
+      source: representative (no seed value)
+      description: HGA elevations the APME must not be driven to, [low, high]
