@@ -449,7 +449,15 @@ class _Validator(Scope):
             self.current_refs = set()
             bad = False
             candidates = list(need.mnemonics or ()) + list((need.cases or {}).values())
-            if isinstance(spec.get("snapshot"), dict):
+            if isinstance(spec.get("snapshot"), dict) and "before_event" in spec["snapshot"]:
+                event = spec["snapshot"]["before_event"]
+                if event not in self.tm_needs or "event" not in self.tm_needs[event].spec:
+                    events = [n for n, nd in self.tm_needs.items() if "event" in nd.spec]
+                    self.problem(path + ("snapshot", "before_event"),
+                                 f"tm.{name}: before_event must name an event telemetry need{_suggest(event, events)}; events: {', '.join(events) or 'none'}")
+                else:
+                    need.refs.add(f"tm.{event}")
+            elif isinstance(spec.get("snapshot"), dict):
                 result = self.expression(spec["snapshot"]["at"], path + ("snapshot", "at"), f"tm.{name} snapshot date")
                 if result:
                     need.expressions["at"] = result[0]

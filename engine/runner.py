@@ -25,7 +25,7 @@ from .params import resolve_parameters
 from .procedure import Procedure, Step
 from .registry import ALGORITHMS, SIMULATORS
 from .tc_encoding import EncodingError, encode
-from .telemetry import Telemetry, TmFile, read_tm_csv, write_tm_csv
+from .telemetry import EventNotFound, Telemetry, TmFile, read_tm_csv, write_tm_csv
 from .timebase import OBT, TimeBaseError, TimePoint
 from .yaml_source import load_yaml
 
@@ -165,11 +165,24 @@ class Runner:
                 self.tm_provenance[name] = {"phase": phase, "kind": "window", **window.provenance()}
                 return np.array(window.values, dtype=float)
             snap = spec["snapshot"]
-            mode, at = (snap, None) if isinstance(snap, str) else ("at", self.evaluate(need.expressions["at"], f"tm.{name} snapshot date"))
+            note = None
+            if isinstance(snap, str):
+                mode, at = snap, None
+            elif "before_event" in snap:
+                try:
+                    mode, at = "before", self.tm_value(snap["before_event"], phase)
+                    note = f"last sample before tm.{snap['before_event']}"
+                except EventNotFound:
+                    mode, at = "latest", None
+                    note = f"tm.{snap['before_event']} is not in the TM yet: latest sample"
+            else:
+                mode, at = "at", self.evaluate(need.expressions["at"], f"tm.{name} snapshot date")
             samples = [tm.snapshot(m, mode, at) for m in mnemonics]
         except TimeBaseError as exc:
             raise TelemetryError(Problem(self.p.display, None, None, f"tm.{name}: {exc}")) from None
         self.tm_provenance[name] = {"phase": phase, "kind": "snapshot", "samples": [s.provenance() for s in samples]}
+        if note:
+            self.tm_provenance[name]["note"] = note
         values = [s.value for s in samples]
         if need.stype.kind == "number":
             values = [float(v) for v in values]

@@ -218,6 +218,10 @@ def _suggest(word: str, choices) -> str:
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
+class EventNotFound(TelemetryError):
+    """The condition of an event is never met in the TM."""
+
+
 class Telemetry:
     """The TM files available to one phase of a run, queried by mnemonic."""
 
@@ -254,13 +258,20 @@ class Telemetry:
                 "give the date in the TM's time base"))
 
     def snapshot(self, mnemonic: str, mode: str = "latest", at: TimePoint | None = None) -> Sample:
-        """The latest sample (``mode="latest"``), the first (``"first"``) or the last at or before
-        ``at`` (``"at"``)."""
+        """The latest sample (``mode="latest"``), the first (``"first"``), the last at or before
+        ``at`` (``"at"``) or the last strictly before ``at`` (``"before"``)."""
         tm_file, rows = self._series(mnemonic)
         if mode == "first":
             row = rows[0]
         elif mode == "latest":
             row = rows[-1]
+        elif mode == "before":
+            self.check_time(at, f"the snapshot date of {mnemonic}")
+            k = np.searchsorted(tm_file.times[rows], at.seconds - _TIME_EPS, side="left") - 1
+            if k < 0:
+                raise TelemetryError(Problem(tm_file.path, None, None,
+                    f"{mnemonic}: no sample before {at} (the file starts at {row_time(tm_file.times[rows[0]], tm_file.base)})"))
+            row = rows[k]
         else:
             self.check_time(at, f"the snapshot date of {mnemonic}")
             k = np.searchsorted(tm_file.times[rows], at.seconds + _TIME_EPS, side="right") - 1
@@ -279,7 +290,9 @@ class Telemetry:
         end = start.seconds + duration_s
         period = 1.0 / rate_hz
         where = f"{mnemonic} window {start} + {duration_s:g} s"
-        if times[0] > start.seconds + period + _TIME_EPS or times[-1] < end - period - _TIME_EPS:
+        # a file starting a full period after the window start (or ending one before its end) lacks
+        # the window's first (last) sample: the window is not covered
+        if times[0] >= start.seconds + period - _TIME_EPS or times[-1] <= end - period + _TIME_EPS:
             raise TelemetryError(Problem(tm_file.path, None, None,
                 f"{where} is outside the file, which holds {mnemonic} from {row_time(times[0], tm_file.base)} "
                 f"to {row_time(times[-1], tm_file.base)}: record TM covering the window"))
@@ -296,10 +309,16 @@ class Telemetry:
             raise TelemetryError(Problem(tm_file.path, int(tm_file.lines[sel[0]]), None,
                 f"{where}: {mnemonic} is sampled every {median:.4f} s ({1 / median:.3f} Hz) but the procedure "
                 f"expects {rate_hz:g} Hz; fcp never resamples silently: export the TM at {rate_hz:g} Hz"))
-        worst = int(np.argmax(steps))
-        if steps[worst] > 1.5 * period:
-            raise TelemetryError(Problem(tm_file.path, int(tm_file.lines[sel[worst + 1]]), None,
-                f"{where}: gap of {steps[worst]:.3f} s after {row_time(t[worst], tm_file.base)} "
+        # gaps, including at the window edges: the samples just outside the window must follow
+        # the first and last inside ones at the rate too
+        first, last = int(np.flatnonzero(inside)[0]), int(np.flatnonzero(inside)[-1])
+        around = rows[max(first - 1, 0):last + 2]
+        t_around = tm_file.times[around]
+        steps_around = np.diff(t_around)
+        worst = int(np.argmax(steps_around))
+        if steps_around[worst] > 1.5 * period:
+            raise TelemetryError(Problem(tm_file.path, int(tm_file.lines[around[worst + 1]]), None,
+                f"{where}: gap of {steps_around[worst]:.3f} s after {row_time(t_around[worst], tm_file.base)} "
                 f"(expected a sample every {period:.3f} s at {rate_hz:g} Hz): the TM has missing samples"))
         values = tm_file.columns[mnemonic].values[sel]
         if values.dtype.kind == "f":
@@ -323,7 +342,7 @@ class Telemetry:
                 return Sample(mnemonic, value, TimePoint(float(tm_file.times[row]), tm_file.base),
                               tm_file.path, int(tm_file.lines[row]))
         span = f" after {after}" if after is not None else ""
-        raise TelemetryError(Problem(tm_file.path, None, None, f"{description}: never seen in the TM{span}"))
+        raise EventNotFound(Problem(tm_file.path, None, None, f"{description}: never seen in the TM{span}"))
 
 
 def write_tm_csv(path: Path, base: str, times: np.ndarray, columns: dict[str, np.ndarray]) -> None:

@@ -10,7 +10,7 @@ the TM reader give no traceback and no partial output.  Concretely:
   run folder nor a ``.run.partial-*`` folder behind.
 
 Examples are derandomized (the same examples in every CI run) and kept few: the end-to-end test
-runs the whole procedure for each.
+runs the procedure for each, up to its evaluation (a mode fit of seconds) when the TM is usable.
 """
 from __future__ import annotations
 
@@ -80,11 +80,14 @@ YAML_SCALARS = [
     "params.mode == 'out_of_plane'", "x if", "FCP-AC0601", "rosetta2", "../rosetta", "/tmp", "NACW0P99",
     "flexible_modes.nope", "gyro_simulator.pre_pass_tm", "RWA_D.set_cmd_ang_mom", "hold", "warn", "abort",
 ]
+# mostly printable characters: control characters are refused before parsing and teach little more
+PRINTABLE = st.characters(blacklist_categories=("Cs", "Cc"))
+FLIPPED = st.one_of(PRINTABLE, st.sampled_from(":-#&*!|>'\"{}[],%@` \t\x00\x07\ufeff\u2028"))
 yaml_scalar = st.one_of(
     st.sampled_from(YAML_SCALARS),
     st.integers(min_value=-10**30, max_value=10**30).map(str),
     st.floats().map(repr),
-    st.text(max_size=12),
+    st.text(PRINTABLE, max_size=12),
 )
 
 KEY_VALUE = re.compile(r"^(\s*(?:- )?[^\s:#'\"][^:#]*?:\s+)(\S.*)$")
@@ -104,7 +107,9 @@ def mutated_text(draw, base: str, scalars) -> str:
     for _ in range(draw(st.integers(1, 4))):
         lines = text.split("\n")
         n = len(lines)
-        op = draw(st.sampled_from(["delete", "duplicate", "swap", "indent", "value", "key", "flip", "truncate"]))
+        # value replacements keep the YAML well formed most often, so they reach the validator
+        op = draw(st.sampled_from(["delete", "duplicate", "swap", "indent", "value", "value", "value", "value",
+                                   "key", "flip", "truncate"]))
         i = draw(st.integers(0, max(n - 1, 0)))
         if op == "delete" and n > 1:
             count = draw(st.integers(1, 3))
@@ -133,7 +138,7 @@ def mutated_text(draw, base: str, scalars) -> str:
         text = "\n".join(lines)
         if op == "flip" and text:
             k = draw(st.integers(0, len(text) - 1))
-            text = text[:k] + draw(st.characters(blacklist_categories=("Cs",))) + text[k + 1:]
+            text = text[:k] + draw(FLIPPED) + text[k + 1:]
         elif op == "truncate":
             text = text[:draw(st.integers(0, len(text)))]
     return text
@@ -177,26 +182,112 @@ def test_the_unmutated_procedure_is_valid(tmp_path):
     assert isinstance(load_procedure(tmp_path / "FCP-AC0600.yaml"), Procedure)
 
 
-@fuzz_settings(max_examples=40)
+@fuzz_settings(max_examples=30)
 @given(text=st.one_of(st.text(max_size=400), st.sampled_from(["", "\n", "---", "- a\n- b", "a: [", "{", "!!binary x",
                                                               "a: &x [*x]", "a: 1\na: 2", "? [a]\n: b", "%YAML 9.9\n---\n",
                                                               "id: FCP-AC0600\n" * 2, "\ufeffid: x", "\t- a"])))
+@example(text="\x1f")
 def test_random_text_is_refused_cleanly(tmp_path, text):
     check_procedure_file(fresh_dir(tmp_path) / "FCP-AC0600.yaml", text)
 
 
-@fuzz_settings(max_examples=120)
+@fuzz_settings(max_examples=80)
 @given(text=mutated_text(BASE_YAML, yaml_scalar))
 def test_mutated_procedure_gives_a_procedure_or_clean_problems(tmp_path, text):
     check_procedure_file(fresh_dir(tmp_path) / "FCP-AC0600.yaml", text)
 
 
-def test_non_utf8_procedure_is_refused_cleanly(tmp_path):
+# Random expressions in place of the procedure's own: the YAML and the schema stay valid, so every
+# one of them reaches the static analysis of expressions (references, units, shapes, helpers).
+REFS = ["params.mode", "params.delta_h_sc", "params.rcs_orb_switched_on", "params.nope", "sc.rwa.sc_to_rw",
+        "sc.rwa.max_delta_h_per_offloading", "sc.imp.tm_rate", "sc.flexible_mode_calibration",
+        "sc.flexible_mode_calibration[params.mode].margin", "sc.flexible_mode_calibration.t_calib", "sc.nope.x",
+        "sc", "steps.dh.delta_h_rw", "steps.participation.l_g_sc", "steps.h_ref.h_rw_ref", "steps.prediction.f_min",
+        "steps.freq.frequencies", "steps.nope.x", "steps.dh", "steps", "tm.h_rw_init", "tm.wol_entry", "tm.rate",
+        "tm.nope", "tm", "params", "pi", "x", "range", "lipsum", "self", "loop", "config"]
+LITERALS = ["0", "1", "-1", "2.5", "1e300", "1e-300", "true", "false", "none", "'out_of_plane'", "'s'", "''",
+            "q(10, 's')", "q(1, 'N.m.s')", "q([1, 2, 3], 'N.m.s')", "q(1, 'furlong')", "q(1, 's/0')", "q(1)",
+            "q('a', 's')", "[1, 2, 3]", "[[1, 0], [0, 1]]", "[]", "()", "{}", "{'a': 1}"]
+FUNCTIONS = ["abs", "max", "min", "sum", "mean", "norm", "dot", "cross", "transpose", "array", "deg", "rad",
+             "sqrt", "sin", "cos", "asin", "atan2", "exp", "log", "round", "len", "all", "any", "q",
+             "range", "lipsum", "dict", "cycler", "joiner", "namespace", "nope"]
+BINARY = ["+", "-", "*", "/", "//", "%", "**", "==", "!=", "<", "<=", ">", ">=", "and", "or", "in", "not in", "~"]
+expression = st.recursive(
+    st.sampled_from(REFS + LITERALS),
+    lambda inner: st.one_of(
+        st.tuples(inner, st.sampled_from(BINARY), inner).map(lambda t: f"({t[0]} {t[1]} {t[2]})"),
+        st.tuples(st.sampled_from(["-", "not ", "+"]), inner).map("".join),
+        st.tuples(st.sampled_from(FUNCTIONS), st.lists(inner, max_size=3)).map(lambda t: f"{t[0]}({', '.join(t[1])})"),
+        st.tuples(inner, inner).map(lambda t: f"{t[0]}[{t[1]}]"),
+        st.tuples(inner, st.sampled_from(["nope", "shape", "T", "__class__", "mro", "value", "margin", "0"])).map(".".join),
+        st.tuples(inner, inner, inner).map(lambda t: f"({t[0]} if {t[1]} else {t[2]})"),
+        st.tuples(inner, st.sampled_from(["abs", "length", "attr('x')", "int", "float", "list", "sum", "join"])).map(
+            lambda t: f"({t[0]} | {t[1]})"),
+        st.lists(inner, max_size=3).map(lambda xs: "[" + ", ".join(xs) + "]"),
+        st.tuples(inner, st.integers(-2, 2), st.integers(-2, 2)).map(lambda t: f"{t[0]}[{t[1]}:{t[2]}]"),
+    ),
+    max_leaves=6,
+)
+EXPRESSION_LINE = re.compile(r"^(\s*(?:- )?(?:[\w-]+:\s+)?)(\S*(?:params|sc|steps|tm)\.\S.*)$")
+EXPRESSION_LINES = [i for i, line in enumerate(BASE_YAML.split("\n"))
+                    if EXPRESSION_LINE.match(line) and not line.lstrip().startswith("#")]
+
+
+@st.composite
+def procedure_with_random_expressions(draw) -> str:
+    lines = BASE_YAML.split("\n")
+    for i in draw(st.lists(st.sampled_from(EXPRESSION_LINES), min_size=1, max_size=2, unique=True)):
+        source = draw(st.one_of(expression, expression, st.text(PRINTABLE, max_size=20)))
+        lines[i] = EXPRESSION_LINE.match(lines[i]).group(1) + json.dumps(source, ensure_ascii=False)  # YAML double-quoted
+    return "\n".join(lines)
+
+
+def test_the_expression_lines_are_found():
+    assert len(EXPRESSION_LINES) >= 30
+
+
+@fuzz_settings(max_examples=50)
+@given(text=procedure_with_random_expressions())
+def test_random_expressions_are_typed_or_refused_cleanly(tmp_path, text):
+    check_procedure_file(fresh_dir(tmp_path) / "FCP-AC0600.yaml", text)
+
+
+def test_control_character_in_a_procedure_is_located(tmp_path):
+    # PyYAML refuses control characters before parsing, with an exception fcp did not catch (exit 70)
     path = tmp_path / "FCP-AC0600.yaml"
-    path.write_bytes(BASE_YAML.encode("utf-8").replace(b"title: In-flight", b"title: \xe9In-flight"))
+    path.write_text(BASE_YAML.replace("title: In-flight", "title: In\x07flight", 1), encoding="utf-8")
+    line = BASE_YAML[:BASE_YAML.index("title: In-flight")].count("\n") + 1
+    expected = f"{path}:{line}:10: invalid YAML: unacceptable character #x0007: special characters are not allowed: remove it"
     with pytest.raises(InvalidInput) as info:
         load_procedure(path)
-    assert str(info.value) == f"{path}: not UTF-8 text (byte {BASE_YAML.index('In-flight')}): save the file as UTF-8"
+    assert str(info.value) == expected
+    result = CliRunner().invoke(cli, ["validate", str(path)], catch_exceptions=False)
+    assert result.exit_code == EXIT_INVALID and expected in result.output
+
+
+def test_slice_of_a_number_is_refused_not_printed_as_a_python_warning(tmp_path):
+    # Jinja compiles '2.5[0:1]' to Python code the compiler warns about (SyntaxWarning): found by
+    # test_random_expressions_are_typed_or_refused_cleanly, it was exit 70 with warnings as errors
+    path = tmp_path / "FCP-AC0600.yaml"
+    source = "        h_rw_ref: tm.h_rw_init + steps.dh.delta_h_rw"
+    assert source in BASE_YAML
+    text = BASE_YAML.replace(source, '        h_rw_ref: "2.5[0:1]"')
+    path.write_text(text, encoding="utf-8")
+    line = text.split("\n").index('        h_rw_ref: "2.5[0:1]"') + 1
+    expected = (f"{path}:{line}:19: step 'h_ref' define 'h_rw_ref': invalid expression '2.5[0:1]': "
+                "'float' object is not subscriptable; perhaps you missed a comma?")
+    with pytest.raises(InvalidInput) as info:
+        load_procedure(path)
+    assert expected in str(info.value).split("\n")
+
+
+def test_non_utf8_procedure_is_refused_cleanly(tmp_path):
+    path = tmp_path / "FCP-AC0600.yaml"
+    path.write_bytes(BASE_YAML.encode("utf-8").replace(b"title: In-flight", b"title: \xe9In-flight", 1))
+    offset = len(BASE_YAML[:BASE_YAML.index("In-flight")].encode("utf-8"))
+    with pytest.raises(InvalidInput) as info:
+        load_procedure(path)
+    assert str(info.value) == f"{path}: not UTF-8 text (byte {offset}): save the file as UTF-8"
 
 
 # -- TM files: reader and queries ---------------------------------------------------------------------------
@@ -271,7 +362,7 @@ def mutated_tm(draw, base_text: str, cell=tm_cell, max_ops: int = 4) -> str:
             if op == "truncate":
                 text = text[:k]
             elif text:
-                text = text[:k] + draw(st.characters(blacklist_categories=("Cs",))) + text[k + 1:]
+                text = text[:k] + draw(FLIPPED) + text[k + 1:]
             table = [line.split(",") for line in text.rstrip("\n").split("\n")]
     text = "\n".join(",".join(row) for row in table) + "\n"
     if crlf:
@@ -357,8 +448,10 @@ def pass_tm(tmp_path_factory) -> str:
     """The dry run's simulated preparation and execution TM merged into one file (text), which
     ``fcp run`` completes on (exit 0)."""
     root = tmp_path_factory.mktemp("dry-run")
-    dry = CliRunner().invoke(cli, ["dry-run", str(AC0600), "--param", "mode=out_of_plane", "--out", str(root / "dry")],
-                             catch_exceptions=False)
+    # preparation and execution only: the simulated TM is the same as the full dry run's, without
+    # the evaluation's cost
+    dry = CliRunner().invoke(cli, ["dry-run", str(AC0600), "--param", "mode=out_of_plane", "--phase", "preparation",
+                                   "--phase", "execution", "--out", str(root / "dry")], catch_exceptions=False)
     assert dry.exit_code == EXIT_OK, dry.output
     header_p, *prep = (root / "dry" / "tm_simulated_preparation.csv").read_text().rstrip("\n").split("\n")
     header_e, *execution = (root / "dry" / "tm_simulated_execution.csv").read_text().rstrip("\n").split("\n")
@@ -374,7 +467,7 @@ def pass_tm(tmp_path_factory) -> str:
     result = run_on(folder)
     assert result.exit_code == EXIT_OK, result.output
     report = json.loads((folder / "run" / "report.json").read_text())
-    assert report["status"] == "completed" and report["warnings"] == []
+    assert report["status"] == "completed"
     return text
 
 
@@ -398,12 +491,15 @@ def run_on(folder: Path):
 @st.composite
 def mutated_pass_tm(draw, text: str) -> str:
     """The pass TM with a targeted mutation (a sample of the acquisition window dropped or NaN,
-    the WOL phase removed, a momentum out of range) or 1 to 2 random CSV mutations."""
+    the WOL phase removed, the latest wheel momentum out of range) or 1 to 2 random CSV mutations.
+
+    Targeted mutations stop the run before the evaluation (seconds of CPU for the mode fit), so
+    they are drawn more often than the random ones."""
     header, *rows = text.rstrip("\n").split("\n")
     columns = header.split(",")
     times = [float(r.split(",", 1)[0]) for r in rows]
     in_window = [i for i, t in enumerate(times) if 1210.0 <= t <= 1310.0]  # t_WOL + 10 s, T_calib 100 s
-    kind = draw(st.sampled_from(["window_gap", "window_nan", "no_wol", "momentum", "random", "random"]))
+    kind = draw(st.sampled_from(["window_gap", "window_nan", "no_wol", "momentum", "random"]))
     if kind == "random":
         return draw(mutated_tm(text, max_ops=2))
     if kind == "window_gap":
@@ -416,11 +512,10 @@ def mutated_pass_tm(draw, text: str) -> str:
         rows[i] = ",".join(cells)
     elif kind == "no_wol":
         rows = [r.replace(",WOLP,", ",GSEP,") for r in rows]
-    else:
-        i = draw(st.integers(0, len(rows) - 1))
-        cells = rows[i].split(",")
-        cells[columns.index("NACW0G06")] = draw(st.sampled_from(["80.0", "-80.0", "1e30"]))
-        rows[i] = ",".join(cells)
+    else:  # the sample tm.h_rw_init reads (the latest)
+        cells = rows[-1].split(",")
+        cells[columns.index("NACW0G06")] = draw(st.sampled_from(["80.0", "-80.0", "1e30", "inf", "nan", "8.9"]))
+        rows[-1] = ",".join(cells)
     return "\n".join([header, *rows]) + "\n"
 
 

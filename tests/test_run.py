@@ -183,7 +183,11 @@ def test_phase_preparation_then_evaluation(invoke, tmp_path):
     assert prep.exit_code == 0, prep.output
     stack = json.loads((tmp_path / "prep" / "tc_stack.json").read_text())
     assert stack["phases"] == ["preparation"] and len(stack["commands"]) == 4
-    # latest sample of the recorded file is after the WOL: H_ref = H_RWinit + delta H_RW again
+    # the file runs past the WOL: H_RWinit is its last sample before the WOL entry, not the latest
+    sent = [c["parameters"][0]["value"] for c in stack["commands"][:3]]
+    assert sent == pytest.approx(SEED_H_RW_REF["torsion"], abs=1e-12)
+    note = _report(tmp_path / "prep")["telemetry"]["items"]["h_rw_init"]["note"]
+    assert note == "last sample before tm.wol_entry"
     evaluation = invoke("run", AC0600, "--param", "mode=torsion", "--phase", "evaluation", "--tm", tm, "--out", tmp_path / "eval")
     assert evaluation.exit_code == 0, evaluation.output
     report = _report(tmp_path / "eval")
@@ -314,3 +318,11 @@ def test_internal_error_gives_exit_70_and_a_log_file(invoke, tmp_path, monkeypat
     assert "RuntimeError: simulated bug" in log.read_text()
     assert "Traceback" not in result.output and not (tmp_path / "run").exists()
     assert flexible_modes.wheel_momentum_variation is not broken
+
+
+def test_one_file_for_the_whole_pass_gives_the_dry_run_commands(invoke, tmp_path):
+    tm = pass_tm(tmp_path / "pass.csv", "out_of_plane", (0.82, 0.0, -0.82))
+    assert invoke("run", AC0600, "--param", "mode=out_of_plane", "--tm", tm, "--out", tmp_path / "run").exit_code == 0
+    assert invoke("dry-run", AC0600, "--param", "mode=out_of_plane", "--out", tmp_path / "dry").exit_code == 0
+    run, dry = (json.loads((tmp_path / f / "tc_stack.json").read_text())["commands"] for f in ("run", "dry"))
+    assert run == dry

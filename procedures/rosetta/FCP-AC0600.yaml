@@ -52,13 +52,19 @@ parameters:
     description: RCS ORB switched on before the WOL (if not, 10 s are added to the acquisition margin).
 
 telemetry:
-  h_rw_init:
-    mnemonics: [NACW0G06, NACW0G0I, NACW0G0U]
-    snapshot: latest
-    description: Estimated wheel angular momentum (RW frame) before the off-loading
   wol_entry:
     event: {mnemonic: AOCMS_PHASE, eq: WOLP}
     description: Effective entry into the wheel off-loading phase (t_WOL)
+  h_rw_init:
+    mnemonics: [NACW0G06, NACW0G0I, NACW0G0U]
+    snapshot: {before_event: wol_entry}
+    description: >-
+      Estimated wheel angular momentum (RW frame) before the off-loading: the last sample before the
+      WOL entry, or the latest one when the TM stops before it (preparation before the pass)
+  rcs_orb_at_wol:
+    mnemonic: RCS_ORB_STATUS
+    snapshot: {before_event: wol_entry}
+    description: RCS ORB status just before the WOL entry
   rate:
     mnemonic:
       switch: params.mode
@@ -128,11 +134,6 @@ phases:
     - tc: WOL_MGR.switch_on
       go_no_go: Flight director confirms the three reference momenta were accepted and the RCS ORB status before triggering the off-loading
   execution:
-    - id: rcs_orb_on
-      title: RCS ORB on before the WOL
-      verify: {tm: RCS_ORB_STATUS, eq: "ON", within: {value: 1, unit: s}}
-      severity: warn
-      remarks: If the RCS ORB is not on, rerun the evaluation with --param rcs_orb_switched_on=false (10 s more margin).
     - id: wol_entered
       title: Entry into the wheel off-loading phase
       verify: {tm: AOCMS_PHASE, eq: WOLP, within: sc.flexible_mode_calibration.wol_entry_timeout}
@@ -143,6 +144,11 @@ phases:
       verify: {tm: AOCMS_PHASE, eq: GSEP, after: tm.wol_entry, within: sc.flexible_mode_calibration.wol_exit_timeout}
       severity: hold
       contingency: CRP-AC0601
+    - id: rcs_orb_on
+      title: RCS ORB on before the WOL entry
+      check: {value: tm.rcs_orb_at_wol, eq: "'ON'"}
+      severity: warn
+      remarks: If the RCS ORB was not on, rerun the evaluation with --param rcs_orb_switched_on=false (10 s more margin).
     - id: acquisition
       title: Start of the rate acquisition after the WOL entry (delta t)
       define:

@@ -1,0 +1,1051 @@
+"""Chebyshev segments of ephemerides and ground guidance profiles (seed 000 chapter 5).
+
+The ground uploads the on-board Earth/Sun ephemerides (TC(172,97) ``EPH_MGR``) and the NM/GSP/FPAP
+ground guidance attitude profile (TC(172,100) ``GRD_GUID``) as Chebyshev polynomial segments.
+:func:`fit_segments` is the main processing of §5.2.4.2: it cuts a sampled profile into
+contiguous segments, each with the lowest polynomial degree (≤ ``max_order`` ≤ 7) whose
+1750A-truncated coefficients reproduce every sample within the user thresholds.  Each procedure
+of the seed is one function of the same name: :func:`segment_interpolation` (§5.2.4.7),
+:func:`segment_test` (§5.2.4.3), :func:`segment_order` (§5.2.4.4), :func:`segment_dichotomy`
+(§5.2.4.5), :func:`segment_reassembly` (§5.2.4.6) and :func:`grd_guid_flag` (§5.2.4.8);
+:func:`fvalue1750` (§5.2.4.9) is re-exported from :mod:`algorithms.mil1750a`.
+
+Conventions
+-----------
+Profiles
+    ``times`` (N,) in s on a **uniform** grid of step ``dt`` (the seed's "by steps of dt"), and
+    ``values`` (N, 6) for ``kind="ephemeris"``: ``[X_Ex, X_Ey, X_Ez, X_Sx, X_Sy, X_Sz]``,
+    Earth->S/C then Sun->S/C position in km (the unit of the TC, seed 000 §5.2.2.1); or (N, 4) for
+    ``kind="guidance"``: the reference attitude quaternion, scalar first, unit norm, without sign
+    jumps (``q`` and ``-q`` are one attitude, but a polynomial cannot follow a jump between them).
+Segments
+    A segment spans samples ``first..last`` of the grid (both included): ``start = times[first]``,
+    ``end = times[last]``; consecutive segments share their boundary sample, so
+    ``segments[i].end == segments[i + 1].start``, ``segments[0].start == times[0]`` and
+    ``segments[-1].end == times[-1]``.  At least ``max_order + 1`` samples per segment (the seed's
+    ``INV(H^T H)`` needs them).
+Chebyshev time
+    ``tau = (2 (t - start) - (end - start)) / (end - start)`` in [-1, 1] (§5.2.4.7 step 2), and
+    ``value_i(t) = sum_r coefficients[i, r] T_r(tau)``, i.e.
+    ``numpy.polynomial.chebyshev.chebval(tau, coefficients[i])`` (:func:`evaluate_segment`).
+Coefficients
+    Least squares on the segment samples, then truncated to MIL-STD-1750A with
+    :func:`fvalue1750` (so ``fvalue1750(c) == c``); the errors are always those of the truncated
+    coefficients, as on board.
+Errors (§5.2.4.3), all as maxima over the segment samples, a test failing when error >= threshold
+    - ephemeris: angle between the true and fitted Earth->S/C (``earth_direction_rad``) and
+      Sun->S/C (``sun_direction_rad``) directions, ``atan2(|x × x_exp|, x · x_exp)``;
+    - guidance: pointing error ``pointing_rad`` = rotation angle of ``Q^-1 Q_exp``
+      (``2 atan2(|vec dQ|, |dQ_0|)``, the seed's ``2 vec(dQ)`` for small errors), and rate error
+      ``rate_rad_s`` = ``|(2/dt) vec(Q_k^-1 Q_k+1 - Q_exp,k^-1 Q_exp,k+1)|``, the finite-difference
+      rate over each sample step (a centred estimate of the rate at the step's midpoint);
+    - guidance acceleration (§5.2.4.8, not a test): ``acc_max`` = max over the segment of
+      ``|(2/dt^2) vec(Q_k+1^-1 Q_k+2 - Q_k^-1 Q_k+1)|``, ``accel_flag = acc_max >= acc_limit``.
+
+Corrections to the seed's pseudo-code (each marked ``Seed slip`` where it is applied)
+-------------------------------------------------------------------------------------
+- §5.2.2.1 (line 1117) prints "nominally 0.01° ≅ 0.00017 rad" under *nb_max*, an iteration count:
+  the value belongs to the direction thresholds; we take it as the default of ``thd_earth`` and
+  ``thd_sun`` (it is also the nominal ``thd_angle``, line 1127).  The seed gives no ``nb_max``.
+- §5.2.4.3 (lines 1293-1295): ``arcsin(|x × x_exp| / (|x| |x_exp|))`` folds an error beyond 90°
+  back towards 0; ``atan2(|x × x_exp|, x · x_exp)`` is the same angle below 90° and right above.
+- §5.2.4.3 (lines 1319-1325): ``MAX(ABS(dtheta))`` and ``MAX(ABS(domega))`` of the 3-vectors are
+  per-axis maxima, which let a diagonal error exceed the threshold by up to sqrt(3): we bound the
+  norm (the angle, the rate vector).  ``domega`` is the vector part of the difference of the two
+  quaternion products (their scalar parts are not a rate), and ``Q_exp^-1`` is the inverse
+  ``conj(Q_exp) / |Q_exp|^2`` of the non-unit fitted quaternion, not its conjugate (which would
+  add ``(|Q_exp|^2 - 1) omega`` to the rate error).
+- §5.2.4.4 (lines 1361-1366): ``While segment_test(segment, d) and d > 1 Repeat d = d - 1``,
+  ``degree = d + 1`` returns degree 2 when degree 1 passes (it tests d = 1 and ignores a success);
+  the loop runs ``while d >= 1``, so degree 1 is reachable (degree 0, a constant, is not tried).
+- §5.2.4.5 (lines 1418-1420): ``M_1 = M(1:n_1)``, ``M_2 = M(n_1:n)`` for segments
+  ``[t_i, t_1]`` and ``[t_1, t_f]`` of n + 1 samples: ``M_1`` misses its last sample (at t_1) and
+  ``M_2`` starts one sample early and misses the last one.  Each half holds the samples of its time
+  span, the sample at t_1 in both (1-based ``M(1:n_1+1)`` and ``M(n_1+1:n+1)``).
+- §5.2.4.5 (line 1430): ``If nb_iteration >= nb_max Then success = FALSE`` allows only
+  nb_max - 1 iterations, whereas §5.2.4.1 (line 1195) says "up to nb_max iterations are
+  performed": the dichotomy fails when the iteration count exceeds ``nb_max``.
+- §5.2.4.6 (line 1536): Step 3 "If i = nb_segments" compares the reference index with the number
+  of *final* segments; the isolated last segment is the case ``i = nb_segments_list`` (the loop
+  ended on a failed concatenation that left ``seg_nb_segments_list`` alone).  With the printed
+  test that segment is dropped and the profile end is not covered.  Lines 1504/1522 name the same
+  concatenation ``prev_segment`` and ``previous_segment``.
+- §5.2.4.8 (line 1616): ``MAX(...)`` of the signed components misses decelerations; we take the
+  maximum norm of the acceleration vector.
+
+Speed
+-----
+The bases ``H`` depend only on the number of samples of a segment (uniform grid), so each is built
+once, with the Cholesky factor of ``H^T H`` from a QR of ``H``, and shared by every fit of that
+length and every degree (``T_0..T_d`` are the first ``d + 1`` columns, and the leading block of
+``R`` factors the leading block of ``H^T H``).  A fit is then two small matrix products; errors
+are computed for all samples at once, after a cheap probe of a few samples (the ends of a segment,
+where least-squares errors peak) that settles most failing tests.  ``cond(H)`` is below 4 for
+degree 7 on any uniform grid, so solving with ``R^T R`` loses nothing against the 1750A
+truncation (relative 2^-23).
+"""
+from __future__ import annotations
+
+import math
+import numbers
+from collections import OrderedDict
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+from numpy.polynomial import chebyshev as npcheb
+
+from algorithms.errors import AlgorithmInputError
+from algorithms.mil1750a import fvalue1750
+
+__all__ = [
+    "KINDS", "MAX_ORDER_LIMIT", "MIN_DEGREE", "NB_MAX_DEFAULT", "THD_EARTH_DEFAULT",
+    "THD_SUN_DEFAULT", "THD_ANGLE_DEFAULT", "THD_RATE_DEFAULT", "ACC_LIMIT_DEFAULT",
+    "UNIT_TOLERANCE", "ERROR_KEYS",
+    "Constraints", "Profile", "Span", "Segment",
+    "fit_segments", "evaluate_segment", "segment_errors",
+    "segment_interpolation", "segment_test", "segment_order", "segment_dichotomy",
+    "segment_reassembly", "grd_guid_flag", "fvalue1750",
+]
+
+#: Number of components per kind of profile.
+KINDS = {"ephemeris": 6, "guidance": 4}
+#: Flight software limit of the polynomial degree (§5.2.2, "max_order ≤ 7").
+MAX_ORDER_LIMIT = 7
+#: Lowest degree segment_order selects (see the §5.2.4.4 correction above).
+MIN_DEGREE = 1
+#: Default nb_max: the seed gives none; 1000 dichotomy iterations allow up to 1001 segments.
+NB_MAX_DEFAULT = 1000
+#: 0.01 deg (seed: "0.01° ≅ 0.00017 rad", §5.2.2.1, printed under nb_max -- see above), rad.
+THD_EARTH_DEFAULT = math.radians(0.01)
+#: 0.01 deg, rad (same source as THD_EARTH_DEFAULT).
+THD_SUN_DEFAULT = math.radians(0.01)
+#: 0.01 deg ≅ 0.00017 rad, nominal pointing threshold (§5.2.2.2), rad.
+THD_ANGLE_DEFAULT = math.radians(0.01)
+#: 0.0001 deg/s ≅ 1.7e-6 rad/s, nominal rate threshold (§5.2.2.2), rad/s.
+THD_RATE_DEFAULT = math.radians(1e-4)
+#: 3e-5 rad/s^2, typical feed-forward acceleration limit (§5.2.2.2: 0.05 N.m on the lowest inertia).
+ACC_LIMIT_DEFAULT = 3e-5
+#: Largest accepted ||q| - 1| of a guidance quaternion sample (as algorithms.quaternion).
+UNIT_TOLERANCE = 1e-6
+#: Keys of Segment.max_errors per kind, and the threshold each is tested against.
+ERROR_KEYS = {
+    "ephemeris": {"earth_direction_rad": "thd_earth", "sun_direction_rad": "thd_sun"},
+    "guidance": {"pointing_rad": "thd_angle", "rate_rad_s": "thd_rate"},
+}
+
+_UNITS = {"thd_earth": "rad", "thd_sun": "rad", "thd_angle": "rad", "thd_rate": "rad/s",
+          "acc_limit": "rad/s^2"}
+_ADVICE = "split the initial profile or release the thresholds"
+# Cache of Chebyshev bases: byte budget of the kept rows, largest kept basis, most lengths.
+_BASES_CACHE_BYTES = 64 * 2**20
+_KEEP_BYTES = 2 * 2**20
+_BASES_CACHE_ENTRIES = 4096
+# Samples evaluated by the probe before a full error computation (besides the two ends).
+_PROBE_SAMPLES = 30
+# Sample steps per chunk of the full error computation (64 KiB temporaries).
+_CHUNK_STEPS = 8192
+# Spans longer than this are probed before the full error computation.
+_PROBE_MIN_STEPS = 2048
+# segment_order tests all the lower degrees of a span at once up to this length.
+_BATCH_MAX_STEPS = 2048
+# Magnitudes between these bounds take the fast path of _truncate1750 (1750A: 2^-129..2^127).
+_FAST_1750_MIN = 2.0**-120
+_FAST_1750_MAX = 2.0**120
+
+
+# ---------------------------------------------------------------- records
+
+@dataclass(frozen=True)
+class Constraints:
+    """The seed's ``constraints`` (§5.2.4.1 note): every user threshold, SI units.
+
+    Attributes
+    ----------
+    thd_earth, thd_sun : float, rad
+        Maximum Earth->S/C and Sun->S/C direction errors (ephemeris).
+    thd_angle : float, rad
+        Maximum pointing error (guidance).
+    thd_rate : float, rad/s
+        Maximum angular rate error (guidance).
+    acc_limit : float, rad/s^2
+        Acceleration above which a segment gets the feed-forward torque flag (guidance).
+    """
+
+    thd_earth: float = THD_EARTH_DEFAULT
+    thd_sun: float = THD_SUN_DEFAULT
+    thd_angle: float = THD_ANGLE_DEFAULT
+    thd_rate: float = THD_RATE_DEFAULT
+    acc_limit: float = ACC_LIMIT_DEFAULT
+
+    def __post_init__(self) -> None:
+        for name in ("thd_earth", "thd_sun", "thd_angle", "thd_rate", "acc_limit"):
+            value = getattr(self, name)
+            if (isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real)
+                    or not math.isfinite(value) or value <= 0):
+                raise AlgorithmInputError(
+                    f"{name}: expected a positive finite number ({_UNITS[name]}), got {value!r}")
+            object.__setattr__(self, name, float(value))
+
+    def thresholds(self, kind: str) -> dict[str, float]:
+        """Threshold of each error key of ``kind``: ``{"earth_direction_rad": thd_earth, ...}``."""
+        return {key: getattr(self, name) for key, name in ERROR_KEYS[kind].items()}
+
+
+class Span(NamedTuple):
+    """Samples ``first..last`` (both included) of a profile: the seed's segment time domain."""
+
+    first: int
+    last: int
+
+    @property
+    def n_intervals(self) -> int:
+        """``n`` of the seed: ``t_f - t_i = n dt``; the span has ``n + 1`` samples."""
+        return self.last - self.first
+
+
+@dataclass(frozen=True, eq=False)
+class Segment:
+    """One Chebyshev segment, ready for TC(172,97) or TC(172,100).
+
+    Attributes
+    ----------
+    start, end : float, s
+        Segment start/end times, on the sample grid (``segment_start_time``/``segment_end_time``).
+    degree : int
+        Polynomial degree, the same for every component (``deg_earth = deg_sun`` or ``deg_poly``).
+    coefficients : ndarray, shape (components, degree + 1), read-only
+        Chebyshev coefficients of ``T_0..T_degree`` per component (6 ephemeris components in km,
+        or 4 quaternion components, scalar first), 1750A-representable:
+        ``fvalue1750(coefficients) == coefficients``.
+    max_errors : dict[str, float]
+        Maxima over the segment samples of the tested errors (keys of :data:`ERROR_KEYS`), from
+        the truncated coefficients; each is below its threshold.
+    accel_flag : bool or None
+        ``is_acceleration_computed`` of §5.2.4.8 (guidance); None for ephemerides.
+    acc_max : float or None, rad/s^2
+        Maximum angular acceleration of the profile over the segment (guidance); None otherwise.
+
+    Compare segments field by field (``coefficients`` is an array, so ``==`` is not defined).
+    """
+
+    start: float
+    end: float
+    degree: int
+    coefficients: np.ndarray
+    max_errors: dict
+    accel_flag: bool | None = None
+    acc_max: float | None = None
+
+
+@dataclass(frozen=True)
+class _TestResult:
+    """Outcome of one segment_test: the flag, the truncated coefficients and the error maxima
+    (complete when passed; when a probe already failed, the maxima over the probed samples)."""
+
+    passed: bool
+    coefficients: np.ndarray
+    errors: dict
+
+
+# ---------------------------------------------------------------- quaternion rows
+
+def _conj_mul_vec(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Scalar (..., m) and vector (..., 3, m) parts of ``conj(p) ⊗ q`` (Hamilton, scalar first)
+    for component rows ``p, q`` of shape (..., 4, m): ``[p0 q0 + pv.qv, p0 qv - q0 pv - pv × qv]``."""
+    p0, p1, p2, p3 = p[..., 0, :], p[..., 1, :], p[..., 2, :], p[..., 3, :]
+    q0, q1, q2, q3 = q[..., 0, :], q[..., 1, :], q[..., 2, :], q[..., 3, :]
+    scalar = p0 * q0 + p1 * q1 + p2 * q2 + p3 * q3
+    vec = np.empty(np.broadcast_shapes(p0.shape, q0.shape)[:-1] + (3, p0.shape[-1]))
+    vec[..., 0, :] = p0 * q1 - q0 * p1 - (p2 * q3 - p3 * q2)
+    vec[..., 1, :] = p0 * q2 - q0 * p2 - (p3 * q1 - p1 * q3)
+    vec[..., 2, :] = p0 * q3 - q0 * p3 - (p1 * q2 - p2 * q1)
+    return scalar, vec
+
+
+def _norm2(x: np.ndarray) -> np.ndarray:
+    """Squared norms over the component axis: (..., k, m) -> (..., m)."""
+    return np.einsum("...ij,...ij->...j", x, x)
+
+
+def _step_rates(q: np.ndarray, dt: float) -> np.ndarray:
+    """``(2/dt) vec(q_k^-1 q_k+1)`` for rows q (..., 4, m) -> (..., 3, m - 1), q of any norm
+    (``q^-1 = conj(q) / |q|^2``)."""
+    _, vec = _conj_mul_vec(q[..., :-1], q[..., 1:])
+    return vec * ((2.0 / dt) / _norm2(q[..., :-1]))[..., None, :]
+
+
+# ---------------------------------------------------------------- the profile
+
+class Profile:
+    """A validated sampled profile ``seg_ini`` and the terms every test of it reuses.
+
+    Parameters
+    ----------
+    times : array_like, shape (N,), s
+        Strictly increasing, uniform step ``dt``.
+    values : array_like, shape (N, 6) or (N, 4)
+        See the module conventions.
+    kind : {"ephemeris", "guidance"}
+    min_samples : int
+        Fewest samples accepted (``max_order + 1`` for a fit).
+
+    Attributes
+    ----------
+    times : ndarray (N,), s;  dt : float, s;  kind : str
+    values_t : ndarray (components, N), the components as contiguous rows
+    """
+
+    def __init__(self, times, values, kind: str, min_samples: int = 2):
+        if kind not in KINDS:
+            raise AlgorithmInputError(
+                f"kind: expected 'ephemeris' or 'guidance', got {kind!r}")
+        self.kind = kind
+        self.times = _checked_times(times, min_samples)
+        self.dt = float(self.times[-1] - self.times[0]) / (self.times.size - 1)
+        self.values_t = _checked_values(values, kind, self.times.size)
+        if kind == "ephemeris":
+            # Unit true directions, Earth->S/C rows 0-2 and Sun->S/C rows 3-5.
+            unit = np.empty_like(self.values_t)
+            for rows in (slice(0, 3), slice(3, 6)):
+                unit[rows] = self.values_t[rows] / np.sqrt(
+                    np.einsum("ij,ij->j", self.values_t[rows], self.values_t[rows]))
+            self.unit_t = unit
+        else:
+            self.rates_t = _step_rates(self.values_t, self.dt)  # (3, N-1), at step midpoints
+            # |(omega_k+1 - omega_k) / dt|: the (2/dt^2)(...) of §5.2.4.8 for k = 0..N-3
+            acc = np.diff(self.rates_t, axis=1) / self.dt
+            self.acc_norm = np.sqrt(np.einsum("ij,ij->j", acc, acc))
+        self._bases = _Bases()
+
+    @property
+    def n_components(self) -> int:
+        return self.values_t.shape[0]
+
+    @property
+    def span(self) -> Span:
+        """The whole profile."""
+        return Span(0, self.times.size - 1)
+
+    def describe(self, span: Span) -> str:
+        """``[t_first, t_last] s (k samples)`` for messages."""
+        return (f"[{_fmt_time(self.times[span.first])}, {_fmt_time(self.times[span.last])}] s "
+                f"({span.n_intervals + 1} samples)")
+
+
+def _fmt_time(t: float) -> str:
+    return f"{t:.3f}".rstrip("0").rstrip(".")
+
+
+def _checked_times(times, min_samples: int) -> np.ndarray:
+    try:
+        t = np.asarray(times, dtype=float)
+    except (TypeError, ValueError):
+        raise AlgorithmInputError(
+            f"times: expected an array of times in s, got {type(times).__name__}") from None
+    if t.ndim != 1:
+        raise AlgorithmInputError(f"times: expected shape (N,) in s, got shape {t.shape}")
+    if t.size < min_samples:
+        raise AlgorithmInputError(
+            f"times: expected at least {min_samples} samples, got {t.size} (a degree "
+            f"{min_samples - 1} fit needs {min_samples}: provide a longer profile or lower "
+            "max_order)")
+    bad = ~np.isfinite(t)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise AlgorithmInputError(
+            f"times: expected finite times, got {t[i]} at index {i} ({int(bad.sum())} non-finite)")
+    step = np.diff(t)
+    back = np.flatnonzero(step <= 0)
+    if back.size:
+        i = int(back[0]) + 1
+        raise AlgorithmInputError(
+            f"times: expected strictly increasing times, got times[{i}] = {_fmt_time(t[i])} s "
+            f"after times[{i - 1}] = {_fmt_time(t[i - 1])} s (sort the profile and remove "
+            "duplicated samples)")
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    tolerance = 1e-6 * dt + 8 * np.finfo(float).eps * float(np.abs(t).max())
+    irregular = np.flatnonzero(np.abs(step - dt) > tolerance)
+    if irregular.size:
+        i = int(irregular[0])
+        raise AlgorithmInputError(
+            f"times: expected a uniform step dt (seed 000 §5.2.2: a profile by steps of dt), got "
+            f"times[{i + 1}] - times[{i}] = {step[i]:.9g} s for a mean step of {dt:.9g} s "
+            f"({irregular.size} irregular steps; resample the profile on a uniform grid)")
+    return t
+
+
+def _checked_values(values, kind: str, n: int) -> np.ndarray:
+    what = ("Earth->S/C then Sun->S/C positions, km" if kind == "ephemeris"
+            else "attitude quaternions, scalar first")
+    try:
+        v = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise AlgorithmInputError(
+            f"values: expected an array of numbers ({what}), got {type(values).__name__}") from None
+    expected = (n, KINDS[kind])
+    if v.shape != expected:
+        raise AlgorithmInputError(
+            f"values: expected shape {expected} for kind {kind!r} ({what}; one row per time), "
+            f"got {v.shape}")
+    bad = ~np.isfinite(v)
+    if bad.any():
+        i, j = (int(x) for x in np.argwhere(bad)[0])
+        raise AlgorithmInputError(
+            f"values: expected finite numbers, got {v[i, j]} at row {i}, column {j} "
+            f"({int(bad.any(axis=1).sum())} rows affected; fill the gaps in the profile)")
+    rows = np.ascontiguousarray(v.T)
+    if kind == "ephemeris":
+        for name, part in (("Earth->S/C", rows[0:3]), ("Sun->S/C", rows[3:6])):
+            zero = np.flatnonzero(np.einsum("ij,ij->j", part, part) == 0.0)
+            if zero.size:
+                raise AlgorithmInputError(
+                    f"values: the {name} position is the zero vector at row {int(zero[0])}: its "
+                    "direction is undefined (check the ephemerides source)")
+    else:
+        norm = np.sqrt(np.einsum("ij,ij->j", rows, rows))
+        off = np.flatnonzero(np.abs(norm - 1.0) > UNIT_TOLERANCE)
+        if off.size:
+            i = int(off[0])
+            raise AlgorithmInputError(
+                f"values: expected unit quaternions (|q| = 1 within {UNIT_TOLERANCE:g}), got "
+                f"|q| = {norm[i]:.9g} at row {i} ({off.size} rows; normalise them: "
+                "q / numpy.linalg.norm(q, axis=1, keepdims=True))")
+        flips = np.flatnonzero(np.einsum("ij,ij->j", rows[:, :-1], rows[:, 1:]) < 0.0)
+        if flips.size:
+            i = int(flips[0]) + 1
+            raise AlgorithmInputError(
+                f"values: quaternion sign jump between rows {i - 1} and {i} (q_{i - 1} . q_{i} < 0): "
+                "q and -q are the same attitude but a polynomial cannot follow the jump; negate "
+                f"the rows from {i} on so that consecutive quaternions have a positive dot product")
+    return rows
+
+
+def _basis_rows(n_intervals: int, k: np.ndarray) -> np.ndarray:
+    """``T_0..T_7`` (MAX_ORDER_LIMIT + 1, len(k)) at the samples ``k`` of a segment of
+    ``n_intervals`` steps: mapped time ``tau_k = (2 k - n) / n`` (§5.2.4.7 step 2) and the seed's
+    recurrence ``T_r+1 = 2 tau T_r - T_r-1`` (step 1)."""
+    rows = np.empty((MAX_ORDER_LIMIT + 1, k.size))
+    tau = rows[1]
+    np.multiply(k, 2.0, out=tau)
+    tau -= n_intervals
+    tau /= n_intervals
+    rows[0] = 1.0
+    for r in range(1, MAX_ORDER_LIMIT):
+        np.multiply(tau, rows[r], out=rows[r + 1])
+        rows[r + 1] *= 2.0
+        rows[r + 1] -= rows[r - 1]
+    return rows
+
+
+class _Basis:
+    """The Chebyshev interpolation matrix H of one segment length (§5.2.4.7 step 3), as rows
+    ``H^T`` (MAX_ORDER_LIMIT + 1, n + 1), and ``(H_d^T H_d)^-1`` for every degree d.
+
+    Short segments keep their rows (the dichotomy and segment_order fit many segments of one
+    length); long ones (a year of minutes is 525,601 samples, 34 MB of rows) are rebuilt chunk by
+    chunk where they are used, which costs less than allocating them.  The inverses come from the
+    Cholesky factor L of ``H^T H`` (the leading block of L factors the leading block of
+    ``H^T H``): the normal matrix is formed once per length, not per fit, and ``cond(H) < 4`` for
+    degree 7 on any uniform grid, so ``cond(H^T H) < 16`` costs about one digit of float64, far
+    below the 1750A truncation (relative 2^-23) applied to every coefficient.
+    """
+
+    def __init__(self, n_intervals: int, keep: bool):
+        self.n_intervals = n_intervals
+        self.kept = _basis_rows(n_intervals, np.arange(n_intervals + 1.0)) if keep else None
+        gram = np.zeros((MAX_ORDER_LIMIT + 1, MAX_ORDER_LIMIT + 1))
+        for _, _, rows in self.chunks(0, n_intervals + 1):
+            gram += rows @ rows.T
+        chol = np.linalg.cholesky(gram)
+        self.gram_inv = []
+        for d in range(MAX_ORDER_LIMIT + 1):
+            l_inv = np.linalg.inv(chol[:d + 1, :d + 1])
+            self.gram_inv.append(l_inv.T @ l_inv)
+
+    @property
+    def nbytes(self) -> int:
+        return 0 if self.kept is None else self.kept.nbytes
+
+    def at(self, k: np.ndarray) -> np.ndarray:
+        """Rows at the span-relative sample indices ``k`` (int array)."""
+        return self.kept[:, k] if self.kept is not None else _basis_rows(
+            self.n_intervals, k.astype(float))
+
+    def chunks(self, lo: int, hi: int, overlap: int = 0) -> Iterator[tuple[int, int, np.ndarray]]:
+        """``(start, stop, rows)`` for samples ``start..stop-1`` covering ``lo..hi-1`` in chunks of
+        _CHUNK_STEPS samples, each extended by ``overlap`` samples into the next (for steps)."""
+        for start in range(lo, max(hi - overlap, lo + 1), _CHUNK_STEPS):
+            stop = min(start + _CHUNK_STEPS + overlap, hi)
+            rows = self.kept[:, start:stop] if self.kept is not None else _basis_rows(
+                self.n_intervals, np.arange(start, stop, dtype=float))
+            yield start, stop, rows
+
+
+class _Bases:
+    """LRU cache of :class:`_Basis` per segment length, kept rows within a byte budget."""
+
+    def __init__(self, budget_bytes: int = _BASES_CACHE_BYTES):
+        self._cache: OrderedDict[int, _Basis] = OrderedDict()
+        self._bytes = 0
+        self._budget = budget_bytes
+
+    def get(self, n_intervals: int) -> _Basis:
+        hit = self._cache.get(n_intervals)
+        if hit is not None:
+            self._cache.move_to_end(n_intervals)
+            return hit
+        keep = (n_intervals + 1) * (MAX_ORDER_LIMIT + 1) * 8 <= _KEEP_BYTES
+        basis = _Basis(n_intervals, keep)
+        self._cache[n_intervals] = basis
+        self._bytes += basis.nbytes
+        while len(self._cache) > 1 and (self._bytes > self._budget
+                                        or len(self._cache) > _BASES_CACHE_ENTRIES):
+            _, old = self._cache.popitem(last=False)
+            self._bytes -= old.nbytes
+        return basis
+
+
+# ---------------------------------------------------------------- errors
+
+def _direction_angle(unit: np.ndarray, fitted: np.ndarray) -> np.ndarray:
+    """Angles (rad) between unit rows (3, m) and fitted rows (..., 3, m): atan2(|u × x|, u . x)."""
+    ux, uy, uz = unit
+    ex, ey, ez = fitted[..., 0, :], fitted[..., 1, :], fitted[..., 2, :]
+    cx = uy * ez - uz * ey
+    cy = uz * ex - ux * ez
+    cz = ux * ey - uy * ex
+    return np.arctan2(np.sqrt(cx * cx + cy * cy + cz * cz), ux * ex + uy * ey + uz * ez)
+
+
+def _pointing_angle(truth: np.ndarray, fitted: np.ndarray) -> np.ndarray:
+    """Rotation angles (rad) of ``truth^-1 ⊗ fitted`` for rows truth (4, m), unit, and fitted
+    (..., 4, m), any norm: ``2 atan2(|vec dQ|, |dQ_0|)``."""
+    scalar, vec = _conj_mul_vec(truth, fitted)
+    return 2.0 * np.arctan2(np.sqrt(_norm2(vec)), np.abs(scalar))
+
+
+def _errors(profile: Profile, first: int, fitted: np.ndarray) -> dict[str, np.ndarray]:
+    """Error maxima of fits ``fitted`` (D, C, m) at the consecutive samples ``first..first+m-1``
+    (the rate error over the m - 1 steps between them): key -> (D,) array."""
+    stop = first + fitted.shape[-1]
+    if profile.kind == "ephemeris":
+        unit = profile.unit_t[:, first:stop]
+        return {"earth_direction_rad": _direction_angle(unit[0:3], fitted[:, 0:3]).max(axis=-1),
+                "sun_direction_rad": _direction_angle(unit[3:6], fitted[:, 3:6]).max(axis=-1)}
+    pointing = _pointing_angle(profile.values_t[:, first:stop], fitted).max(axis=-1)
+    if stop - first < 2:
+        return {"pointing_rad": pointing, "rate_rad_s": np.zeros(fitted.shape[0])}
+    delta = profile.rates_t[:, first:stop - 1] - _step_rates(fitted, profile.dt)
+    return {"pointing_rad": pointing, "rate_rad_s": np.sqrt(_norm2(delta).max(axis=-1))}
+
+
+def _probe_errors(profile: Profile, span: Span, coeff: np.ndarray, basis: _Basis,
+                  pairs: np.ndarray) -> dict[str, float]:
+    """Error maxima at the span-relative samples ``pairs`` and ``pairs + 1`` only (the rate error
+    over the steps ``pairs -> pairs + 1``)."""
+    m = pairs.size
+    both = np.concatenate([pairs, pairs + 1])
+    fitted = coeff @ basis.at(both)[:coeff.shape[1]]
+    samples = both + span.first
+    if profile.kind == "ephemeris":
+        unit = profile.unit_t[:, samples]
+        return {"earth_direction_rad": float(_direction_angle(unit[0:3], fitted[0:3]).max()),
+                "sun_direction_rad": float(_direction_angle(unit[3:6], fitted[3:6]).max())}
+    _, vec = _conj_mul_vec(fitted[:, :m], fitted[:, m:])
+    delta = profile.rates_t[:, pairs + span.first] - vec * (2.0 / profile.dt) / _norm2(
+        fitted[:, :m])
+    return {"pointing_rad": float(_pointing_angle(profile.values_t[:, samples], fitted).max()),
+            "rate_rad_s": float(np.sqrt(_norm2(delta).max()))}
+
+
+def _span_errors(profile: Profile, span: Span, coeffs: list[np.ndarray], basis: _Basis,
+                 thresholds: dict[str, float]) -> list[dict[str, float]]:
+    """Error maxima over every sample of the span for each fit of ``coeffs`` (same span, any
+    degrees), by chunks of consecutive samples (small temporaries that stay in cache;
+    consecutive chunks share one sample so that every step is in one chunk).  With a single fit,
+    stops at the first chunk that fails (the maxima are then those found so far)."""
+    width = max(c.shape[1] for c in coeffs)
+    stacked = np.zeros((len(coeffs), profile.n_components, width))
+    for i, c in enumerate(coeffs):
+        stacked[i, :, :c.shape[1]] = c
+    maxima = {key: np.zeros(len(coeffs)) for key in thresholds}
+    for start, _, rows in basis.chunks(0, span.n_intervals + 1, overlap=1):
+        chunk = _errors(profile, span.first + start, stacked @ rows[:width])
+        for key, values in chunk.items():
+            np.maximum(maxima[key], values, out=maxima[key])
+        if len(coeffs) == 1 and not all(maxima[k][0] < thresholds[k] for k in thresholds):
+            break
+    return [{key: float(values[i]) for key, values in maxima.items()} for i in range(len(coeffs))]
+
+
+def _passes(errors: dict[str, float], thresholds: dict[str, float]) -> bool:
+    # §5.2.4.3 step 3: the test fails when an error maximum reaches its threshold.
+    return all(errors[key] < thresholds[key] for key in thresholds)
+
+
+def _probe_pairs(n_intervals: int) -> np.ndarray:
+    """Span-relative step starts probed first: both ends (where least-squares errors peak) and a
+    few evenly spaced ones."""
+    inner = np.linspace(0, n_intervals - 1, _PROBE_SAMPLES + 2).round().astype(np.intp)
+    return np.unique(np.concatenate([[0, 1, n_intervals - 2, n_intervals - 1], inner]).clip(
+        0, n_intervals - 1))
+
+
+def _truncate1750(x: np.ndarray) -> np.ndarray:
+    """:func:`fvalue1750` of an array, with a fast path for the usual coefficients.
+
+    fvalue1750 is ``floor(m 2^23) 2^(E - 23)`` for ``x = m 2^E`` (algorithms.mil1750a); that is
+    computed directly when every element is finite and its exponent far from the 1750A limits
+    (no overflow or underflow rule applies), else fvalue1750 itself decides (and raises).
+    """
+    magnitude = np.abs(x)
+    if (np.isfinite(x).all() and magnitude.max(initial=0.0) < _FAST_1750_MAX
+            and magnitude[magnitude > 0].min(initial=1.0) > _FAST_1750_MIN):
+        mantissa, exponent = np.frexp(x)
+        return np.ldexp(np.floor(np.ldexp(mantissa, 23)), exponent - 23)
+    return fvalue1750(x)
+
+
+# ---------------------------------------------------------------- seed procedures
+
+def _fits(profile: Profile, span: Span, degrees) -> tuple[list[np.ndarray], _Basis]:
+    """Truncated coefficients (C, d+1) of the span for each degree d, and its basis."""
+    basis = profile._bases.get(span.n_intervals)
+    top = max(degrees)
+    # (H^T M)^T for the highest degree; lower degrees use its leading columns (T_0..T_d).
+    rhs = np.zeros((profile.n_components, top + 1))
+    for start, stop, rows in basis.chunks(0, span.n_intervals + 1):
+        rhs += profile.values_t[:, span.first + start:span.first + stop] @ rows[:top + 1].T
+    # §5.2.4.7 step 4: coeff = fvalue1750((H^T H)^-1 H^T M), through the cached factor.
+    return [_truncate1750(rhs[:, :d + 1] @ basis.gram_inv[d]) for d in degrees], basis
+
+
+def segment_interpolation(profile: Profile, span: Span, degree: int) -> tuple[np.ndarray, np.ndarray]:
+    """§5.2.4.7: least-squares Chebyshev fit of the span, coefficients truncated to 1750A.
+
+    Parameters
+    ----------
+    profile : Profile
+    span : Span
+        At least ``degree + 1`` samples.
+    degree : int
+        Degree of the fit.
+
+    Returns
+    -------
+    coeff : ndarray, shape (components, degree + 1)
+        ``fvalue1750((H^T H)^-1 H^T M)`` per component.
+    m_exp : ndarray, shape (span samples, components)
+        ``H coeff``: the expansion at the span samples (from the truncated coefficients).
+    """
+    _check_span(profile, span, degree)
+    (coeff,), basis = _fits(profile, span, [degree])
+    m_exp = np.concatenate([coeff @ rows[:degree + 1] for _, _, rows in
+                            basis.chunks(0, span.n_intervals + 1)], axis=1)
+    return coeff, m_exp.T
+
+
+def _segment_tests(profile: Profile, span: Span, degrees,
+                   constraints: Constraints) -> list[_TestResult]:
+    """segment_test of one span at several degrees (evaluated together)."""
+    coeffs, basis = _fits(profile, span, degrees)
+    thresholds = constraints.thresholds(profile.kind)
+    if len(coeffs) == 1 and span.n_intervals > _PROBE_MIN_STEPS:
+        probe = _probe_errors(profile, span, coeffs[0], basis, _probe_pairs(span.n_intervals))
+        if not _passes(probe, thresholds):
+            return [_TestResult(False, coeffs[0], probe)]
+    return [_TestResult(_passes(errors, thresholds), coeff, errors) for coeff, errors in
+            zip(coeffs, _span_errors(profile, span, coeffs, basis, thresholds))]
+
+
+def _segment_test(profile: Profile, span: Span, degree: int,
+                  constraints: Constraints) -> _TestResult:
+    return _segment_tests(profile, span, [degree], constraints)[0]
+
+
+def segment_test(profile: Profile, span: Span, degree: int, constraints: Constraints) -> bool:
+    """§5.2.4.3: does a degree ``degree`` fit of the span meet every threshold at every sample?
+
+    The fit is :func:`segment_interpolation`'s (1750A-truncated coefficients); the errors are
+    those of the module docstring, and the test fails as soon as one maximum is ``>=`` its
+    threshold.
+    """
+    _check_span(profile, span, degree)
+    return _segment_test(profile, span, degree, constraints).passed
+
+
+def grd_guid_flag(profile: Profile, span: Span, acc_limit: float) -> tuple[bool, float]:
+    """§5.2.4.8: feed-forward torque flag of a guidance segment.
+
+    Returns
+    -------
+    is_acceleration_computed : bool
+        ``acc_max >= acc_limit``.
+    acc_max : float, rad/s^2
+        Largest ``|(2/dt^2) vec(Q_k+1^-1 Q_k+2 - Q_k^-1 Q_k+1)|`` over the span's sample triples
+        (the norm: the seed's signed MAX misses decelerations, line 1616).
+    """
+    if profile.kind != "guidance":
+        raise AlgorithmInputError(
+            f"grd_guid_flag: expected a guidance profile, got kind {profile.kind!r}")
+    triples = profile.acc_norm[span.first:max(span.first, span.last - 1)]
+    acc_max = float(triples.max()) if triples.size else 0.0
+    return bool(acc_max >= acc_limit), acc_max
+
+
+def _segment_order(profile: Profile, span: Span, max_order: int, constraints: Constraints,
+                   tested: _TestResult | None = None) -> Segment:
+    best = tested if tested is not None else _segment_test(profile, span, max_order, constraints)
+    if not best.passed:
+        raise AlgorithmInputError(
+            f"segment_order: the span {profile.describe(span)} does not meet the thresholds at "
+            f"max_order = {max_order} ({_worst(best.errors, constraints, profile.kind)}); "
+            "segment it with fit_segments")
+    lower = range(max_order - 1, MIN_DEGREE - 1, -1)
+    if span.n_intervals <= _BATCH_MAX_STEPS:
+        # Short span: all the lower degrees at once (numpy call overhead dominates); the scan
+        # below reads the results in the seed's order, so the degree is the same.
+        batch = _segment_tests(profile, span, list(lower), constraints)
+        results = dict(zip(lower, batch))
+    else:
+        results = None
+    # Seed slip (§5.2.4.4, line 1363): "While segment_test(segment, d) and d > 1" stops at d = 1
+    # with degree = d + 1 = 2 even when degree 1 passes; iterate while d >= MIN_DEGREE instead.
+    d = max_order - 1
+    while d >= MIN_DEGREE:
+        result = results[d] if results is not None else _segment_test(profile, span, d, constraints)
+        if not result.passed:
+            break
+        best = result
+        d -= 1
+    degree = d + 1
+    coefficients = best.coefficients
+    coefficients.setflags(write=False)
+    flag, acc_max = (grd_guid_flag(profile, span, constraints.acc_limit)
+                     if profile.kind == "guidance" else (None, None))
+    return Segment(start=float(profile.times[span.first]), end=float(profile.times[span.last]),
+                   degree=degree, coefficients=coefficients, max_errors=dict(best.errors),
+                   accel_flag=flag, acc_max=acc_max)
+
+
+def segment_order(profile: Profile, span: Span, max_order: int,
+                  constraints: Constraints) -> Segment:
+    """§5.2.4.4: the lowest degree (≥ :data:`MIN_DEGREE`) meeting the thresholds, going down from
+    ``max_order`` and stopping at the first failure, with its coefficients and, for guidance, the
+    :func:`grd_guid_flag`.  The span must pass :func:`segment_test` at ``max_order``."""
+    _check_max_order(max_order)
+    _check_span(profile, span, max_order)
+    return _segment_order(profile, span, max_order, constraints)
+
+
+_ERROR_NAMES = {"earth_direction_rad": "Earth direction error", "sun_direction_rad":
+                "Sun direction error", "pointing_rad": "pointing error", "rate_rad_s": "rate error"}
+
+
+def _worst(errors: dict[str, float], constraints: Constraints, kind: str) -> str:
+    """The error that exceeds its threshold the most, for messages."""
+    thresholds = constraints.thresholds(kind)
+    key = max(thresholds, key=lambda k: errors[k] / thresholds[k])
+    name = ERROR_KEYS[kind][key]
+    return (f"{_ERROR_NAMES[key]} {errors[key]:.3g} {_UNITS[name]} >= {name} = "
+            f"{thresholds[key]:.3g} {_UNITS[name]}")
+
+
+def _dichotomy(profile: Profile, span: Span, failed: _TestResult, nb_max: int, max_order: int,
+               constraints: Constraints, counter: list[int]) -> Iterator[tuple[Span, _TestResult]]:
+    """§5.2.4.5 as a generator: the segments that pass, in chronological order, each with its
+    test at max_order.  ``span`` failed that test (``failed``); ``counter[0]`` is nb_iterations."""
+    # Step 2 (before the split, which cannot fail): count the iteration.
+    counter[0] += 1
+    # Seed slip (§5.2.4.5, line 1430): "If nb_iteration >= nb_max" allows only nb_max - 1
+    # iterations; §5.2.4.1 performs "up to nb_max iterations".
+    if counter[0] > nb_max:
+        raise AlgorithmInputError(
+            f"dichotomy has failed: the span {profile.describe(span)} did not converge within "
+            f"nb_max = {nb_max} dichotomy iterations ({_worst(failed.errors, constraints, profile.kind)} "
+            f"at degree {max_order}): {_ADVICE}, or increase nb_max (seed 000 §5.2.4.2)")
+    # Step 1: two halves of equal size.  Seed slip (§5.2.4.5, lines 1418-1420): M_1 = M(1:n_1),
+    # M_2 = M(n_1:n) drop the sample at t_1 from seg_1 and shift seg_2 one sample early; each half
+    # holds the samples of its own time span, t_1 in both.
+    n1 = span.n_intervals // 2
+    if n1 < max_order:
+        raise AlgorithmInputError(
+            f"dichotomy has failed: the span {profile.describe(span)} does not meet the thresholds "
+            f"({_worst(failed.errors, constraints, profile.kind)} at degree {max_order}) and "
+            f"cannot be halved into segments of at least max_order + 1 = {max_order + 1} "
+            "samples: the profile is not smooth at this sampling there (a step in rate or "
+            f"acceleration?); {_ADVICE}, or sample the profile more densely")
+    middle = span.first + n1
+    for half in (Span(span.first, middle), Span(middle, span.last)):
+        # Step 3: keep a half that passes, split again one that does not.
+        result = _segment_test(profile, half, max_order, constraints)
+        if result.passed:
+            yield half, result
+        else:
+            yield from _dichotomy(profile, half, result, nb_max, max_order, constraints, counter)
+
+
+def segment_dichotomy(profile: Profile, span: Span, nb_max: int, max_order: int,
+                      constraints: Constraints) -> list[Span]:
+    """§5.2.4.5: halve the span recursively until every piece passes :func:`segment_test` at
+    ``max_order``.
+
+    Returns
+    -------
+    list of Span
+        ``segments_list``, chronological, contiguous (each shares its last sample with the next).
+        A span that already passes is returned alone.
+
+    Raises
+    ------
+    AlgorithmInputError
+        More than ``nb_max`` iterations (the seed's ``success = FALSE``), or a failing span too
+        short to be halved into two fits of ``max_order + 1`` samples; the message names the span.
+    """
+    _check_max_order(max_order)
+    _check_nb_max(nb_max)
+    _check_span(profile, span, max_order)
+    first = _segment_test(profile, span, max_order, constraints)
+    if first.passed:
+        return [span]
+    return [s for s, _ in _dichotomy(profile, span, first, nb_max, max_order, constraints, [0])]
+
+
+def _reassembly(profile: Profile, leaves: Iterable[tuple[Span, _TestResult]], max_order: int,
+                constraints: Constraints) -> Iterator[tuple[Span, _TestResult]]:
+    """§5.2.4.6 as a generator over chronological, contiguous (span, test) pairs.
+
+    The seed's indices: ``reference`` is the concatenation of seg_i..seg_i+k-1 (its
+    ``prev_segment``), the next leaf is seg_i+k.  A concatenation that passes grows
+    (``k = k + 1``); one that fails emits ``reference`` and restarts from the leaf
+    (``i = i + k; k = 1``).  After the last leaf, ``reference`` is emitted: it is either the
+    concatenation reaching seg_nb_segments_list (the seed's ``i + k >= nb_segments_list`` branch)
+    or that last segment left alone.
+    """
+    iterator = iter(leaves)
+    reference = next(iterator, None)
+    if reference is None:
+        return
+    for leaf in iterator:
+        if leaf[0].first != reference[0].last:
+            raise AlgorithmInputError(
+                f"segment_reassembly: expected contiguous segments, got one ending at sample "
+                f"{reference[0].last} followed by one starting at sample {leaf[0].first}")
+        current = Span(reference[0].first, leaf[0].last)
+        result = _segment_test(profile, current, max_order, constraints)
+        if result.passed:
+            reference = (current, result)
+        else:
+            yield reference
+            reference = leaf
+    # Seed slip (§5.2.4.6, line 1536): Step 3 tests "i = nb_segments" (the number of final
+    # segments); the isolated last segment is the case i = nb_segments_list, and with the
+    # printed test it would be dropped.  Here it is the `reference = leaf` left by the loop.
+    yield reference
+
+
+def segment_reassembly(profile: Profile, segments_list: Iterable[Span], max_order: int,
+                       constraints: Constraints) -> list[Span]:
+    """§5.2.4.6: concatenate successive segments as long as the concatenation passes
+    :func:`segment_test` at ``max_order``.
+
+    Parameters
+    ----------
+    segments_list : iterable of Span
+        Chronological and contiguous (``first`` of one is ``last`` of the previous), each passing.
+
+    Returns
+    -------
+    list of Span
+        ``final_segments_list``, covering the same samples.
+    """
+    _check_max_order(max_order)
+    leaves = []
+    for span in segments_list:
+        _check_span(profile, span, max_order)
+        leaves.append((span, _segment_test(profile, span, max_order, constraints)))
+    return [s for s, _ in _reassembly(profile, leaves, max_order, constraints)]
+
+
+# ---------------------------------------------------------------- main processing
+
+def fit_segments(times, values, kind: str, max_order: int = MAX_ORDER_LIMIT,
+                 nb_max: int = NB_MAX_DEFAULT, thd_earth: float = THD_EARTH_DEFAULT,
+                 thd_sun: float = THD_SUN_DEFAULT, thd_angle: float = THD_ANGLE_DEFAULT,
+                 thd_rate: float = THD_RATE_DEFAULT, acc_limit: float = ACC_LIMIT_DEFAULT,
+                 progress: Callable[[float, float], object] | None = None) -> tuple[Segment, ...]:
+    """Seed 000 §5.2.4.2 main processing: Chebyshev segments of an ephemerides or guidance profile.
+
+    Step 2 tests the whole profile at ``max_order``; if it fails, step 3 splits it by
+    :func:`segment_dichotomy`, step 4 merges the pieces back by :func:`segment_reassembly`, and
+    step 5 gives every segment its lowest degree by :func:`segment_order`.  The three run as one
+    chronological stream (same result as one after the other), which is what ``progress`` follows.
+
+    Parameters
+    ----------
+    times : array_like, shape (N,), s
+        Uniform grid, strictly increasing, ``N >= max_order + 1``.
+    values : array_like, shape (N, 6) or (N, 4)
+        ``kind="ephemeris"``: Earth->S/C then Sun->S/C positions, km.
+        ``kind="guidance"``: unit attitude quaternions, scalar first, without sign jumps.
+    kind : {"ephemeris", "guidance"}
+    max_order : int, 1..7
+        Highest degree (flight software limit 7).
+    nb_max : int
+        Most dichotomy iterations (each one halves a failing span); default 1000 (not in the seed).
+    thd_earth, thd_sun : float, rad
+        Direction thresholds (ephemeris), default 0.01 deg.
+    thd_angle : float, rad
+        Pointing threshold (guidance), default 0.01 deg.
+    thd_rate : float, rad/s
+        Rate threshold (guidance), default 1e-4 deg/s.
+    acc_limit : float, rad/s^2
+        Feed-forward torque acceleration limit (guidance), default 3e-5.
+    progress : callable(done_seconds, total_seconds), optional
+        Called as the profile is processed, ``done_seconds`` rising from 0 to
+        ``total_seconds = times[-1] - times[0]``.
+
+    Returns
+    -------
+    tuple of Segment
+        Chronological, contiguous, covering ``[times[0], times[-1]]``; each meets every threshold
+        at every sample when evaluated from its 1750A coefficients.
+
+    Raises
+    ------
+    AlgorithmInputError
+        Bad input (shape, NaN, non-monotonic or non-uniform times, non-unit quaternions, too few
+        samples, bad parameters), or a dichotomy that does not converge (message: the span, the
+        error, and the seed's advice to split the initial profile or release the thresholds).
+    """
+    _check_max_order(max_order)
+    _check_nb_max(nb_max)
+    if progress is not None and not callable(progress):
+        raise AlgorithmInputError(
+            f"progress: expected a callable(done_seconds, total_seconds) or None, got "
+            f"{type(progress).__name__}")
+    constraints = Constraints(thd_earth=thd_earth, thd_sun=thd_sun, thd_angle=thd_angle,
+                              thd_rate=thd_rate, acc_limit=acc_limit)
+    profile = Profile(times, values, kind, min_samples=max_order + 1)
+    t0 = float(profile.times[0])
+    total = float(profile.times[-1]) - t0
+
+    def report(done: float) -> None:
+        if progress is not None:
+            progress(done, total)
+
+    report(0.0)
+    whole = profile.span
+    first = _segment_test(profile, whole, max_order, constraints)  # step 2
+    if first.passed:
+        final: Iterable[tuple[Span, _TestResult]] = [(whole, first)]
+    else:
+        def reported(leaves):
+            for leaf in leaves:
+                report(float(profile.times[leaf[0].last]) - t0)
+                yield leaf
+
+        leaves = _dichotomy(profile, whole, first, nb_max, max_order, constraints, [0])  # step 3
+        final = _reassembly(profile, reported(leaves), max_order, constraints)  # step 4
+    segments = tuple(_segment_order(profile, span, max_order, constraints, tested)  # step 5
+                     for span, tested in final)
+    report(total)
+    return segments
+
+
+# ---------------------------------------------------------------- evaluation
+
+def _check_segment(segment) -> None:
+    if not isinstance(segment, Segment):
+        raise AlgorithmInputError(
+            f"segment: expected a Segment (from fit_segments), got {type(segment).__name__}")
+
+
+def evaluate_segment(segment: Segment, t) -> np.ndarray:
+    """Components of a segment at times ``t``: ``chebval(tau, coefficients[i])`` per component.
+
+    Parameters
+    ----------
+    segment : Segment
+    t : float or array_like, shape (M,), s
+        Within ``[segment.start, segment.end]``.
+
+    Returns
+    -------
+    ndarray, shape (components,) or (M, components)
+        The expansion (km for ephemerides; a quaternion, not normalised, for guidance).
+    """
+    _check_segment(segment)
+    tt = np.asarray(t, dtype=float)
+    if tt.ndim > 1:
+        raise AlgorithmInputError(f"t: expected a time or shape (M,) in s, got shape {tt.shape}")
+    length = segment.end - segment.start
+    slack = 1e-9 * length
+    outside = ~((tt >= segment.start - slack) & (tt <= segment.end + slack))
+    if np.any(outside):
+        bad = float(np.atleast_1d(tt)[np.atleast_1d(outside)][0])
+        raise AlgorithmInputError(
+            f"t: expected times within the segment [{_fmt_time(segment.start)}, "
+            f"{_fmt_time(segment.end)}] s, got {bad!r} s (evaluate the segment that covers it)")
+    tau = (2.0 * (tt - segment.start) - length) / length
+    return np.moveaxis(npcheb.chebval(tau, segment.coefficients.T), 0, -1)
+
+
+def segment_errors(segment: Segment, times, values, kind: str) -> dict[str, float]:
+    """Error maxima of a segment against profile samples, as :func:`segment_test` computes them.
+
+    Parameters
+    ----------
+    segment : Segment
+    times : array_like, shape (M,), s
+        Uniform, within the segment (typically its samples), ``M >= 2``.
+    values : array_like, shape (M, 6) or (M, 4)
+        The true profile at ``times``.
+    kind : {"ephemeris", "guidance"}
+
+    Returns
+    -------
+    dict
+        The keys of ``ERROR_KEYS[kind]``; the segment is within the thresholds iff each value is
+        below its threshold.
+    """
+    _check_segment(segment)
+    profile = Profile(times, values, kind)
+    if segment.coefficients.shape[0] != profile.n_components:
+        raise AlgorithmInputError(
+            f"segment: expected a {kind} segment ({profile.n_components} components), got "
+            f"{segment.coefficients.shape[0]} components")
+    fitted = evaluate_segment(segment, profile.times).T
+    return {key: float(value[0]) for key, value in _errors(profile, 0, fitted[None]).items()}
+
+
+# ---------------------------------------------------------------- parameter checks
+
+def _check_max_order(max_order) -> None:
+    if (isinstance(max_order, (bool, np.bool_)) or not isinstance(max_order, numbers.Integral)
+            or not MIN_DEGREE <= max_order <= MAX_ORDER_LIMIT):
+        raise AlgorithmInputError(
+            f"max_order: expected an integer in [{MIN_DEGREE}, {MAX_ORDER_LIMIT}] (flight "
+            f"software limit {MAX_ORDER_LIMIT}), got {max_order!r}")
+
+
+def _check_nb_max(nb_max) -> None:
+    if (isinstance(nb_max, (bool, np.bool_)) or not isinstance(nb_max, numbers.Integral)
+            or nb_max < 0):
+        raise AlgorithmInputError(
+            f"nb_max: expected a non-negative integer (most dichotomy iterations), got {nb_max!r}")
+
+
+def _check_span(profile: Profile, span, degree: int) -> None:
+    if not (isinstance(span, tuple) and len(span) == 2
+            and all(isinstance(i, numbers.Integral) for i in span)
+            and 0 <= span[0] < span[1] < profile.times.size):
+        raise AlgorithmInputError(
+            f"span: expected Span(first, last) with 0 <= first < last < {profile.times.size}, "
+            f"got {span!r}")
+    if span[1] - span[0] < degree:
+        raise AlgorithmInputError(
+            f"span: a degree {degree} fit needs at least {degree + 1} samples, got "
+            f"{span[1] - span[0] + 1} in {profile.describe(Span(*span))}")

@@ -1,0 +1,196 @@
+"""Benchmark: Chebyshev segmentation (seed 000 §5) against the as-written baseline, same run.
+
+    .venv/bin/python bench/bench_chebyshev.py                   # one year at 60 s, both
+    .venv/bin/python bench/bench_chebyshev.py --baseline-days 30   # baseline on 30 days only
+
+Ephemerides: one year sampled every 60 s (525,600 x 6), synthetic, from two heliocentric
+Keplerian ellipses (the S/C on a 1.2 au, e = 0.2 orbit passing 1.5e6 km from the Earth at day
+180; the Earth on its 1 au, e = 0.0167 orbit): Earth->S/C = S/C - Earth, Sun->S/C = S/C, km.
+Default thresholds (0.01 deg).  Guidance: a day of slews at 1 s (86,400 x 4), rotations about
+changing axes with cycloidal rate ramps, default thresholds.
+
+For each profile, ``algorithms.chebyshev.fit_segments`` and ``bench/chebyshev_baseline.py`` run on
+the same arc; the script prints both times and their ratio (baseline / fast), and asserts that
+the segments are identical: same boundaries, degrees and flags, bit-identical coefficients.  With
+``--baseline-days`` the ratio is measured on that shorter arc and the fast implementation then
+runs alone on the full year.  A progress bar is drawn on stderr when it is a terminal.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from algorithms import chebyshev  # noqa: E402
+from bench import chebyshev_baseline  # noqa: E402
+
+AU_KM = 149_597_870.7
+MU_SUN_KM3_S2 = 1.32712440018e11
+DAY_S = 86400.0
+EARTH = {"a": 1.0 * AU_KM, "e": 0.0167, "inc": 0.0, "node": 0.0, "argp": 1.8, "m0": 0.0}
+TARGET_RATIO = 20.0
+
+
+# ---------------------------------------------------------------- synthetic profiles
+
+def kepler_km(t_s, a, e, inc, node, argp, m0):
+    """Heliocentric positions (N, 3) km of a Keplerian ellipse (mean anomaly m0 at t = 0)."""
+    mean = m0 + np.sqrt(MU_SUN_KM3_S2 / a**3) * np.asarray(t_s, dtype=float)
+    ecc = mean.copy()
+    for _ in range(12):  # Newton on Kepler's equation E - e sin E = M
+        ecc -= (ecc - e * np.sin(ecc) - mean) / (1.0 - e * np.cos(ecc))
+    cn, sn, ci, si, cw, sw = (np.cos(node), np.sin(node), np.cos(inc), np.sin(inc),
+                              np.cos(argp), np.sin(argp))
+    p_axis = np.array([cn * cw - sn * sw * ci, sn * cw + cn * sw * ci, sw * si])
+    q_axis = np.array([-cn * sw - sn * cw * ci, -sn * sw + cn * cw * ci, cw * si])
+    return (np.outer(a * (np.cos(ecc) - e), p_axis)
+            + np.outer(a * np.sqrt(1.0 - e * e) * np.sin(ecc), q_axis))
+
+
+def spacecraft_elements(t_ca_s, a=1.2 * AU_KM, e=0.2, inc=0.02, u_ca=np.pi / 6):
+    """Elements of an S/C ellipse crossing the Earth's orbit where the Earth is at t_ca_s,
+    missing it out of plane by about r sin(inc) sin(u_ca) (1.5e6 km)."""
+    earth = kepler_km([t_ca_s], **EARTH)[0]
+    r1 = np.linalg.norm(earth)
+    nu1 = np.arccos((a * (1 - e * e) / r1 - 1) / e)
+    ecc1 = 2 * np.arctan(np.sqrt((1 - e) / (1 + e)) * np.tan(nu1 / 2))
+    m1 = ecc1 - e * np.sin(ecc1)
+    return {"a": a, "e": e, "inc": inc, "node": np.arctan2(earth[1], earth[0]) - u_ca,
+            "argp": u_ca - nu1, "m0": m1 - np.sqrt(MU_SUN_KM3_S2 / a**3) * t_ca_s}
+
+
+def ephemerides_profile(days: float, dt_s: float = 60.0, t_ca_s: float = 180 * DAY_S):
+    """(times, values (N, 6) km): Earth->S/C then Sun->S/C."""
+    t = np.arange(int(round(days * DAY_S / dt_s))) * dt_s
+    sc = kepler_km(t, **spacecraft_elements(t_ca_s))
+    return t, np.hstack([sc - kepler_km(t, **EARTH), sc])
+
+
+def _qmul(p, q):
+    p0, pv, q0, qv = p[..., :1], p[..., 1:], q[..., :1], q[..., 1:]
+    return np.concatenate([p0 * q0 - np.sum(pv * qv, -1, keepdims=True),
+                           p0 * qv + q0 * pv + np.cross(pv, qv)], -1)
+
+
+def guidance_profile(hours: float, dt_s: float = 1.0, slew_s: float = 900.0, ramp_s: float = 120.0,
+                     rate_rad_s: float = 2e-3, seed: int = 5):
+    """(times, quaternions (N, 4)): back-to-back slews about random axes, each with cycloidal
+    rate ramps (rate and acceleration continuous)."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(int(round(hours * 3600 / dt_s)) + 1) * dt_s
+    q = np.empty((t.size, 4))
+    attitude = np.array([1.0, 0.0, 0.0, 0.0])
+    for start in np.arange(0.0, t[-1] + slew_s, slew_s):
+        inside = (t >= start) & (t <= start + slew_s)
+        s = t[inside] - start
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        up, down = s < ramp_s, s > slew_s - ramp_s
+        angle = rate_rad_s * (ramp_s / 2 + (s - ramp_s))
+        x = 2 * np.pi * s[up] / ramp_s
+        angle[up] = rate_rad_s * (s[up] ** 2 / (2 * ramp_s) + ramp_s / (4 * np.pi**2) * (np.cos(x) - 1))
+        r = slew_s - s[down]
+        x = 2 * np.pi * r / ramp_s
+        angle[down] = rate_rad_s * (slew_s - ramp_s) - rate_rad_s * (
+            r**2 / (2 * ramp_s) + ramp_s / (4 * np.pi**2) * (np.cos(x) - 1))
+        step = np.concatenate([np.cos(angle / 2)[:, None], np.sin(angle / 2)[:, None] * axis], 1)
+        q[inside] = _qmul(np.broadcast_to(attitude, step.shape), step)
+        attitude = _qmul(attitude, np.concatenate(
+            [[np.cos(rate_rad_s * (slew_s - ramp_s) / 2)], np.sin(rate_rad_s * (slew_s - ramp_s) / 2) * axis]))
+    return t, q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+# ---------------------------------------------------------------- running and comparing
+
+class ProgressBar:
+    """``callable(done_seconds, total_seconds)`` drawing ``label [#####.....]  45%`` on stderr."""
+
+    def __init__(self, label: str):
+        self.label = label
+        self.enabled = sys.stderr.isatty()
+        self.last = -1
+
+    def __call__(self, done: float, total: float) -> None:
+        if not self.enabled:
+            return
+        percent = int(100 * done / total) if total > 0 else 100
+        if percent == self.last:
+            return
+        self.last = percent
+        bar = "#" * (percent // 4) + "." * (25 - percent // 4)
+        sys.stderr.write(f"\r  {self.label:<34} [{bar}] {percent:3d}%")
+        if percent >= 100:
+            sys.stderr.write("\r" + " " * 72 + "\r")
+        sys.stderr.flush()
+
+
+def timed(label: str, function, *args, **kwargs):
+    bar = ProgressBar(label)
+    start = time.perf_counter()
+    result = function(*args, progress=bar, **kwargs)
+    elapsed = time.perf_counter() - start
+    bar(1.0, 1.0)
+    return result, elapsed
+
+
+def compare(fast, baseline) -> str:
+    """Assert identical segments; returns a one-line summary."""
+    assert len(fast) == len(baseline), f"{len(fast)} fast segments, {len(baseline)} baseline"
+    differing = 0
+    for i, (f, b) in enumerate(zip(fast, baseline)):
+        assert (f.start, f.end, f.degree) == (b["start"], b["end"], b["degree"]), \
+            f"segment {i}: fast {(f.start, f.end, f.degree)}, baseline {(b['start'], b['end'], b['degree'])}"
+        assert f.accel_flag == b["accel_flag"], f"segment {i}: accel_flag differs"
+        differing += int(np.count_nonzero(f.coefficients != b["coefficients"]))
+    assert differing == 0, f"{differing} coefficients differ"
+    degrees = [s.degree for s in fast]
+    return (f"{len(fast)} segments, degrees {min(degrees)}..{max(degrees)}: identical boundaries, "
+            "degrees, flags and coefficients")
+
+
+def run_pair(name: str, times, values, kind: str) -> float:
+    size = f"{times.size:,} x {values.shape[1]}"
+    fast, t_fast = timed(f"{name} fast", chebyshev.fit_segments, times, values, kind)
+    base, t_base = timed(f"{name} baseline", chebyshev_baseline.fit_segments, times, values, kind)
+    print(f"{name} ({size}): baseline {t_base:.2f} s, fast {t_fast:.3f} s, "
+          f"ratio {t_base / t_fast:.1f}x")
+    print(f"  {compare(fast, base)}")
+    return t_base / t_fast
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--days", type=float, default=365.0, help="ephemerides arc (days)")
+    parser.add_argument("--baseline-days", type=float, default=None,
+                        help="run the baseline on this shorter arc (default: the whole arc)")
+    parser.add_argument("--guidance-hours", type=float, default=24.0,
+                        help="guidance profile length (hours, 0 to skip)")
+    args = parser.parse_args(argv)
+
+    times, values = ephemerides_profile(args.days)
+    ratios = []
+    if args.baseline_days is None:
+        ratios.append(run_pair(f"ephemerides {args.days:g} days at 60 s", times, values, "ephemeris"))
+    else:
+        short = int(round(args.baseline_days * DAY_S / 60.0))
+        ratios.append(run_pair(f"ephemerides {args.baseline_days:g} days at 60 s", times[:short],
+                               values[:short], "ephemeris"))
+        segments, elapsed = timed("ephemerides fast, whole arc", chebyshev.fit_segments, times,
+                                  values, "ephemeris")
+        print(f"ephemerides {args.days:g} days at 60 s ({times.size:,} x 6): fast alone "
+              f"{elapsed:.3f} s, {len(segments)} segments")
+    if args.guidance_hours > 0:
+        t_g, q_g = guidance_profile(args.guidance_hours)
+        ratios.append(run_pair(f"guidance {args.guidance_hours:g} h at 1 s", t_g, q_g, "guidance"))
+    verdict = "met" if min(ratios) >= TARGET_RATIO else "NOT met"
+    print(f"target >= {TARGET_RATIO:g}x: {verdict} (lowest ratio {min(ratios):.1f}x)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
