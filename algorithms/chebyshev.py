@@ -75,13 +75,16 @@ Corrections to the seed's pseudo-code (each marked ``Seed slip`` where it is app
 
 Speed
 -----
-The bases ``H`` depend only on the number of samples of a segment (uniform grid), so each is built
-once, with the Cholesky factor of ``H^T H`` from a QR of ``H``, and shared by every fit of that
-length and every degree (``T_0..T_d`` are the first ``d + 1`` columns, and the leading block of
-``R`` factors the leading block of ``H^T H``).  A fit is then two small matrix products; errors
-are computed for all samples at once, after a cheap probe of a few samples (the ends of a segment,
-where least-squares errors peak) that settles most failing tests.  ``cond(H)`` is below 4 for
-degree 7 on any uniform grid, so solving with ``R^T R`` loses nothing against the 1750A
+On a uniform grid the basis ``H`` of a segment depends only on its number of samples: it is built
+once per length, with the Cholesky factor of ``H^T H`` (``T_0..T_d`` are the first ``d + 1``
+columns of the degree-7 basis and the leading block of the factor serves degree d), so a fit is
+two small matrix products.  Errors are computed for all samples at once: long spans by chunks
+(after a probe of a few samples, the ends of the span where least-squares errors peak, which
+settles most failing tests), short spans many at a time -- the dichotomy tests a whole level of
+halves together (breadth first: same segments as the seed's depth-first recursion), the
+reassembly tests every pair of adjacent pieces ahead of its greedy scan, and segment_order tests
+all lower degrees of all segments of one length together.  ``cond(H)`` is below 4 for degree 7 on
+any uniform grid, so the normal matrix costs about one digit of float64, far below the 1750A
 truncation (relative 2^-23).
 """
 from __future__ import annotations
@@ -146,13 +149,16 @@ _BASES_CACHE_ENTRIES = 4096
 _PROBE_SAMPLES = 30
 # Sample steps per chunk of the full error computation (64 KiB temporaries).
 _CHUNK_STEPS = 8192
-# Spans longer than this are probed before the full error computation.
-_PROBE_MIN_STEPS = 2048
-# segment_order tests all the lower degrees of a span at once up to this length.
+# Spans up to this length are tested many at a time (one array per batch); longer ones one at a
+# time, by chunks, after a probe.
 _BATCH_MAX_STEPS = 2048
+# Largest array of fitted values in one batch (float64 elements, 512 KiB: temporaries stay in cache).
+_BATCH_MAX_VALUES = 2**16
 # Magnitudes between these bounds take the fast path of _truncate1750 (1750A: 2^-129..2^127).
 _FAST_1750_MIN = 2.0**-120
 _FAST_1750_MAX = 2.0**120
+# Quaternion products over at most this many quaternions use one einsum.
+_EINSUM_MAX_SAMPLES = 512
 
 
 # ---------------------------------------------------------------- records
@@ -250,6 +256,7 @@ class _TestResult:
 
 
 # ---------------------------------------------------------------- quaternion rows
+# ---------------------------------------------------------------- quaternion rows
 
 def _conj_mul_vec(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Scalar (..., m) and vector (..., 3, m) parts of ``conj(p) ⊗ q`` (Hamilton, scalar first)
@@ -269,11 +276,35 @@ def _norm2(x: np.ndarray) -> np.ndarray:
     return np.einsum("...ij,...ij->...j", x, x)
 
 
+def _conj_mul(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """``conj(p) ⊗ q`` (..., 4, m) for rows p, q (..., 4, m): one einsum for short rows, the
+    explicit products (fewer operations) for long ones."""
+    if max(p.size, q.size) <= 4 * _EINSUM_MAX_SAMPLES:
+        return np.einsum("ijk,...jn,...kn->...in", _CONJ_PRODUCT, p, q)
+    scalar, vec = _conj_mul_vec(p, q)
+    return np.concatenate([scalar[..., None, :], vec], axis=-2)
+
+
 def _step_rates(q: np.ndarray, dt: float) -> np.ndarray:
     """``(2/dt) vec(q_k^-1 q_k+1)`` for rows q (..., 4, m) -> (..., 3, m - 1), q of any norm
     (``q^-1 = conj(q) / |q|^2``)."""
-    _, vec = _conj_mul_vec(q[..., :-1], q[..., 1:])
+    vec = _conj_mul(q[..., :-1], q[..., 1:])[..., 1:, :]
     return vec * ((2.0 / dt) / _norm2(q[..., :-1]))[..., None, :]
+
+
+def _conj_product_tensor() -> np.ndarray:
+    """G with ``(conj(p) ⊗ q)_i = sum_jk G_ijk p_j q_k``."""
+    tensor = np.zeros((4, 4, 4))
+    for j in range(4):
+        for k in range(4):
+            p, q = np.zeros((4, 1)), np.zeros((4, 1))
+            p[j], q[k] = 1.0, 1.0
+            scalar, vec = _conj_mul_vec(p, q)
+            tensor[0, j, k], tensor[1:, j, k] = scalar[0], vec[:, 0]
+    return tensor
+
+
+_CONJ_PRODUCT = _conj_product_tensor()
 
 
 # ---------------------------------------------------------------- the profile
@@ -509,9 +540,36 @@ class _Bases:
 
 # ---------------------------------------------------------------- errors
 
+class _Truth(NamedTuple):
+    """The true profile terms at the samples of S runs of m samples, shaped to broadcast against
+    fits (S, D, C, m): ``unit`` (S, 1, 6, m) for ephemerides (unit directions); ``quat``
+    (S, 1, 4, m) and ``rates`` (S, 1, 3, m - 1) for guidance."""
+
+    unit: np.ndarray | None
+    quat: np.ndarray | None
+    rates: np.ndarray | None
+
+
+def _truth_run(profile: Profile, first: int, stop: int) -> _Truth:
+    """Truth at the consecutive samples ``first..stop-1`` (S = 1)."""
+    if profile.kind == "ephemeris":
+        return _Truth(profile.unit_t[None, None, :, first:stop], None, None)
+    return _Truth(None, profile.values_t[None, None, :, first:stop],
+                  profile.rates_t[None, None, :, first:stop - 1])
+
+
+def _truth_runs(profile: Profile, index: np.ndarray) -> _Truth:
+    """Truth at the sample indices ``index`` (S, m), each row a run of consecutive samples."""
+    if profile.kind == "ephemeris":
+        return _Truth(np.moveaxis(profile.unit_t[:, index], 0, 1)[:, None], None, None)
+    return _Truth(None, np.moveaxis(profile.values_t[:, index], 0, 1)[:, None],
+                  np.moveaxis(profile.rates_t[:, index[:, :-1]], 0, 1)[:, None])
+
+
 def _direction_angle(unit: np.ndarray, fitted: np.ndarray) -> np.ndarray:
-    """Angles (rad) between unit rows (3, m) and fitted rows (..., 3, m): atan2(|u × x|, u . x)."""
-    ux, uy, uz = unit
+    """Angles (rad) between unit rows (..., 3, m) and fitted rows (..., 3, m):
+    ``atan2(|u × x|, u . x)``."""
+    ux, uy, uz = unit[..., 0, :], unit[..., 1, :], unit[..., 2, :]
     ex, ey, ez = fitted[..., 0, :], fitted[..., 1, :], fitted[..., 2, :]
     cx = uy * ez - uz * ey
     cy = uz * ex - ux * ez
@@ -520,64 +578,25 @@ def _direction_angle(unit: np.ndarray, fitted: np.ndarray) -> np.ndarray:
 
 
 def _pointing_angle(truth: np.ndarray, fitted: np.ndarray) -> np.ndarray:
-    """Rotation angles (rad) of ``truth^-1 ⊗ fitted`` for rows truth (4, m), unit, and fitted
-    (..., 4, m), any norm: ``2 atan2(|vec dQ|, |dQ_0|)``."""
-    scalar, vec = _conj_mul_vec(truth, fitted)
-    return 2.0 * np.arctan2(np.sqrt(_norm2(vec)), np.abs(scalar))
+    """Rotation angles (rad) of ``Q^-1 ⊗ fitted`` for unit truth rows Q (..., 4, m) and fits
+    (..., 4, m) of any norm: ``2 atan2(|vec dQ|, |dQ_0|)``."""
+    delta = _conj_mul(truth, fitted)
+    return 2.0 * np.arctan2(np.sqrt(_norm2(delta[..., 1:, :])), np.abs(delta[..., 0, :]))
 
 
-def _errors(profile: Profile, first: int, fitted: np.ndarray) -> dict[str, np.ndarray]:
-    """Error maxima of fits ``fitted`` (D, C, m) at the consecutive samples ``first..first+m-1``
-    (the rate error over the m - 1 steps between them): key -> (D,) array."""
-    stop = first + fitted.shape[-1]
+def _errors(profile: Profile, truth: _Truth, fitted: np.ndarray) -> dict[str, np.ndarray]:
+    """Error maxima of fits (S, D, C, m) over runs of m consecutive samples (the rate error over
+    their m - 1 steps): error key -> (S, D) array."""
     if profile.kind == "ephemeris":
-        unit = profile.unit_t[:, first:stop]
-        return {"earth_direction_rad": _direction_angle(unit[0:3], fitted[:, 0:3]).max(axis=-1),
-                "sun_direction_rad": _direction_angle(unit[3:6], fitted[:, 3:6]).max(axis=-1)}
-    pointing = _pointing_angle(profile.values_t[:, first:stop], fitted).max(axis=-1)
-    if stop - first < 2:
-        return {"pointing_rad": pointing, "rate_rad_s": np.zeros(fitted.shape[0])}
-    delta = profile.rates_t[:, first:stop - 1] - _step_rates(fitted, profile.dt)
+        return {"earth_direction_rad": _direction_angle(truth.unit[..., 0:3, :],
+                                                        fitted[..., 0:3, :]).max(axis=-1),
+                "sun_direction_rad": _direction_angle(truth.unit[..., 3:6, :],
+                                                      fitted[..., 3:6, :]).max(axis=-1)}
+    pointing = _pointing_angle(truth.quat, fitted).max(axis=-1)
+    if fitted.shape[-1] < 2:
+        return {"pointing_rad": pointing, "rate_rad_s": np.zeros_like(pointing)}
+    delta = truth.rates - _step_rates(fitted, profile.dt)
     return {"pointing_rad": pointing, "rate_rad_s": np.sqrt(_norm2(delta).max(axis=-1))}
-
-
-def _probe_errors(profile: Profile, span: Span, coeff: np.ndarray, basis: _Basis,
-                  pairs: np.ndarray) -> dict[str, float]:
-    """Error maxima at the span-relative samples ``pairs`` and ``pairs + 1`` only (the rate error
-    over the steps ``pairs -> pairs + 1``)."""
-    m = pairs.size
-    both = np.concatenate([pairs, pairs + 1])
-    fitted = coeff @ basis.at(both)[:coeff.shape[1]]
-    samples = both + span.first
-    if profile.kind == "ephemeris":
-        unit = profile.unit_t[:, samples]
-        return {"earth_direction_rad": float(_direction_angle(unit[0:3], fitted[0:3]).max()),
-                "sun_direction_rad": float(_direction_angle(unit[3:6], fitted[3:6]).max())}
-    _, vec = _conj_mul_vec(fitted[:, :m], fitted[:, m:])
-    delta = profile.rates_t[:, pairs + span.first] - vec * (2.0 / profile.dt) / _norm2(
-        fitted[:, :m])
-    return {"pointing_rad": float(_pointing_angle(profile.values_t[:, samples], fitted).max()),
-            "rate_rad_s": float(np.sqrt(_norm2(delta).max()))}
-
-
-def _span_errors(profile: Profile, span: Span, coeffs: list[np.ndarray], basis: _Basis,
-                 thresholds: dict[str, float]) -> list[dict[str, float]]:
-    """Error maxima over every sample of the span for each fit of ``coeffs`` (same span, any
-    degrees), by chunks of consecutive samples (small temporaries that stay in cache;
-    consecutive chunks share one sample so that every step is in one chunk).  With a single fit,
-    stops at the first chunk that fails (the maxima are then those found so far)."""
-    width = max(c.shape[1] for c in coeffs)
-    stacked = np.zeros((len(coeffs), profile.n_components, width))
-    for i, c in enumerate(coeffs):
-        stacked[i, :, :c.shape[1]] = c
-    maxima = {key: np.zeros(len(coeffs)) for key in thresholds}
-    for start, _, rows in basis.chunks(0, span.n_intervals + 1, overlap=1):
-        chunk = _errors(profile, span.first + start, stacked @ rows[:width])
-        for key, values in chunk.items():
-            np.maximum(maxima[key], values, out=maxima[key])
-        if len(coeffs) == 1 and not all(maxima[k][0] < thresholds[k] for k in thresholds):
-            break
-    return [{key: float(values[i]) for key, values in maxima.items()} for i in range(len(coeffs))]
 
 
 def _passes(errors: dict[str, float], thresholds: dict[str, float]) -> bool:
@@ -593,6 +612,24 @@ def _probe_pairs(n_intervals: int) -> np.ndarray:
         0, n_intervals - 1))
 
 
+def _probe_errors(profile: Profile, span: Span, coeff: np.ndarray, basis: _Basis) -> dict[str, float]:
+    """Error maxima at a few samples of a long span: the steps ``k -> k + 1`` from
+    :func:`_probe_pairs` (both samples for the angles, the step for the rate)."""
+    pairs = _probe_pairs(span.n_intervals)
+    m = pairs.size
+    both = np.concatenate([pairs, pairs + 1])
+    fitted = (coeff @ basis.at(both)[:coeff.shape[1]])[None, None]  # (1, 1, C, 2m)
+    samples = both + span.first
+    if profile.kind == "ephemeris":
+        errors = _errors(profile, _Truth(profile.unit_t[None, None, :, samples], None, None), fitted)
+        return {key: float(value[0, 0]) for key, value in errors.items()}
+    pointing = _pointing_angle(profile.values_t[None, None, :, samples], fitted)
+    start, end = fitted[..., :m], fitted[..., m:]
+    vec = _conj_mul(start, end)[..., 1:, :] * ((2.0 / profile.dt) / _norm2(start))[..., None, :]
+    delta = profile.rates_t[:, pairs + span.first] - vec
+    return {"pointing_rad": float(pointing.max()), "rate_rad_s": float(np.sqrt(_norm2(delta).max()))}
+
+
 def _truncate1750(x: np.ndarray) -> np.ndarray:
     """:func:`fvalue1750` of an array, with a fast path for the usual coefficients.
 
@@ -601,26 +638,110 @@ def _truncate1750(x: np.ndarray) -> np.ndarray:
     (no overflow or underflow rule applies), else fvalue1750 itself decides (and raises).
     """
     magnitude = np.abs(x)
-    if (np.isfinite(x).all() and magnitude.max(initial=0.0) < _FAST_1750_MAX
-            and magnitude[magnitude > 0].min(initial=1.0) > _FAST_1750_MIN):
+    # NaN fails both comparisons, so it goes to fvalue1750 too.
+    if np.all((magnitude < _FAST_1750_MAX) & ((magnitude > _FAST_1750_MIN) | (magnitude == 0.0))):
         mantissa, exponent = np.frexp(x)
         return np.ldexp(np.floor(np.ldexp(mantissa, 23)), exponent - 23)
     return fvalue1750(x)
 
 
-# ---------------------------------------------------------------- seed procedures
+def _stack(coeffs: list[np.ndarray]) -> np.ndarray:
+    """Coefficients (..., C, d_j + 1) of several degrees as one array (..., D, C, max d + 1),
+    zero-padded (a degree-d fit is a degree-max fit with zero high coefficients)."""
+    width = max(c.shape[-1] for c in coeffs)
+    stacked = np.zeros(coeffs[0].shape[:-1] + (width,))[..., None, :, :].repeat(len(coeffs), -3)
+    for j, c in enumerate(coeffs):
+        stacked[..., j, :, :c.shape[-1]] = c
+    return stacked
 
-def _fits(profile: Profile, span: Span, degrees) -> tuple[list[np.ndarray], _Basis]:
-    """Truncated coefficients (C, d+1) of the span for each degree d, and its basis."""
+
+def _long_tests(profile: Profile, span: Span, degrees: list[int],
+                constraints: Constraints) -> list[_TestResult]:
+    """segment_test of one long span at several degrees: fit, then errors chunk by chunk
+    (consecutive chunks share one sample so that every step is in one chunk).  With one degree,
+    a probe first, and the scan stops at the first failing chunk (the maxima are then partial)."""
     basis = profile._bases.get(span.n_intervals)
     top = max(degrees)
-    # (H^T M)^T for the highest degree; lower degrees use its leading columns (T_0..T_d).
-    rhs = np.zeros((profile.n_components, top + 1))
+    rhs = np.zeros((profile.n_components, top + 1))  # (H^T M)^T; degree d uses its first d + 1
     for start, stop, rows in basis.chunks(0, span.n_intervals + 1):
         rhs += profile.values_t[:, span.first + start:span.first + stop] @ rows[:top + 1].T
     # §5.2.4.7 step 4: coeff = fvalue1750((H^T H)^-1 H^T M), through the cached factor.
-    return [_truncate1750(rhs[:, :d + 1] @ basis.gram_inv[d]) for d in degrees], basis
+    coeffs = [_truncate1750(rhs[:, :d + 1] @ basis.gram_inv[d]) for d in degrees]
+    thresholds = constraints.thresholds(profile.kind)
+    if len(degrees) == 1:
+        probe = _probe_errors(profile, span, coeffs[0], basis)
+        if not _passes(probe, thresholds):
+            return [_TestResult(False, coeffs[0], probe)]
+    stacked = _stack(coeffs)[None]  # (1, D, C, width)
+    width = stacked.shape[-1]
+    maxima = {key: np.zeros(len(degrees)) for key in thresholds}
+    for start, stop, rows in basis.chunks(0, span.n_intervals + 1, overlap=1):
+        truth = _truth_run(profile, span.first + start, span.first + stop)
+        for key, values in _errors(profile, truth, stacked @ rows[:width]).items():
+            np.maximum(maxima[key], values[0], out=maxima[key])
+        if len(degrees) == 1 and not _passes({k: v[0] for k, v in maxima.items()}, thresholds):
+            break
+    results = []
+    for j, coeff in enumerate(coeffs):
+        errors = {key: float(values[j]) for key, values in maxima.items()}
+        results.append(_TestResult(_passes(errors, thresholds), coeff, errors))
+    return results
 
+
+def _batch_tests(profile: Profile, spans: list[Span], degrees: list[int],
+                 constraints: Constraints) -> list[list[_TestResult]]:
+    """segment_test of short spans of one length at several degrees, all in a few array
+    operations: results[i][j] for spans[i] at degrees[j]."""
+    n = spans[0].n_intervals
+    basis = profile._bases.get(n)
+    top = max(degrees)
+    rows = basis.at(np.arange(n + 1))
+    index = np.array([s.first for s in spans])[:, None] + np.arange(n + 1)  # (S, m)
+    # (H^T M)^T per span, (S, C, top + 1); §5.2.4.7 step 4 as in _long_tests.
+    rhs = np.moveaxis(profile.values_t[:, index] @ rows[:top + 1].T, 0, 1)
+    coeffs = [_truncate1750(rhs[..., :d + 1] @ basis.gram_inv[d]) for d in degrees]
+    stacked = _stack(coeffs)  # (S, D, C, width)
+    errors = _errors(profile, _truth_runs(profile, index), stacked @ rows[:stacked.shape[-1]])
+    thresholds = constraints.thresholds(profile.kind)
+    results = []
+    for i in range(len(spans)):
+        row = []
+        for j, coeff in enumerate(coeffs):
+            found = {key: float(values[i, j]) for key, values in errors.items()}
+            row.append(_TestResult(_passes(found, thresholds), coeff[i], found))
+        results.append(row)
+    return results
+
+
+def _tests(profile: Profile, spans: list[Span], degrees: list[int],
+           constraints: Constraints) -> list[list[_TestResult]]:
+    """segment_test of every span at every degree: results[i][j] for spans[i] at degrees[j].
+    Short spans of one length go through :func:`_batch_tests` together (in batches of bounded
+    size), long ones through :func:`_long_tests`."""
+    results: list = [None] * len(spans)
+    by_length: dict[int, list[int]] = {}
+    for i, span in enumerate(spans):
+        by_length.setdefault(span.n_intervals, []).append(i)
+    for n, members in by_length.items():
+        if n > _BATCH_MAX_STEPS:
+            for i in members:
+                results[i] = _long_tests(profile, spans[i], degrees, constraints)
+            continue
+        per_batch = max(1, _BATCH_MAX_VALUES // ((n + 1) * len(degrees) * profile.n_components))
+        for lo in range(0, len(members), per_batch):
+            chunk = members[lo:lo + per_batch]
+            for i, row in zip(chunk, _batch_tests(profile, [spans[i] for i in chunk], degrees,
+                                                  constraints)):
+                results[i] = row
+    return results
+
+
+def _segment_test(profile: Profile, span: Span, degree: int,
+                  constraints: Constraints) -> _TestResult:
+    return _tests(profile, [span], [degree], constraints)[0][0]
+
+
+# ---------------------------------------------------------------- seed procedures
 
 def segment_interpolation(profile: Profile, span: Span, degree: int) -> tuple[np.ndarray, np.ndarray]:
     """§5.2.4.7: least-squares Chebyshev fit of the span, coefficients truncated to 1750A.
@@ -641,28 +762,9 @@ def segment_interpolation(profile: Profile, span: Span, degree: int) -> tuple[np
         ``H coeff``: the expansion at the span samples (from the truncated coefficients).
     """
     _check_span(profile, span, degree)
-    (coeff,), basis = _fits(profile, span, [degree])
-    m_exp = np.concatenate([coeff @ rows[:degree + 1] for _, _, rows in
-                            basis.chunks(0, span.n_intervals + 1)], axis=1)
-    return coeff, m_exp.T
-
-
-def _segment_tests(profile: Profile, span: Span, degrees,
-                   constraints: Constraints) -> list[_TestResult]:
-    """segment_test of one span at several degrees (evaluated together)."""
-    coeffs, basis = _fits(profile, span, degrees)
-    thresholds = constraints.thresholds(profile.kind)
-    if len(coeffs) == 1 and span.n_intervals > _PROBE_MIN_STEPS:
-        probe = _probe_errors(profile, span, coeffs[0], basis, _probe_pairs(span.n_intervals))
-        if not _passes(probe, thresholds):
-            return [_TestResult(False, coeffs[0], probe)]
-    return [_TestResult(_passes(errors, thresholds), coeff, errors) for coeff, errors in
-            zip(coeffs, _span_errors(profile, span, coeffs, basis, thresholds))]
-
-
-def _segment_test(profile: Profile, span: Span, degree: int,
-                  constraints: Constraints) -> _TestResult:
-    return _segment_tests(profile, span, [degree], constraints)[0]
+    coeff = _segment_test(profile, span, degree, Constraints()).coefficients
+    rows = profile._bases.get(span.n_intervals).at(np.arange(span.n_intervals + 1))
+    return coeff, (coeff @ rows[:degree + 1]).T
 
 
 def segment_test(profile: Profile, span: Span, degree: int, constraints: Constraints) -> bool:
@@ -695,39 +797,46 @@ def grd_guid_flag(profile: Profile, span: Span, acc_limit: float) -> tuple[bool,
     return bool(acc_max >= acc_limit), acc_max
 
 
-def _segment_order(profile: Profile, span: Span, max_order: int, constraints: Constraints,
-                   tested: _TestResult | None = None) -> Segment:
-    best = tested if tested is not None else _segment_test(profile, span, max_order, constraints)
-    if not best.passed:
-        raise AlgorithmInputError(
-            f"segment_order: the span {profile.describe(span)} does not meet the thresholds at "
-            f"max_order = {max_order} ({_worst(best.errors, constraints, profile.kind)}); "
-            "segment it with fit_segments")
-    lower = range(max_order - 1, MIN_DEGREE - 1, -1)
-    if span.n_intervals <= _BATCH_MAX_STEPS:
-        # Short span: all the lower degrees at once (numpy call overhead dominates); the scan
-        # below reads the results in the seed's order, so the degree is the same.
-        batch = _segment_tests(profile, span, list(lower), constraints)
-        results = dict(zip(lower, batch))
-    else:
-        results = None
-    # Seed slip (§5.2.4.4, line 1363): "While segment_test(segment, d) and d > 1" stops at d = 1
-    # with degree = d + 1 = 2 even when degree 1 passes; iterate while d >= MIN_DEGREE instead.
-    d = max_order - 1
-    while d >= MIN_DEGREE:
-        result = results[d] if results is not None else _segment_test(profile, span, d, constraints)
-        if not result.passed:
-            break
-        best = result
-        d -= 1
-    degree = d + 1
-    coefficients = best.coefficients
-    coefficients.setflags(write=False)
-    flag, acc_max = (grd_guid_flag(profile, span, constraints.acc_limit)
-                     if profile.kind == "guidance" else (None, None))
-    return Segment(start=float(profile.times[span.first]), end=float(profile.times[span.last]),
-                   degree=degree, coefficients=coefficients, max_errors=dict(best.errors),
-                   accel_flag=flag, acc_max=acc_max)
+def _order_all(profile: Profile, final: list[tuple[Span, _TestResult]], max_order: int,
+               constraints: Constraints, report: Callable[[float], None]) -> list[Segment]:
+    """§5.2.4.4 for every segment (each passed at max_order: ``final`` pairs span and test).
+
+    Short segments are tested at all lower degrees at once (grouped by length); the scan below
+    reads the results in the seed's order, so the degree is the one of the seed's loop.  Long
+    ones are tested degree by degree, stopping at the first failure.
+    """
+    lower = list(range(max_order - 1, MIN_DEGREE - 1, -1))
+    short = [i for i, (span, _) in enumerate(final) if span.n_intervals <= _BATCH_MAX_STEPS]
+    batched = dict(zip(short, _tests(profile, [final[i][0] for i in short], lower, constraints)
+                       if lower else [[] for _ in short]))
+    segments = []
+    for i, (span, tested) in enumerate(final):
+        if not tested.passed:
+            raise AlgorithmInputError(
+                f"segment_order: the span {profile.describe(span)} does not meet the thresholds "
+                f"at max_order = {max_order} ({_worst(tested.errors, constraints, profile.kind)}); "
+                "segment it with fit_segments")
+        best = tested
+        # Seed slip (§5.2.4.4, line 1363): "While segment_test(segment, d) and d > 1" stops at
+        # d = 1 with degree = d + 1 = 2 even when degree 1 passes; iterate while d >= MIN_DEGREE.
+        d = max_order - 1
+        while d >= MIN_DEGREE:
+            result = (batched[i][max_order - 1 - d] if i in batched
+                      else _segment_test(profile, span, d, constraints))
+            if not result.passed:
+                break
+            best = result
+            d -= 1
+        coefficients = np.array(best.coefficients)
+        coefficients.setflags(write=False)
+        flag, acc_max = (grd_guid_flag(profile, span, constraints.acc_limit)
+                         if profile.kind == "guidance" else (None, None))
+        segments.append(Segment(
+            start=float(profile.times[span.first]), end=float(profile.times[span.last]),
+            degree=d + 1, coefficients=coefficients, max_errors=dict(best.errors),
+            accel_flag=flag, acc_max=acc_max))
+        report(float(profile.times[span.last] - profile.times[0]))
+    return segments
 
 
 def segment_order(profile: Profile, span: Span, max_order: int,
@@ -737,7 +846,8 @@ def segment_order(profile: Profile, span: Span, max_order: int,
     :func:`grd_guid_flag`.  The span must pass :func:`segment_test` at ``max_order``."""
     _check_max_order(max_order)
     _check_span(profile, span, max_order)
-    return _segment_order(profile, span, max_order, constraints)
+    tested = _segment_test(profile, span, max_order, constraints)
+    return _order_all(profile, [(span, tested)], max_order, constraints, lambda done: None)[0]
 
 
 _ERROR_NAMES = {"earth_direction_rad": "Earth direction error", "sun_direction_rad":
@@ -754,37 +864,58 @@ def _worst(errors: dict[str, float], constraints: Constraints, kind: str) -> str
 
 
 def _dichotomy(profile: Profile, span: Span, failed: _TestResult, nb_max: int, max_order: int,
-               constraints: Constraints, counter: list[int]) -> Iterator[tuple[Span, _TestResult]]:
-    """§5.2.4.5 as a generator: the segments that pass, in chronological order, each with its
-    test at max_order.  ``span`` failed that test (``failed``); ``counter[0]`` is nb_iterations."""
-    # Step 2 (before the split, which cannot fail): count the iteration.
-    counter[0] += 1
-    # Seed slip (§5.2.4.5, line 1430): "If nb_iteration >= nb_max" allows only nb_max - 1
-    # iterations; §5.2.4.1 performs "up to nb_max iterations".
-    if counter[0] > nb_max:
-        raise AlgorithmInputError(
-            f"dichotomy has failed: the span {profile.describe(span)} did not converge within "
-            f"nb_max = {nb_max} dichotomy iterations ({_worst(failed.errors, constraints, profile.kind)} "
-            f"at degree {max_order}): {_ADVICE}, or increase nb_max (seed 000 §5.2.4.2)")
-    # Step 1: two halves of equal size.  Seed slip (§5.2.4.5, lines 1418-1420): M_1 = M(1:n_1),
-    # M_2 = M(n_1:n) drop the sample at t_1 from seg_1 and shift seg_2 one sample early; each half
-    # holds the samples of its own time span, t_1 in both.
-    n1 = span.n_intervals // 2
-    if n1 < max_order:
-        raise AlgorithmInputError(
-            f"dichotomy has failed: the span {profile.describe(span)} does not meet the thresholds "
-            f"({_worst(failed.errors, constraints, profile.kind)} at degree {max_order}) and "
-            f"cannot be halved into segments of at least max_order + 1 = {max_order + 1} "
-            "samples: the profile is not smooth at this sampling there (a step in rate or "
-            f"acceleration?); {_ADVICE}, or sample the profile more densely")
-    middle = span.first + n1
-    for half in (Span(span.first, middle), Span(middle, span.last)):
-        # Step 3: keep a half that passes, split again one that does not.
-        result = _segment_test(profile, half, max_order, constraints)
-        if result.passed:
-            yield half, result
-        else:
-            yield from _dichotomy(profile, half, result, nb_max, max_order, constraints, counter)
+               constraints: Constraints,
+               report: Callable[[float], None]) -> list[tuple[Span, _TestResult]]:
+    """§5.2.4.5 for a span that failed its test at max_order (``failed``): the pieces that pass,
+    in chronological order, each with its test.
+
+    Breadth first: each level halves every failing span of the previous one and tests all the
+    halves together.  A span is split iff it fails, whatever the order of the tests, so the
+    pieces are the seed's depth-first ones, and nb_iterations (one per split) reaches the same
+    total; a failure names the first span (chronologically) of the level where it occurs.
+    """
+    leaves: list[tuple[Span, _TestResult]] = []
+    level = [(span, failed)]
+    nb_iterations = 0
+    covered = 0.0
+    while level:
+        halves = []
+        for parent, result in level:
+            # Step 2: one iteration per split.  Seed slip (§5.2.4.5, line 1430): "If
+            # nb_iteration >= nb_max" allows only nb_max - 1 iterations; §5.2.4.1 (line 1195)
+            # performs "up to nb_max iterations".
+            nb_iterations += 1
+            if nb_iterations > nb_max:
+                raise AlgorithmInputError(
+                    f"dichotomy has failed: the span {profile.describe(parent)} did not converge "
+                    f"within nb_max = {nb_max} dichotomy iterations "
+                    f"({_worst(result.errors, constraints, profile.kind)} at degree {max_order}): "
+                    f"{_ADVICE}, or increase nb_max (seed 000 §5.2.4.2)")
+            # Step 1: two halves of equal size.  Seed slip (§5.2.4.5, lines 1418-1420):
+            # M_1 = M(1:n_1) and M_2 = M(n_1:n) drop the sample at t_1 from seg_1 and shift seg_2
+            # one sample early; each half holds the samples of its own time span, t_1 in both.
+            n1 = parent.n_intervals // 2
+            if n1 < max_order:
+                raise AlgorithmInputError(
+                    f"dichotomy has failed: the span {profile.describe(parent)} does not meet the "
+                    f"thresholds ({_worst(result.errors, constraints, profile.kind)} at degree "
+                    f"{max_order}) and cannot be halved into segments of at least max_order + 1 = "
+                    f"{max_order + 1} samples: the profile is not smooth at this sampling there "
+                    f"(a step in rate or acceleration?); {_ADVICE}, or sample the profile more "
+                    "densely")
+            middle = parent.first + n1
+            halves += [Span(parent.first, middle), Span(middle, parent.last)]
+        # Step 3: keep the halves that pass, split again those that do not.
+        level = []
+        for half, (result,) in zip(halves, _tests(profile, halves, [max_order], constraints)):
+            if result.passed:
+                leaves.append((half, result))
+                covered += float(profile.times[half.last] - profile.times[half.first])
+            else:
+                level.append((half, result))
+        report(covered)
+    leaves.sort(key=lambda leaf: leaf[0].first)
+    return leaves
 
 
 def segment_dichotomy(profile: Profile, span: Span, nb_max: int, max_order: int,
@@ -810,40 +941,46 @@ def segment_dichotomy(profile: Profile, span: Span, nb_max: int, max_order: int,
     first = _segment_test(profile, span, max_order, constraints)
     if first.passed:
         return [span]
-    return [s for s, _ in _dichotomy(profile, span, first, nb_max, max_order, constraints, [0])]
+    leaves = _dichotomy(profile, span, first, nb_max, max_order, constraints, lambda done: None)
+    return [s for s, _ in leaves]
 
 
-def _reassembly(profile: Profile, leaves: Iterable[tuple[Span, _TestResult]], max_order: int,
-                constraints: Constraints) -> Iterator[tuple[Span, _TestResult]]:
-    """§5.2.4.6 as a generator over chronological, contiguous (span, test) pairs.
+def _reassembly(profile: Profile, leaves: list[tuple[Span, _TestResult]], max_order: int,
+                constraints: Constraints) -> list[tuple[Span, _TestResult]]:
+    """§5.2.4.6 over chronological, contiguous (span, test) pairs.
 
     The seed's indices: ``reference`` is the concatenation of seg_i..seg_i+k-1 (its
     ``prev_segment``), the next leaf is seg_i+k.  A concatenation that passes grows
     (``k = k + 1``); one that fails emits ``reference`` and restarts from the leaf
     (``i = i + k; k = 1``).  After the last leaf, ``reference`` is emitted: it is either the
     concatenation reaching seg_nb_segments_list (the seed's ``i + k >= nb_segments_list`` branch)
-    or that last segment left alone.
+    or that last segment left alone.  The concatenations of two adjacent short leaves (the tests
+    of a one-leaf reference) are tested together beforehand.
     """
-    iterator = iter(leaves)
-    reference = next(iterator, None)
-    if reference is None:
-        return
-    for leaf in iterator:
-        if leaf[0].first != reference[0].last:
+    for (left, _), (right, _) in zip(leaves, leaves[1:]):
+        if right.first != left.last:
             raise AlgorithmInputError(
                 f"segment_reassembly: expected contiguous segments, got one ending at sample "
-                f"{reference[0].last} followed by one starting at sample {leaf[0].first}")
+                f"{left.last} followed by one starting at sample {right.first}")
+    pairs = [Span(left.first, right.last) for (left, _), (right, _) in zip(leaves, leaves[1:])
+             if right.last - left.first <= _BATCH_MAX_STEPS]
+    known = {pair: row[0] for pair, row in zip(pairs, _tests(profile, pairs, [max_order],
+                                                             constraints))}
+    final = []
+    reference = leaves[0]
+    for leaf in leaves[1:]:
         current = Span(reference[0].first, leaf[0].last)
-        result = _segment_test(profile, current, max_order, constraints)
+        result = known.get(current) or _segment_test(profile, current, max_order, constraints)
         if result.passed:
             reference = (current, result)
         else:
-            yield reference
+            final.append(reference)
             reference = leaf
     # Seed slip (§5.2.4.6, line 1536): Step 3 tests "i = nb_segments" (the number of final
     # segments); the isolated last segment is the case i = nb_segments_list, and with the
     # printed test it would be dropped.  Here it is the `reference = leaf` left by the loop.
-    yield reference
+    final.append(reference)
+    return final
 
 
 def segment_reassembly(profile: Profile, segments_list: Iterable[Span], max_order: int,
@@ -862,10 +999,13 @@ def segment_reassembly(profile: Profile, segments_list: Iterable[Span], max_orde
         ``final_segments_list``, covering the same samples.
     """
     _check_max_order(max_order)
-    leaves = []
-    for span in segments_list:
+    spans = list(segments_list)
+    if not spans:
+        return []
+    for span in spans:
         _check_span(profile, span, max_order)
-        leaves.append((span, _segment_test(profile, span, max_order, constraints)))
+    tests = _tests(profile, spans, [max_order], constraints)
+    leaves = [(span, row[0]) for span, row in zip(spans, tests)]
     return [s for s, _ in _reassembly(profile, leaves, max_order, constraints)]
 
 
@@ -879,9 +1019,8 @@ def fit_segments(times, values, kind: str, max_order: int = MAX_ORDER_LIMIT,
     """Seed 000 §5.2.4.2 main processing: Chebyshev segments of an ephemerides or guidance profile.
 
     Step 2 tests the whole profile at ``max_order``; if it fails, step 3 splits it by
-    :func:`segment_dichotomy`, step 4 merges the pieces back by :func:`segment_reassembly`, and
-    step 5 gives every segment its lowest degree by :func:`segment_order`.  The three run as one
-    chronological stream (same result as one after the other), which is what ``progress`` follows.
+    :func:`segment_dichotomy` and step 4 merges the pieces back by :func:`segment_reassembly`;
+    step 5 gives every segment its lowest degree by :func:`segment_order`.
 
     Parameters
     ----------
@@ -904,8 +1043,9 @@ def fit_segments(times, values, kind: str, max_order: int = MAX_ORDER_LIMIT,
     acc_limit : float, rad/s^2
         Feed-forward torque acceleration limit (guidance), default 3e-5.
     progress : callable(done_seconds, total_seconds), optional
-        Called as the profile is processed, ``done_seconds`` rising from 0 to
-        ``total_seconds = times[-1] - times[0]``.
+        Called as the processing advances, ``done_seconds`` rising from 0 to
+        ``total_seconds = times[-1] - times[0]``: the share of the profile settled, the
+        dichotomy counting for 60 %, the reassembly and the degree selection for 20 % each.
 
     Returns
     -------
@@ -929,30 +1069,28 @@ def fit_segments(times, values, kind: str, max_order: int = MAX_ORDER_LIMIT,
     constraints = Constraints(thd_earth=thd_earth, thd_sun=thd_sun, thd_angle=thd_angle,
                               thd_rate=thd_rate, acc_limit=acc_limit)
     profile = Profile(times, values, kind, min_samples=max_order + 1)
-    t0 = float(profile.times[0])
-    total = float(profile.times[-1]) - t0
+    total = float(profile.times[-1] - profile.times[0])
 
-    def report(done: float) -> None:
-        if progress is not None:
-            progress(done, total)
+    def report(share: float, offset: float) -> Callable[[float], None]:
+        def call(done_seconds: float) -> None:
+            if progress is not None:
+                progress(min(total, offset + share * done_seconds), total)
+        return call
 
-    report(0.0)
+    report(0.0, 0.0)(0.0)
     whole = profile.span
     first = _segment_test(profile, whole, max_order, constraints)  # step 2
     if first.passed:
-        final: Iterable[tuple[Span, _TestResult]] = [(whole, first)]
+        final = [(whole, first)]
     else:
-        def reported(leaves):
-            for leaf in leaves:
-                report(float(profile.times[leaf[0].last]) - t0)
-                yield leaf
-
-        leaves = _dichotomy(profile, whole, first, nb_max, max_order, constraints, [0])  # step 3
-        final = _reassembly(profile, reported(leaves), max_order, constraints)  # step 4
-    segments = tuple(_segment_order(profile, span, max_order, constraints, tested)  # step 5
-                     for span, tested in final)
-    report(total)
-    return segments
+        leaves = _dichotomy(profile, whole, first, nb_max, max_order, constraints,  # step 3
+                            report(0.6, 0.0))
+        final = _reassembly(profile, leaves, max_order, constraints)  # step 4
+        report(0.0, 0.8 * total)(0.0)
+    segments = _order_all(profile, final, max_order, constraints,  # step 5
+                          report(0.2, 0.8 * total if len(final) > 1 or not first.passed else 0.0))
+    report(0.0, total)(0.0)
+    return tuple(segments)
 
 
 # ---------------------------------------------------------------- evaluation
@@ -1017,8 +1155,9 @@ def segment_errors(segment: Segment, times, values, kind: str) -> dict[str, floa
         raise AlgorithmInputError(
             f"segment: expected a {kind} segment ({profile.n_components} components), got "
             f"{segment.coefficients.shape[0]} components")
-    fitted = evaluate_segment(segment, profile.times).T
-    return {key: float(value[0]) for key, value in _errors(profile, 0, fitted[None]).items()}
+    fitted = evaluate_segment(segment, profile.times).T[None, None]
+    errors = _errors(profile, _truth_run(profile, 0, profile.times.size), fitted)
+    return {key: float(value[0, 0]) for key, value in errors.items()}
 
 
 # ---------------------------------------------------------------- parameter checks

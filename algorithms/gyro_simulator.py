@@ -20,6 +20,7 @@ import numpy as np
 from algorithms.errors import AlgorithmInputError
 
 __all__ = [
+    "simulate_pointing_tm",
     "simulate_pre_pass_tm",
     "GyroModel",
     "REF13_GYRO",
@@ -208,6 +209,33 @@ def simulate_flexible_rate(t, modes, gyro: GyroModel = REF13_GYRO,
     angle += rng.normal(0.0, gyro.read_out_noise_rad, t_ext.size)
     counts = np.round(angle / gyro.lsb_rad).astype(np.int64)
     return np.diff(counts) * (gyro.lsb_rad / dt)
+
+
+def simulate_pointing_tm(q_attitude, wheel_speeds, t_end: float = 100000.0, duration: float = 60.0,
+                         f_tm: float = 8.0, seed: int = 0) -> dict[str, np.ndarray]:
+    """TM of an inertial pointing before a slew: commanded attitude, wheel speeds, gyro noise.
+
+    Channels ``obt`` (s), ``q0``..``q3`` (commanded attitude, scalar first), ``w_a``, ``w_b``,
+    ``w_c`` (wheel speeds, rad/s), ``rate_x``..``rate_z`` (rad/s) and ``aocms_phase`` ("WDP"),
+    over ``[t_end - duration, t_end]`` (s).
+    """
+    q = np.asarray(q_attitude, dtype=float)
+    w = np.asarray(wheel_speeds, dtype=float)
+    if q.shape != (4,) or abs(np.linalg.norm(q) - 1.0) > 1e-6:
+        raise AlgorithmInputError(f"q_attitude: expected a unit quaternion [q0, q1, q2, q3], got {q.tolist()}")
+    if w.shape != (3,) or not np.all(np.isfinite(w)):
+        raise AlgorithmInputError(f"wheel_speeds: expected 3 finite values in rad/s, got shape {w.shape}")
+    n = int(round(duration * f_tm)) + 1
+    obt = t_end - duration + np.arange(n) / f_tm
+    tm: dict[str, np.ndarray] = {"obt": obt}
+    for i in range(4):
+        tm[f"q{i}"] = np.full(n, q[i])
+    for i, name in enumerate(("w_a", "w_b", "w_c")):
+        tm[name] = np.full(n, w[i])
+    for axis, child in zip(("rate_x", "rate_y", "rate_z"), np.random.SeedSequence(seed).spawn(3)):
+        tm[axis] = simulate_flexible_rate(obt, (), seed=child)
+    tm["aocms_phase"] = np.full(n, "WDP")
+    return tm
 
 
 def simulate_pre_pass_tm(h_rw_init, t_end: float = 1190.0, duration: float = 60.0,

@@ -26,7 +26,7 @@ import numpy as np
 from algorithms.errors import AlgorithmInputError
 
 __all__ = ["UNIT_TOLERANCE", "ORTHONORMAL_TOLERANCE", "mat2qua", "to_matrix", "qmul", "qconj",
-           "rotate", "axis_angle", "from_axis_angle", "canonical"]
+           "rotate", "axis_angle", "from_axis_angle", "canonical", "angle_between"]
 
 #: Largest accepted | |q| - 1 | for a quaternion that must represent a rotation.
 UNIT_TOLERANCE = 1e-6
@@ -315,3 +315,13 @@ def canonical(q) -> np.ndarray:
     nonzero = a != 0.0
     first = np.take_along_axis(a, np.argmax(nonzero, axis=-1)[..., None], axis=-1)[..., 0]
     return np.where((first < 0.0)[..., None], -a, a)
+
+
+def angle_between(p, q) -> float:
+    """Angle (rad, in [0, pi]) of the rotation taking attitude ``p`` to attitude ``q``.
+
+    ``q`` and ``-q`` are the same attitude, so the sign of either does not matter:
+    ``angle_between(p, q) == axis_angle(qmul(qconj(p), q))[1]``.
+    """
+    d = qmul(qconj(_unit_quaternion(p, "p")), _unit_quaternion(q, "q"))
+    return float(2.0 * np.arctan2(np.linalg.norm(d[..., 1:]), np.abs(d[..., 0])))

@@ -32,6 +32,7 @@ __all__ = [
     "SADE_Y_RATE_LIMIT", "APME_RATE_LIMIT", "APME_ACCELERATION_LIMIT", "SAS_ASPECT_ANGLE_LIMIT",
     "MAX_SLEW_TIME_S", "ConstraintResult", "SlewProfile", "slew_axis_angle", "max_acceleration",
     "minimum_slew_time", "on_time", "euler_angle_profile", "wheel_rates_seed", "slew_profile",
+    "SlewSequence", "slew_sequence",
 ]
 
 _DEG = math.pi / 180.0
@@ -723,3 +724,77 @@ def _result(name, value, limit, unit, description) -> ConstraintResult:
     value = float(value)
     return ConstraintResult(name=name, value=value, limit=limit, unit=unit, margin=limit - value,
                             passed=value <= limit, description=description)
+
+
+@dataclass(frozen=True)
+class SlewSequence:
+    """Single-axis slews one after the other, as one profile on one time grid (seed 000 §13.2.2:
+    "sequencing for instance 3 single-axis rotations" for the inertia calibration).
+
+    Each slew starts from the attitude and the wheel speeds the previous one ends with, and
+    occupies a whole number of ``dt`` steps (after its ``t_slew`` the attitude holds until the
+    next grid point), so that the concatenated profile keeps the uniform grid the guidance
+    segments need.  ``angles`` is the Euler angle of the running slew; the constraints are the
+    worst over all slews.
+    """
+
+    times: np.ndarray = field(compare=False, repr=False)
+    quaternions: np.ndarray = field(compare=False, repr=False)
+    rates: np.ndarray = field(compare=False, repr=False)
+    accelerations: np.ndarray = field(compare=False, repr=False)
+    angles: np.ndarray = field(compare=False, repr=False)
+    wheel_rates: np.ndarray = field(compare=False, repr=False)
+    t_slew: float
+    wheel_rate_limit: float
+    profiles: tuple[SlewProfile, ...] = field(compare=False, repr=False)
+    constraints: tuple[ConstraintResult, ...] = ()
+
+    def constraint(self, name: str) -> ConstraintResult:
+        return SlewProfile.constraint(self, name)  # same lookup
+
+
+def slew_sequence(q_initial, axes, angles, sc_inertia, wheel_inertia, sc_to_wheel, h_w_max, omega_w0,
+                  t_w_max, t_ramp=0.0, dt_s=1.0, dt=1.0, sun_direction=None) -> SlewSequence:
+    """Slews about ``axes[k]`` (S/C frame) by ``angles[k]`` (rad) in sequence (see SlewSequence).
+
+    Parameters are those of :func:`slew_profile`, with ``axes`` shape (k, 3) and ``angles`` shape
+    (k,) instead of ``q_final``.
+    """
+    axes = np.asarray(axes, dtype=float)
+    angles = np.asarray(angles, dtype=float)
+    if axes.ndim != 2 or axes.shape[1] != 3 or angles.shape != (axes.shape[0],) or axes.shape[0] == 0:
+        raise AlgorithmInputError(
+            f"axes, angles: expected shapes (k, 3) and (k,) with k >= 1, got {axes.shape} and {angles.shape}")
+    q = _unit_q(q_initial, "q_initial")
+    wheels = np.asarray(omega_w0, dtype=float)
+    parts: list[dict[str, np.ndarray]] = []
+    profiles = []
+    offset = 0.0
+    for k, (axis, angle) in enumerate(zip(axes, angles)):
+        q_final = qmul(q, from_axis_angle(axis, angle))
+        try:
+            profile = slew_profile(q, q_final, sc_inertia, wheel_inertia, sc_to_wheel, h_w_max, wheels, t_w_max,
+                                   t_ramp=t_ramp, dt_s=dt_s, dt=dt, sun_direction=sun_direction)
+        except AlgorithmInputError as exc:
+            raise AlgorithmInputError(f"slew {k + 1} of the sequence (axis {axis.tolist()}, {math.degrees(angle):g} deg): {exc}") from None
+        profiles.append(profile)
+        n = profile.times.size
+        times = profile.times.copy()
+        if n >= 2 and times[-1] - times[-2] < dt * (1 - 1e-9):
+            times[-1] = times[-2] + dt  # hold q_final until the grid point
+        start = 0 if k == 0 else 1  # the first sample repeats the previous slew's last one
+        parts.append({"times": offset + times[start:], "quaternions": profile.quaternions[start:],
+                      "rates": profile.rates[start:], "accelerations": profile.accelerations[start:],
+                      "angles": profile.angles[start:], "wheel_rates": profile.wheel_rates[start:]})
+        offset += times[-1]
+        q = profile.quaternions[-1]
+        wheels = profile.wheel_rates[-1]
+    joined = {key: _frozen(np.concatenate([p[key] for p in parts])) for key in parts[0]}
+    worst = []
+    for first in profiles[0].constraints:
+        values = [p.constraint(first.name).value for p in profiles]
+        value = max(values)
+        worst.append(ConstraintResult(first.name, value, first.limit, first.unit, first.limit - value,
+                                      value <= first.limit, first.description + " (worst slew of the sequence)"))
+    return SlewSequence(t_slew=float(offset), wheel_rate_limit=profiles[0].wheel_rate_limit,
+                        profiles=tuple(profiles), constraints=tuple(worst), **joined)

@@ -11,7 +11,8 @@ changing axes with cycloidal rate ramps, default thresholds.
 
 For each profile, ``algorithms.chebyshev.fit_segments`` and ``bench/chebyshev_baseline.py`` run on
 the same arc; the script prints both times and their ratio (baseline / fast), and asserts that
-the segments are identical: same boundaries, degrees and flags, bit-identical coefficients.  With
+the segments are identical: same boundaries, degrees and flags, and coefficients equal up to
+float64 rounding of the least-squares solve (see ``compare``).  With
 ``--baseline-days`` the ratio is measured on that shorter arc and the fast implementation then
 runs alone on the full year.  A progress bar is drawn on stderr when it is a terminal.
 """
@@ -138,19 +139,46 @@ def timed(label: str, function, *args, **kwargs):
     return result, elapsed
 
 
+def ulps_1750(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """|a - b| in units of the 1750A mantissa step (2^(E - 23) for |x| = m 2^E, m in [0.5, 1))
+    of the larger of the two."""
+    _, exponent = np.frexp(np.maximum(np.abs(a), np.abs(b)))
+    return np.abs(a - b) / np.ldexp(1.0, exponent - 23)
+
+
 def compare(fast, baseline) -> str:
-    """Assert identical segments; returns a one-line summary."""
+    """Assert identical segments; returns a summary.
+
+    Boundaries, degrees and flags must be equal.  Coefficients are equal except for float64
+    rounding: the two implementations solve the same least squares with different operations
+    (cached Cholesky factor and chunked sums against INV(H^T H) H^T), which differ by ~1e-16 of
+    the component's largest coefficient; where the exact value lies that close to a 1750A
+    truncation step the floor of fvalue1750 lands on either side, and a small coefficient's step
+    is itself far below 1e-16 of the largest one.  Asserted: each coefficient differs by at most
+    one 1750A step or 1e-14 of its component's largest coefficient.
+    """
     assert len(fast) == len(baseline), f"{len(fast)} fast segments, {len(baseline)} baseline"
-    differing = 0
+    differ = total = 0
+    worst = 0.0
     for i, (f, b) in enumerate(zip(fast, baseline)):
         assert (f.start, f.end, f.degree) == (b["start"], b["end"], b["degree"]), \
             f"segment {i}: fast {(f.start, f.end, f.degree)}, baseline {(b['start'], b['end'], b['degree'])}"
         assert f.accel_flag == b["accel_flag"], f"segment {i}: accel_flag differs"
-        differing += int(np.count_nonzero(f.coefficients != b["coefficients"]))
-    assert differing == 0, f"{differing} coefficients differ"
+        c_fast, c_base = f.coefficients, b["coefficients"]
+        scale = np.abs(c_base).max(axis=1, keepdims=True)
+        relative = np.abs(c_fast - c_base) / scale
+        ok = (ulps_1750(c_fast, c_base) <= 1.0) | (relative <= 1e-14)
+        assert ok.all(), f"segment {i}: coefficients differ by {relative.max():.2e} of their scale"
+        differ += int(np.count_nonzero(c_fast != c_base))
+        total += c_fast.size
+        worst = max(worst, float(relative.max()))
     degrees = [s.degree for s in fast]
-    return (f"{len(fast)} segments, degrees {min(degrees)}..{max(degrees)}: identical boundaries, "
-            "degrees, flags and coefficients")
+    summary = (f"{len(fast)} segments, degrees {min(degrees)}..{max(degrees)}: identical "
+               "boundaries, degrees and flags; ")
+    if differ == 0:
+        return summary + f"all {total} coefficients bit-identical"
+    return summary + (f"{total - differ} of {total} coefficients bit-identical, the others within "
+                      f"{worst:.1e} of their component's largest (float64 rounding)")
 
 
 def run_pair(name: str, times, values, kind: str) -> float:

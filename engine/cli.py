@@ -28,6 +28,11 @@ def _handles_errors(command):
             ctx.exit(exc.exit_code)
         except (click.exceptions.Exit, click.ClickException, click.Abort):
             raise
+        except BrokenPipeError:
+            # the reader of our output went away (fcp ... | head): the work is done, stay quiet
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            ctx.exit(0)
         except Exception:  # noqa: BLE001 - the last line of defence of the CLI
             handle, log = tempfile.mkstemp(prefix="fcp-internal-error-", suffix=".log")
             with os.fdopen(handle, "w", encoding="utf-8") as stream:

@@ -1,6 +1,8 @@
 """What each CLI verb does, testable without click (each returns an exit code)."""
 from __future__ import annotations
 
+import os
+import sys
 import textwrap
 from datetime import datetime, timezone
 from pathlib import Path
@@ -82,6 +84,20 @@ def run_procedure(procedure: str, dry_run: bool, params, params_file, tm, phases
     finally:
         result.cleanup()
     ended = datetime.now(timezone.utc).isoformat(timespec="seconds").replace("+00:00", "Z")
+    run_id = None
+    if not dry_run:  # archived before anything is printed: a closed terminal must not lose the record
+        store = RunArchive(archive)
+        run_id = store.record(result.report, str(folder.resolve()), started, ended)
+    try:
+        _print_run(result, folder, dry_run, run_id, store.path if run_id is not None else None)
+    except BrokenPipeError:  # the reader of our output went away (| head): the result stands
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    return EXIT_HOLD if result.stopped_by else 0
+
+
+def _print_run(result, folder: Path, dry_run: bool, run_id, archive_path) -> None:
+    proc = result.procedure
     label = "DRY RUN " if dry_run else ""
     report = result.report
     click.echo(f"{label}{proc.id} issue {proc.version}: {report['status']} "
@@ -98,15 +114,12 @@ def run_procedure(procedure: str, dry_run: bool, params, params_file, tm, phases
     click.echo(f"  checklist  {folder / 'checklist.md'}")
     click.echo(f"             {folder / 'checklist.html'}")
     click.echo(f"  report     {folder / 'report.json'}")
-    if not dry_run:
-        run_id = RunArchive(archive).record(report, str(folder.resolve()), started, ended)
-        click.echo(f"  archived   run {run_id} in {RunArchive(archive).path}")
+    if run_id is not None:
+        click.echo(f"  archived   run {run_id} in {archive_path}")
     if result.stopped_by:
         c = result.stopped_by
         click.echo(f"STOPPED by hold check '{c['id']}' ({c['title']}): {_check_text(c)}. "
                    f"No TC stack was written ({c['location']}).", err=True)
-        return EXIT_HOLD
-    return 0
 
 
 def _check_text(check: dict) -> str:

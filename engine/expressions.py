@@ -144,6 +144,8 @@ RUNTIME_HELPERS: dict[str, Callable] = {
     "all": lambda x: bool(np.all(x)),
     "any": lambda x: bool(np.any(x)),
     "q": lambda value, unit: _asarray(value) if isinstance(value, (list, tuple)) else value,
+    "convert": lambda value, source, target: _asarray(value) * Unit.parse(source).factor_to(Unit.parse(target))
+    if isinstance(value, (list, tuple, np.ndarray)) else value * Unit.parse(source).factor_to(Unit.parse(target)),
 }
 CONSTANTS = {"pi": math.pi}
 
@@ -167,6 +169,7 @@ HELP = {
     "len(x)": "number of elements",
     "all(x), any(x)": "booleans of an array",
     "q(value, 'unit')": "a literal with a unit, e.g. q(10, 's')",
+    "convert(x, 'from', 'to')": "x (in unit 'from') converted to 'to', e.g. convert(a, 'deg/s/min', 'deg/s^2')",
     "pi": "3.14159...",
 }
 
@@ -602,8 +605,26 @@ class _Analyser:
         name = node.node.name
         if name == "q":
             return self._quantity(node)
+        if name == "convert":
+            return self._convert(node)
         args = [self.visit(arg) for arg in node.args]
         return _helper_type(name, args)
+
+    def _convert(self, node):
+        if len(node.args) != 3 or not all(isinstance(a, nodes.Const) and isinstance(a.value, str) for a in node.args[1:]):
+            raise ExpressionProblem("convert(x, 'from', 'to') takes a value and two unit strings, e.g. convert(a, 'deg/s/min', 'deg/s^2')")
+        value = self.visit(node.args[0])
+        try:
+            source, target = (Unit.parse(a.value) for a in node.args[1:])
+        except UnitSyntaxError as exc:
+            raise ExpressionProblem(str(exc)) from None
+        if value.kind != "number":
+            raise ExpressionProblem(f"convert() needs a number, got {value.describe()}")
+        if value.unit is not None and not value.literal and not value.unit.same_as(source):
+            raise ExpressionProblem(f"convert(x, '{source}', '{target}'): x is in {value.unit}, not {source}")
+        if source.factor_to(target) is None:
+            raise ExpressionProblem(f"convert(): {source} cannot be converted to {target} (different dimensions)")
+        return SType("number", target, value.shape)
 
     def _quantity(self, node):
         if len(node.args) != 2 or not isinstance(node.args[1], nodes.Const) or not isinstance(node.args[1].value, str):
@@ -692,9 +713,13 @@ def _helper_type(name: str, args: list[SType]) -> SType:
         _arity(name, args, 1)
         source, target = (RAD, DEG) if name == "deg" else (DEG, RAD)
         arg = args[0]
-        if arg.unit is not None and not arg.literal and not arg.unit.same_as(source):
-            raise ExpressionProblem(f"{name}() converts {source} to {target}, but its argument is in {arg.unit}")
-        return SType("number", target, arg.shape)
+        if arg.literal or arg.unit is None:
+            return SType("number", None if arg.unit is None else target, arg.shape)
+        # rad() takes deg, deg/s, deg/s^2 ... (deg to the power 1) and gives rad, rad/s, ...
+        converted = arg.unit / source * target
+        if arg.unit.angle_power(source) != 1:
+            raise ExpressionProblem(f"{name}() converts {source} to {target} (also {source}/s, ...), but its argument is in {arg.unit}")
+        return SType("number", converted, arg.shape)
     if name == "sqrt":
         _arity(name, args, 1)
         return SType("number", None if args[0].unit is None else args[0].unit ** 0.5, args[0].shape, literal=args[0].literal)

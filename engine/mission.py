@@ -159,7 +159,7 @@ def _flatten(group: dict, prefix: tuple, smap, out: dict, groups: set, problems:
                 value.setflags(write=False)
                 shape = value.shape
             elif isinstance(value, (int, float)) and not isinstance(value, bool):
-                value, shape = float(value), ()
+                value, shape = (value if isinstance(value, int) else float(value)), ()  # integers stay integers (degrees, counts)
             else:
                 shape = ()
             line, col = smap.locate(spath)

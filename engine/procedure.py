@@ -302,6 +302,10 @@ class _Validator(Scope):
             if found.kind != "string":
                 self.problem(path, f"{what}: expected a string, found {found.describe()}")
             return
+        if kind == "time":
+            if found.kind != "time":
+                self.problem(path, f"{what}: expected an on-board time (an obt parameter or a TM event), found {found.describe()}")
+            return
         if found.kind != "number":
             self.problem(path, f"{what}: expected a number in {port_unit}, found {found.describe()}")
             return
@@ -784,8 +788,10 @@ class _Validator(Scope):
                 result = self.expression(plot[key]["value"], path + (key, "value"), f"plot '{plot['id']}' {key}")
                 if result:
                     exprs[plot["id"]][key] = result[0]
-                    if result[1].kind not in ("number", "any") or (result[1].shape is not None and len(result[1].shape) != 1):
-                        self.problem(path + (key, "value"), f"plot '{plot['id']}' {key}: expected a 1-D array, found {result[1].describe()}")
+                    ranks = (1,) if key == "x" else (1, 2)
+                    if result[1].kind not in ("number", "any") or (result[1].shape is not None and len(result[1].shape) not in ranks):
+                        expected = "a 1-D array" if key == "x" else "a 1-D or 2-D array (one line per column)"
+                        self.problem(path + (key, "value"), f"plot '{plot['id']}' {key}: expected {expected}, found {result[1].describe()}")
             if "markers" in plot:
                 result = self.expression(plot["markers"], path + ("markers",), f"plot '{plot['id']}' markers")
                 if result:
@@ -834,6 +840,8 @@ class _Validator(Scope):
 
 
 def _port_stype(port: Port) -> SType:
+    if port.kind == "time":
+        return SType("time", SECOND, ())
     if port.kind == "bool":
         return BOOL
     if port.kind == "string":

@@ -14,7 +14,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from algorithms import flexible_modes, gyro_simulator, pointing
+from algorithms import flexible_modes, guidance, gyro_simulator, pointing, quaternion, slew
 
 from .units import Unit
 
@@ -26,7 +26,7 @@ class Port:
     unit: str
     shape: tuple
     description: str
-    kind: str = "number"  # number | bool | string | any
+    kind: str = "number"  # number | bool | string | time (an OBT date, passed in s) | any
 
     @property
     def unit_obj(self) -> Unit:
@@ -49,6 +49,7 @@ class Algorithm:
     inputs: dict[str, Port]
     outputs: dict[str, Port]
     result_fields: dict[str, str] = field(default_factory=dict)  # output name -> result attribute
+    extract: dict[str, Callable[[Any], Any]] = field(default_factory=dict)  # output name -> selector
 
     def required_inputs(self) -> list[str]:
         signature = inspect.signature(self.function)
@@ -61,9 +62,13 @@ class Algorithm:
         if len(self.outputs) == 1 and not self.result_fields:
             (name,) = self.outputs
             return {name: _native(result)}
-        if isinstance(result, dict):
-            return {name: _native(result[self.result_fields.get(name, name)]) for name in self.outputs}
-        return {name: _native(getattr(result, self.result_fields.get(name, name))) for name in self.outputs}
+        def pick(name):
+            if name in self.extract:
+                return self.extract[name](result)
+            key = self.result_fields.get(name, name)
+            return result[key] if isinstance(result, dict) else getattr(result, key)
+
+        return {name: _native(pick(name)) for name in self.outputs}
 
     @property
     def doc(self) -> str:
@@ -201,11 +206,128 @@ ALGORITHMS.update({a.name: a for a in [
     ),
 ]})
 
+def _max_abs(attribute: str, axis: int | None = None) -> Callable[[Any], float]:
+    def select(result) -> float:
+        values = np.abs(getattr(result, attribute))
+        return float(np.max(values if axis is None else values[:, axis]))
+
+    return select
+
+
+def _constraint(name: str) -> Callable[[Any], float]:
+    return lambda result: result.constraint(name).value
+
+
+_SLEW_INPUTS = {
+    "q_initial": Port("1", (4,), "attitude at the slew start, wrt J2000, scalar first"),
+    "q_final": Port("1", (4,), "attitude at the slew end"),
+    "sc_inertia": Port("kg.m^2", (3, 3), "S/C inertia I_SC"),
+    "wheel_inertia": Port("kg.m^2", (), "reaction wheel inertia I_W (the same for the three wheels)"),
+    "sc_to_wheel": Port("1", (3, 3), "B, S/C frame to wheel frame"),
+    "h_w_max": Port("N.m.s", (), "largest wheel angular momentum allowed (with margin)"),
+    "omega_w0": Port("rad/s", (3,), "wheel speeds at the slew start, wheel frame (TM)"),
+    "t_w_max": Port("N.m", (), "largest wheel torque allowed (with margin)"),
+    "t_ramp": Port("s", (), "torque ramp time t_R (0: GSP bang-coast-bang; 15 s typical in FPAP)"),
+    "dt_s": Port("s", (), "slew time search step"),
+    "dt": Port("s", (), "profile time step"),
+    "sun_direction": Port("1", (3,), "S/C-to-Sun direction, J2000, for the SA solar aspect angle"),
+}
+_SLEW_OUTPUTS = {
+    "times": Port("s", (None,), "time from the slew start"),
+    "quaternions": Port("1", (None, 4), "attitude profile (TabQ)"),
+    "angles": Port("rad", (None,), "Euler angle phi(t)"),
+    "rates": Port("rad/s", (None, 3), "S/C body rates"),
+    "wheel_rates": Port("rad/s", (None, 3), "predicted wheel speeds, wheel frame"),
+    "t_slew": Port("s", (), "slew time t_S (smallest on the dt_S grid meeting the wheel bound)"),
+    "t_on": Port("s", (), "on-time t_on"),
+    "euler_axis": Port("1", (3,), "Euler axis E, S/C frame"),
+    "euler_angle": Port("rad", (), "Euler angle phi_f"),
+    "alpha": Port("rad/s^2", (), "largest Euler acceleration"),
+    "wheel_rate_limit": Port("rad/s", (), "Omega_Wmax = H_Wmax / I_W"),
+    "max_wheel_rate": Port("rad/s", (), "largest |wheel speed| along the profile"),
+    "max_rate_x": Port("rad/s", (), "largest |rate| about S/C X"),
+    "max_rate_y": Port("rad/s", (), "largest |rate| about S/C Y (SADE level 6: 0.5 deg/s)"),
+    "max_rate_z": Port("rad/s", (), "largest |rate| about S/C Z"),
+    "max_rate": Port("rad/s", (), "largest rate about any S/C axis (APME: 0.5 deg/s)"),
+    "max_acceleration": Port("rad/s^2", (), "largest angular acceleration (APME: 0.1 deg/s/min)"),
+    "solar_aspect_angle": Port("rad", (), "largest SA solar aspect angle along the profile (10 deg)"),
+}
+_SLEW_EXTRACT = {
+    "max_wheel_rate": _max_abs("wheel_rates"),
+    "max_rate_x": _max_abs("rates", 0), "max_rate_y": _max_abs("rates", 1), "max_rate_z": _max_abs("rates", 2),
+    "max_rate": _constraint("apme_rate"), "max_acceleration": _constraint("apme_acceleration"),
+    "solar_aspect_angle": _constraint("sas_aspect_angle"),
+}
+
+ALGORITHMS.update({a.name: a for a in [
+    Algorithm(
+        "quaternion.angle_between", quaternion.angle_between,
+        "Rotation angle between two attitudes", "ARCHITECTURE §4 conventions",
+        inputs={"p": Port("1", (4,), "attitude, scalar first"), "q": Port("1", (4,), "attitude, scalar first")},
+        outputs={"angle": Port("rad", (), "angle of the rotation from p to q, in [0, pi]")},
+    ),
+    Algorithm(
+        "slew.slew_profile", slew.slew_profile,
+        "Single-axis slew profile (GSP or FPAP) within the wheel momentum and torque limits",
+        "seed 000 §4", inputs=_SLEW_INPUTS, outputs=_SLEW_OUTPUTS, extract=_SLEW_EXTRACT,
+    ),
+    Algorithm(
+        "slew.slew_sequence", slew.slew_sequence,
+        "Single-axis slews in sequence (e.g. about X, Y then Z for the inertia calibration)",
+        "seed 000 §4, §13.2",
+        inputs={**{k: v for k, v in _SLEW_INPUTS.items() if k != "q_final"},
+                "axes": Port("1", (None, 3), "rotation axis of each slew, S/C frame"),
+                "angles": Port("rad", (None,), "rotation angle of each slew")},
+        outputs={k: v for k, v in _SLEW_OUTPUTS.items() if k not in ("t_on", "euler_axis", "euler_angle", "alpha")},
+        extract=_SLEW_EXTRACT,
+    ),
+    Algorithm(
+        "guidance.guidance_segments", guidance.guidance_segments,
+        "Guidance segments of an attitude profile: the fields of TC(172,100)", "seed 000 §5",
+        inputs={
+            "times": Port("s", (None,), "profile times from its start"),
+            "quaternions": Port("1", (None, 4), "attitude profile, scalar first"),
+            "t_start": Port("s", (), "OBT of the first sample", kind="time"),
+            "tc_date": Port("s", (), "OBT at which the TC is sent", kind="time"),
+            "thd_angle": Port("rad", (), "pointing error threshold (0.01 deg nominal)"),
+            "thd_rate": Port("rad/s", (), "rate error threshold (1e-4 deg/s nominal)"),
+            "acc_limit": Port("rad/s^2", (), "feed-forward torque acceleration limit"),
+            "max_order": Port("1", (), "highest degree (<= 7)"),
+            "nb_max": Port("1", (), "most dichotomy iterations"),
+        },
+        outputs={
+            "count": Port("1", (), "nb_segments"),
+            "tc_date": Port("s", (None,), "tc_date per segment (OBT)"),
+            "start": Port("s", (None,), "segment_start_time (OBT)"),
+            "end": Port("s", (None,), "segment_end_time (OBT)"),
+            "degree": Port("1", (None,), "deg_poly"),
+            "coeff_q0": Port("1", (None, 8), "coeff_scal, 1750A-representable, zero-padded"),
+            "coeff_q1": Port("1", (None, 8), "coeff_vect_X"),
+            "coeff_q2": Port("1", (None, 8), "coeff_vect_Y"),
+            "coeff_q3": Port("1", (None, 8), "coeff_vect_Z"),
+            "accel_flag": Port("1", (None,), "is_acceleration_computed (1/0)"),
+            "max_pointing_error": Port("rad", (), "largest pointing error of the segments"),
+            "max_rate_error": Port("rad/s", (), "largest rate error of the segments"),
+            "start_error": Port("rad", (), "commanded vs profile attitude at the first sample"),
+            "end_error": Port("rad", (), "commanded vs profile attitude at the last sample"),
+        },
+    ),
+]})
+
 SIMULATORS: dict[str, Algorithm] = {a.name: a for a in [
     Algorithm(
         "gyro_simulator.pre_pass_tm", gyro_simulator.simulate_pre_pass_tm,
         "TM before the pass: steady wheel momenta, NM/GSEP, gyro noise", "seed 000 §14.5.1",
         inputs={"h_rw_init": Port("N.m.s", (3,), "wheel angular momenta (RWA A, B, C)"),
+                "seed": Port("1", (), "random seed of the gyro noise")},
+        outputs={"tm": Port("1", (), "channels", kind="any")},
+    ),
+    Algorithm(
+        "gyro_simulator.pointing_tm", gyro_simulator.simulate_pointing_tm,
+        "TM of an inertial pointing: commanded attitude, wheel speeds, gyro noise", "seed 000 §4.2.2.2",
+        inputs={"q_attitude": Port("1", (4,), "commanded attitude, scalar first"),
+                "wheel_speeds": Port("rad/s", (3,), "wheel speeds, wheel frame"),
+                "t_end": Port("s", (), "OBT of the last sample", kind="time"),
                 "seed": Port("1", (), "random seed of the gyro noise")},
         outputs={"tm": Port("1", (), "channels", kind="any")},
     ),

@@ -211,6 +211,7 @@ class Runner:
             return
         simulator = SIMULATORS[sim[phase]["simulator"]]
         arguments = {k: self.evaluate(v, f"simulation {phase} input '{k}'") for k, v in self.p.simulation_bindings.get(phase, {}).items()}
+        arguments = self._coerce(simulator, arguments, self.p.display, f"simulator {simulator.name}")
         try:
             channels = simulator.call(arguments)["tm"]
         except AlgorithmInputError as exc:
@@ -345,16 +346,27 @@ class Runner:
                 out[name] = self.evaluate(step.compiled[name], f"step '{step.id}' input '{name}'")
         return out
 
+    def _coerce(self, algorithm, arguments: dict, location: str, what: str) -> dict:
+        """Arguments as the algorithm takes them: OBT dates as seconds (base checked), shapes checked."""
+        out = dict(arguments)
+        for name, value in arguments.items():
+            port = algorithm.inputs[name]
+            if port.kind == "time":
+                if not isinstance(value, TimePoint) or value.base != OBT:
+                    raise InvalidInput(Problem(location, None, None,
+                        f"{what} input '{name}': expected an on-board time (OBT), got {value}"))
+                out[name] = value.seconds
+            elif port.kind == "number":
+                shape = np.shape(value)
+                if len(shape) != len(port.shape) or any(e is not None and e != f for f, e in zip(shape, port.shape)):
+                    raise InvalidInput(Problem(location, None, None,
+                        f"{what} input '{name}': expected shape {port.shape_text()}, got {shape}"))
+        return out
+
     def do_compute(self, step: Step, record: dict) -> None:
         algorithm = ALGORITHMS[step.spec["compute"]]
         arguments = self._inputs(step, algorithm.inputs)
-        for name, value in arguments.items():
-            port = algorithm.inputs[name]
-            if port.kind == "number":
-                shape = np.shape(value)
-                if len(shape) != len(port.shape) or any(e is not None and e != f for f, e in zip(shape, port.shape)):
-                    raise InvalidInput(Problem(step.location, None, None,
-                        f"step '{step.id}' input '{name}': expected shape {port.shape_text()}, got {shape}"))
+        arguments = self._coerce(algorithm, arguments, step.location, f"step '{step.id}'")
         try:
             outputs = algorithm.call(arguments)
         except AlgorithmInputError as exc:
@@ -419,6 +431,8 @@ class Runner:
                              "margin": min(value - low, high - value), "passed": False,
                              "why": p.range_source or "range of the TC database", "location": step.location}
                     self._judge(step, check, record)
+            if p.type == "integer" and float(value).is_integer():
+                value = int(value)  # shown and archived as an integer
             try:
                 encoded = encode(int(value) if p.type == "integer" else value, p.encoding, p.values)
             except (EncodingError, AlgorithmInputError) as exc:
@@ -475,6 +489,8 @@ class Runner:
             raise InvalidInput(Problem(step.location, None, None, f"{where}: {exc}")) from None
         shape = array.shape
         reshape = (lambda xs: np.asarray(xs, dtype=object).reshape(shape).tolist()) if len(shape) > 1 else (lambda xs: list(xs))
+        if p.type == "integer" and np.all(array == np.round(array)):
+            array = array.astype(np.int64)  # shown and archived as integers
         return {"name": p.name, "value": array, "unit": str(p.unit), "description": p.description,
                 "binding": _source(step.compiled[p.name]), "encoding": p.encoding, "shape": list(shape),
                 "raw": reshape(raw), "hex": reshape(hexes), "value_sent": reshape(sent)}
@@ -598,7 +614,7 @@ class Runner:
             data = {k: np.asarray(self.evaluate(v, f"plot '{plot['id']}' {k}"), dtype=float) for k, v in exprs.items()}
             out.append({"id": plot["id"], "title": plot["title"], "x": data["x"], "y": data["y"],
                         "markers": data.get("markers"), "xlabel": plot["x"].get("label", ""),
-                        "ylabel": plot["y"].get("label", ""), "xlim": plot.get("xlim")})
+                        "ylabel": plot["y"].get("label", ""), "labels": plot["y"].get("labels"), "xlim": plot.get("xlim")})
         return out
 
     def result(self, selected: list[str], stopped: dict | None, plots: list[dict]) -> RunResult:

@@ -73,6 +73,11 @@ class Unit:
         f2, b2 = other._base()
         return f1 / f2 if b1 == b2 else None
 
+    def angle_power(self, angle: "Unit") -> float:
+        """Exponent of the angle unit ``angle`` (rad or deg) in this unit: 1 for deg/s, 0 for m."""
+        (name, _), = angle._pint._units.items()
+        return float(self._pint._units.get(name, 0))
+
     @property
     def is_dimensionless(self) -> bool:
         return self._base() == (1.0, ())

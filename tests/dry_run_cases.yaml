@@ -10,3 +10,27 @@ FCP-AC0410:
   sun_ahead: {q_target: "1,0,0,0", sun_direction: "0.9,0.1,-0.3"}
 FCP-AC0450:
   earth_below: {q_target: "0.9238795325112867,0,0.3826834323650898,0", earth_direction: "0.2,0.1,-0.97"}
+FCP-AC0040:
+  gsp_60deg:
+    guidance_phase: gsp
+    q_initial: "1,0,0,0"
+    q_final: "0.8660254037844387,0.15152288168283162,0.25253813613805267,0.40406101782088427"
+    t_start: "100000"
+    t_upload: "99000"
+    sun_direction: "0.8,0.6,0"
+    earth_direction: "0.9,0,-0.43589"
+  fpap_hga_off:
+    guidance_phase: fpap
+    q_initial: "1,0,0,0"
+    q_final: "0.9961946980917455,0,0.08715574274765817,0"
+    t_start: "100000"
+    t_upload: "99000"
+    sun_direction: "1,0,0"
+    earth_direction: "0.9,0,-0.43589"
+    hga_tracking: "false"
+FCP-AC0044:
+  reference:
+    q_initial: "1,0,0,0"
+    t_start: "200000"
+    t_upload: "199000"
+    sun_direction: "1,0,0"

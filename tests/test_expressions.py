@@ -222,12 +222,21 @@ def test_deg_and_rad_conversions_are_explicit():
     assert typed("rad(params.angle)") == number(RAD)
     assert typed("rad(params.angle) + params.angle_rad") == number(RAD)
     assert typed("rad(30)") == number(RAD)  # a literal is taken as in degrees
-    assert static_problem("deg(params.angle)") == "deg() converts rad to deg, but its argument is in deg"
-    assert static_problem("rad(params.duration)") == "rad() converts deg to rad, but its argument is in s"
+    assert static_problem("deg(params.angle)") == "deg() converts rad to deg (also rad/s, ...), but its argument is in deg"
+    assert static_problem("rad(params.duration)") == "rad() converts deg to rad (also deg/s, ...), but its argument is in s"
+    assert typed("rad(params.angle / params.duration)").unit.same_as(RAD / SECOND)  # deg/s -> rad/s
+    assert typed("deg(params.angle_rad / params.duration / params.duration)").unit.same_as(DEG / SECOND / SECOND)
     assert static_problem("sin(params.angle)") == "sin() needs rad or 1, got deg: convert with rad(...)"
     assert typed("sin(params.angle_rad)") == number(DIMENSIONLESS)
     assert typed("atan2(params.gain, params.gain)") == number(RAD)
     assert static_problem("exp(params.duration)") == "exp() needs 1, got s"
+
+
+def test_convert_states_both_units():
+    assert typed("convert(params.duration, 's', 'min')").unit.same_as(Unit.parse("min"))
+    assert static_problem("convert(params.duration, 'min', 's')") == "convert(x, 'min', 's'): x is in s, not min"
+    assert static_problem("convert(params.duration, 's', 'm')") == "convert(): s cannot be converted to m (different dimensions)"
+    assert evaluate("convert(120, 's', 'min')") == 2.0
 
 
 def test_q_gives_a_literal_its_unit():

@@ -212,3 +212,126 @@ data:
       representative: true
       source: representative (no seed value)
       description: HGA elevations the APME must not be driven to, [low, high]
+  slew:
+    sc_inertia:
+      value: [[17425.3, 29.9, 171.8], [29.9, 1705.2, -1.8], [171.8, -1.8, 17451.7]]
+      unit: kg.m^2
+      source: seed 000 §13.4.2 (in-flight estimate of the deployed S/C inertia)
+      description: S/C inertia used for the slew profiles
+    wheel_inertia:
+      value: 0.108
+      unit: kg.m^2
+      representative: true
+      source: representative (seed 000 §4.2.2.2 refers to ref. [4] without the value)
+      description: Inertia of each reaction wheel (I_W1 = I_W2 = I_W3)
+    h_w_max:
+      value: 30.0
+      unit: N.m.s
+      source: seed 000 §4.2.2.5 (typical, 8 N.m.s margin below the 37.8 N.m.s warning limit)
+      description: Largest wheel angular momentum a slew may use
+    t_w_max:
+      value: 0.1
+      unit: N.m
+      source: seed 000 §4.2.2.5 (typical, 0.05 N.m margin below 0.15 N.m)
+      description: Largest wheel torque a slew may use
+    dt_s:
+      value: 1.0
+      unit: s
+      source: seed 000 §4.2.2.4
+      description: Slew time search step
+    dt:
+      value: 1.0
+      unit: s
+      source: seed 000 §4.2.2.4 ("a resolution of 1 s is classical")
+      description: Profile time step
+    gsp:
+      t_ramp:
+        value: 0.0
+        unit: s
+        source: seed 000 §4.2.2.2 (0 s in GSP)
+        description: Torque ramp time in NM/GSP (bang-coast-bang)
+    fpap:
+      t_ramp:
+        value: 15.0
+        unit: s
+        source: seed 000 §4.2.2.2 (typically 15 s in FPAP)
+        description: Torque ramp time in NM/FPAP (smoothed profile)
+    sade_y_rate_limit:
+      value: 0.5
+      unit: deg/s
+      source: seed 000 §4.2.2.5 (SADE level 6)
+      description: Largest rate about S/C Y with the SADMs in autonomous tracking
+    apme_rate_limit:
+      value: 0.5
+      unit: deg/s
+      source: seed 000 §4.2.2.5
+      description: Largest rate about every S/C axis with the HGA tracking the Earth
+    apme_acceleration_limit:
+      value: 0.1
+      unit: deg/s/min
+      source: seed 000 §4.2.2.5
+      description: Largest angular acceleration with the HGA tracking the Earth
+  guidance:
+    thd_angle:
+      value: 0.01
+      unit: deg
+      source: seed 000 §5.2.2.2
+      description: Largest pointing error of the guidance segments
+    thd_rate:
+      value: 1.0e-4
+      unit: deg/s
+      source: seed 000 §5.2.2.2
+      description: Largest rate error of the guidance segments
+    acc_limit:
+      value: 3.0e-5
+      unit: rad/s^2
+      source: seed 000 §5.2.2.2
+      description: Acceleration above which the on-board feed-forward torque is computed
+    max_order:
+      value: 7
+      unit: "1"
+      source: seed 000 §5.2.2 (flight software limit)
+      description: Highest degree of the Chebyshev segments
+    nb_max:
+      value: 1000
+      unit: "1"
+      representative: true
+      source: representative (the seed gives no value)
+      description: Most dichotomy iterations
+    continuity:
+      value: 0.01
+      unit: deg
+      source: seed 000 §13.2.1
+      description: Continuity with the previous and next commanded attitude
+  inertia_calibration:
+    thd_angle:
+      value: 0.1
+      unit: deg
+      source: seed 000 §13.2.1 (relaxed accuracy for the inertia calibration slew)
+      description: Largest pointing error of the calibration slew segments
+    thd_rate:
+      value: 1.0e-3
+      unit: deg/s
+      representative: true
+      source: representative (relaxed tenfold with the angle, seed 000 §13.2.1 relaxes the angle only)
+      description: Largest rate error of the calibration slew segments
+    min_rate_x:
+      value: 0.05
+      unit: deg/s
+      source: seed 000 §13.2.2
+      description: Rate to reach about S/C X
+    min_rate_y:
+      value: 0.2
+      unit: deg/s
+      source: seed 000 §13.2.2
+      description: Rate to reach about S/C Y
+    min_rate_z:
+      value: 0.05
+      unit: deg/s
+      source: seed 000 §13.2.2
+      description: Rate to reach about S/C Z
+    sade_level_4_rate:
+      value: 0.05
+      unit: deg/s
+      source: seed 000 §13.2.2
+      description: SADE speed at level 4, the limit during the calibration slew

@@ -90,3 +90,168 @@ commands:
         min: -1.5707963267948966
         max: 1.5707963267948966
         range_source: representative
+  GRD_GUID.set_segments_initialisation:
+    id: ZAG17200
+    service: [172, 100]
+    representative: true
+    description: Upload the ground guidance segments (NM/GSP, NM/FPAP)
+    source: seed 000 §5.2.3.2 (name and service; the identifier and encodings are representative, OBT as whole seconds)
+    parameters:
+      - name: nb_segments
+        description: Number of segments
+        type: integer
+        encoding: uint16
+        min: 1
+        max: 1000
+        range_source: representative
+      - name: tc_date
+        description: Sending date of the TC, per segment (OBT, s)
+        type: integer
+        unit: s
+        encoding: uint32
+        shape: [null]
+      - name: segment_start_time
+        description: Segment start time (OBT, s)
+        type: integer
+        unit: s
+        encoding: uint32
+        shape: [null]
+      - name: segment_end_time
+        description: Segment end time (OBT, s)
+        type: integer
+        unit: s
+        encoding: uint32
+        shape: [null]
+      - name: deg_poly
+        description: Degree of the segment polynomials
+        type: integer
+        encoding: uint8
+        shape: [null]
+        min: 0
+        max: 7
+        range_source: seed 000 §5.2.2 (flight software limit 7)
+      - name: coeff_scal
+        description: Chebyshev coefficients of Q0, T0..T7 (zero beyond the degree)
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [null, 8]
+        min: -2.0
+        max: 2.0
+        range_source: representative (quaternion Chebyshev coefficients stay within a few units)
+      - name: coeff_vect_x
+        description: Chebyshev coefficients of Q1
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [null, 8]
+        min: -2.0
+        max: 2.0
+        range_source: representative (quaternion Chebyshev coefficients stay within a few units)
+      - name: coeff_vect_y
+        description: Chebyshev coefficients of Q2
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [null, 8]
+        min: -2.0
+        max: 2.0
+        range_source: representative (quaternion Chebyshev coefficients stay within a few units)
+      - name: coeff_vect_z
+        description: Chebyshev coefficients of Q3
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [null, 8]
+        min: -2.0
+        max: 2.0
+        range_source: representative (quaternion Chebyshev coefficients stay within a few units)
+      - name: is_acceleration_computed
+        description: Feed-forward guidance torque computed on board during the segment (1/0)
+        type: integer
+        encoding: uint8
+        shape: [null]
+        min: 0
+        max: 1
+  EPH_MGR.set_segments_initialisation:
+    id: ZAE17297
+    service: [172, 97]
+    representative: true
+    description: Upload the on-board ephemerides segments (Earth-to-S/C and Sun-to-S/C positions)
+    source: seed 000 §5.2.3.1 (name and service; the identifier and encodings are representative, OBT as whole seconds)
+    parameters:
+      - name: nb_segments
+        description: Number of segments
+        type: integer
+        encoding: uint16
+        min: 1
+        max: 1000
+        range_source: representative
+      - name: tc_date
+        description: Sending date of the TC, per segment (OBT, s)
+        type: integer
+        unit: s
+        encoding: uint32
+        shape: [null]
+      - name: segment_start_time
+        description: Segment start time (OBT, s)
+        type: integer
+        unit: s
+        encoding: uint32
+        shape: [null]
+      - name: segment_end_time
+        description: Segment end time (OBT, s)
+        type: integer
+        unit: s
+        encoding: uint32
+        shape: [null]
+      - name: deg_earth
+        description: Degree of the Earth-to-S/C polynomials
+        type: integer
+        encoding: uint8
+        shape: [null]
+        min: 0
+        max: 7
+      - name: deg_sun
+        description: Degree of the Sun-to-S/C polynomials
+        type: integer
+        encoding: uint8
+        shape: [null]
+        min: 0
+        max: 7
+      - name: coeff_earth_to_sc_pos_x
+        description: Chebyshev coefficients of the Earth-to-S/C X (km)
+        type: float
+        unit: km
+        encoding: mil1750a32
+        shape: [null, 8]
+      - name: coeff_earth_to_sc_pos_y
+        description: Earth-to-S/C Y
+        type: float
+        unit: km
+        encoding: mil1750a32
+        shape: [null, 8]
+      - name: coeff_earth_to_sc_pos_z
+        description: Earth-to-S/C Z
+        type: float
+        unit: km
+        encoding: mil1750a32
+        shape: [null, 8]
+      - name: coeff_sun_to_sc_pos_x
+        description: Sun-to-S/C X
+        type: float
+        unit: km
+        encoding: mil1750a32
+        shape: [null, 8]
+      - name: coeff_sun_to_sc_pos_y
+        description: Sun-to-S/C Y
+        type: float
+        unit: km
+        encoding: mil1750a32
+        shape: [null, 8]
+      - name: coeff_sun_to_sc_pos_z
+        description: Sun-to-S/C Z
+        type: float
+        unit: km
+        encoding: mil1750a32
+        shape: [null, 8]

@@ -43,7 +43,7 @@ mnemonics:
     description: Current AOCMS mode/phase
     unit: "1"
     type: enum
-    values: [SHM_EPP, SHM_WOLP, GSEP, WOLP]
+    values: [SHM_EPP, SHM_WOLP, GSEP, WOLP, WDP, GSP, FPAP]
     rate_hz: 8
     representative: true
     source: representative (phase names from seed 000 §14.3.1, mnemonic chosen for fcp)
@@ -55,3 +55,52 @@ mnemonics:
     rate_hz: 8
     representative: true
     source: representative (no seed mnemonic)
+  NACW0W06:
+    description: Measured speed of RWA A (wheel frame)
+    unit: rad/s
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative (mnemonic chosen for fcp; seed 000 §4.2.2.2 asks for the wheel speeds in TM)
+  NACW0W0I:
+    description: Measured speed of RWA B (wheel frame)
+    unit: rad/s
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative
+  NACW0W0U:
+    description: Measured speed of RWA C (wheel frame)
+    unit: rad/s
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative
+  NACG0Q00:
+    description: Commanded attitude quaternion, scalar part (J2000)
+    unit: "1"
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative (mnemonic chosen for fcp)
+  NACG0Q01:
+    description: Commanded attitude quaternion, X component
+    unit: "1"
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative
+  NACG0Q02:
+    description: Commanded attitude quaternion, Y component
+    unit: "1"
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative
+  NACG0Q03:
+    description: Commanded attitude quaternion, Z component
+    unit: "1"
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative
