@@ -44,8 +44,8 @@ Errors (§5.2.4.3), all as maxima over the segment samples, a test failing when 
 
 Corrections to the seed's pseudo-code (each marked ``Seed slip`` where it is applied)
 -------------------------------------------------------------------------------------
-- §5.2.2.1 (line 1117) prints "nominally 0.01° ≅ 0.00017 rad" under *nb_max*, an iteration count:
-  the value belongs to the direction thresholds; we take it as the default of ``thd_earth`` and
+- §5.2.2.1 (line 1117) prints "nominally 0.01° ≅ 0.00017 rad" under *nb_max*, an iteration
+  count: the value belongs to the direction thresholds; we take it as the default of ``thd_earth`` and
   ``thd_sun`` (it is also the nominal ``thd_angle``, line 1127).  The seed gives no ``nb_max``.
 - §5.2.4.3 (lines 1293-1295): ``arcsin(|x × x_exp| / (|x| |x_exp|))`` folds an error beyond 90°
   back towards 0; ``atan2(|x × x_exp|, x · x_exp)`` is the same angle below 90° and right above.
@@ -128,7 +128,7 @@ THD_SUN_DEFAULT = math.radians(0.01)
 THD_ANGLE_DEFAULT = math.radians(0.01)
 #: 0.0001 deg/s ≅ 1.7e-6 rad/s, nominal rate threshold (§5.2.2.2), rad/s.
 THD_RATE_DEFAULT = math.radians(1e-4)
-#: 3e-5 rad/s^2, typical feed-forward acceleration limit (§5.2.2.2: 0.05 N.m on the lowest inertia).
+#: 3e-5 rad/s^2, typical feed-forward acceleration limit (§5.2.2.2: 0.05 N.m, lowest inertia).
 ACC_LIMIT_DEFAULT = 3e-5
 #: Largest accepted ||q| - 1| of a guidance quaternion sample (as algorithms.quaternion).
 UNIT_TOLERANCE = 1e-6
@@ -152,7 +152,7 @@ _CHUNK_STEPS = 8192
 # Spans up to this length are tested many at a time (one array per batch); longer ones one at a
 # time, by chunks, after a probe.
 _BATCH_MAX_STEPS = 2048
-# Largest array of fitted values in one batch (float64 elements, 512 KiB: temporaries stay in cache).
+# Largest array of fitted values in one batch (float64 elements, 512 KiB: stays in cache).
 _BATCH_MAX_VALUES = 2**16
 # Magnitudes between these bounds take the fast path of _truncate1750 (1750A: 2^-129..2^127).
 _FAST_1750_MIN = 2.0**-120
@@ -256,11 +256,11 @@ class _TestResult:
 
 
 # ---------------------------------------------------------------- quaternion rows
-# ---------------------------------------------------------------- quaternion rows
 
 def _conj_mul_vec(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Scalar (..., m) and vector (..., 3, m) parts of ``conj(p) ⊗ q`` (Hamilton, scalar first)
-    for component rows ``p, q`` of shape (..., 4, m): ``[p0 q0 + pv.qv, p0 qv - q0 pv - pv × qv]``."""
+    for component rows ``p, q`` of shape (..., 4, m):
+    ``conj(p) ⊗ q = [p0 q0 + pv.qv, p0 qv - q0 pv - pv × qv]``."""
     p0, p1, p2, p3 = p[..., 0, :], p[..., 1, :], p[..., 2, :], p[..., 3, :]
     q0, q1, q2, q3 = q[..., 0, :], q[..., 1, :], q[..., 2, :], q[..., 3, :]
     scalar = p0 * q0 + p1 * q1 + p2 * q2 + p3 * q3
@@ -447,8 +447,8 @@ def _checked_values(values, kind: str, n: int) -> np.ndarray:
         if flips.size:
             i = int(flips[0]) + 1
             raise AlgorithmInputError(
-                f"values: quaternion sign jump between rows {i - 1} and {i} (q_{i - 1} . q_{i} < 0): "
-                "q and -q are the same attitude but a polynomial cannot follow the jump; negate "
+                f"values: quaternion sign jump between rows {i - 1} and {i} "
+                f"(q_{i - 1} . q_{i} < 0): q and -q are the same attitude but a polynomial cannot follow the jump; negate "
                 f"the rows from {i} on so that consecutive quaternions have a positive dot product")
     return rows
 
@@ -489,9 +489,11 @@ class _Basis:
         gram = np.zeros((MAX_ORDER_LIMIT + 1, MAX_ORDER_LIMIT + 1))
         for _, _, rows in self.chunks(0, n_intervals + 1):
             gram += rows @ rows.T
-        chol = np.linalg.cholesky(gram)
+        # A fit of degree d needs d + 1 samples: only the degrees up to n are factored.
+        top = min(MAX_ORDER_LIMIT, n_intervals)
+        chol = np.linalg.cholesky(gram[:top + 1, :top + 1])
         self.gram_inv = []
-        for d in range(MAX_ORDER_LIMIT + 1):
+        for d in range(top + 1):
             l_inv = np.linalg.inv(chol[:d + 1, :d + 1])
             self.gram_inv.append(l_inv.T @ l_inv)
 
@@ -612,7 +614,8 @@ def _probe_pairs(n_intervals: int) -> np.ndarray:
         0, n_intervals - 1))
 
 
-def _probe_errors(profile: Profile, span: Span, coeff: np.ndarray, basis: _Basis) -> dict[str, float]:
+def _probe_errors(profile: Profile, span: Span, coeff: np.ndarray,
+                  basis: _Basis) -> dict[str, float]:
     """Error maxima at a few samples of a long span: the steps ``k -> k + 1`` from
     :func:`_probe_pairs` (both samples for the angles, the step for the rate)."""
     pairs = _probe_pairs(span.n_intervals)
@@ -621,13 +624,15 @@ def _probe_errors(profile: Profile, span: Span, coeff: np.ndarray, basis: _Basis
     fitted = (coeff @ basis.at(both)[:coeff.shape[1]])[None, None]  # (1, 1, C, 2m)
     samples = both + span.first
     if profile.kind == "ephemeris":
-        errors = _errors(profile, _Truth(profile.unit_t[None, None, :, samples], None, None), fitted)
+        truth = _Truth(profile.unit_t[None, None, :, samples], None, None)
+        errors = _errors(profile, truth, fitted)
         return {key: float(value[0, 0]) for key, value in errors.items()}
     pointing = _pointing_angle(profile.values_t[None, None, :, samples], fitted)
     start, end = fitted[..., :m], fitted[..., m:]
     vec = _conj_mul(start, end)[..., 1:, :] * ((2.0 / profile.dt) / _norm2(start))[..., None, :]
     delta = profile.rates_t[:, pairs + span.first] - vec
-    return {"pointing_rad": float(pointing.max()), "rate_rad_s": float(np.sqrt(_norm2(delta).max()))}
+    return {"pointing_rad": float(pointing.max()),
+            "rate_rad_s": float(np.sqrt(_norm2(delta).max()))}
 
 
 def _truncate1750(x: np.ndarray) -> np.ndarray:
@@ -695,7 +700,7 @@ def _batch_tests(profile: Profile, spans: list[Span], degrees: list[int],
     n = spans[0].n_intervals
     basis = profile._bases.get(n)
     top = max(degrees)
-    rows = basis.at(np.arange(n + 1))
+    rows = basis.kept if basis.kept is not None else basis.at(np.arange(n + 1))
     index = np.array([s.first for s in spans])[:, None] + np.arange(n + 1)  # (S, m)
     # (H^T M)^T per span, (S, C, top + 1); §5.2.4.7 step 4 as in _long_tests.
     rhs = np.moveaxis(profile.values_t[:, index] @ rows[:top + 1].T, 0, 1)
@@ -743,7 +748,8 @@ def _segment_test(profile: Profile, span: Span, degree: int,
 
 # ---------------------------------------------------------------- seed procedures
 
-def segment_interpolation(profile: Profile, span: Span, degree: int) -> tuple[np.ndarray, np.ndarray]:
+def segment_interpolation(profile: Profile, span: Span,
+                          degree: int) -> tuple[np.ndarray, np.ndarray]:
     """§5.2.4.7: least-squares Chebyshev fit of the span, coefficients truncated to 1750A.
 
     Parameters
@@ -1072,6 +1078,7 @@ def fit_segments(times, values, kind: str, max_order: int = MAX_ORDER_LIMIT,
     total = float(profile.times[-1] - profile.times[0])
 
     def report(share: float, offset: float) -> Callable[[float], None]:
+        """A progress callback for one phase: ``offset + share * done`` of the total."""
         def call(done_seconds: float) -> None:
             if progress is not None:
                 progress(min(total, offset + share * done_seconds), total)
@@ -1081,14 +1088,14 @@ def fit_segments(times, values, kind: str, max_order: int = MAX_ORDER_LIMIT,
     whole = profile.span
     first = _segment_test(profile, whole, max_order, constraints)  # step 2
     if first.passed:
-        final = [(whole, first)]
+        final, order_report = [(whole, first)], report(1.0, 0.0)
     else:
         leaves = _dichotomy(profile, whole, first, nb_max, max_order, constraints,  # step 3
                             report(0.6, 0.0))
         final = _reassembly(profile, leaves, max_order, constraints)  # step 4
         report(0.0, 0.8 * total)(0.0)
-    segments = _order_all(profile, final, max_order, constraints,  # step 5
-                          report(0.2, 0.8 * total if len(final) > 1 or not first.passed else 0.0))
+        order_report = report(0.2, 0.8 * total)
+    segments = _order_all(profile, final, max_order, constraints, order_report)  # step 5
     report(0.0, total)(0.0)
     return tuple(segments)
 

@@ -616,3 +616,58 @@ def _times(name: str, values) -> np.ndarray:
         raise AlgorithmInputError(
             f"{name}: expected finite times, got {int(np.sum(~np.isfinite(t)))} non-finite")
     return t
+
+
+class EphemerisArc(NamedTuple):
+    """An arc of Earth->S/C and Sun->S/C positions on a uniform grid, ready for segmentation."""
+
+    offsets: np.ndarray  # (N,) s from the arc start
+    tdb_s: np.ndarray  # (N,) TDB seconds from J2000
+    values: np.ndarray  # (N, 6) km: Earth->S/C then Sun->S/C, J2000 equatorial
+    earth_distance_km: float  # smallest |Earth->S/C| over the arc
+    sun_distance_km: float  # smallest |Sun->S/C| over the arc
+
+
+def _grid(start_utc, duration_s: float, step_s: float) -> tuple[np.ndarray, np.ndarray]:
+    if not (math.isfinite(duration_s) and duration_s > 0 and math.isfinite(step_s) and step_s > 0):
+        raise AlgorithmInputError(
+            f"duration_s, step_s: expected positive durations in s, got {duration_s!r} and {step_s!r}")
+    n = int(math.floor(duration_s / step_s + 1e-9)) + 1
+    if n < 9:
+        raise AlgorithmInputError(
+            f"the arc of {duration_s:g} s at {step_s:g} s gives {n} samples: at least 9 are needed "
+            "(max_order + 2); lengthen the arc or shorten the step")
+    offsets = np.arange(n) * float(step_s)
+    return offsets, utc_to_tdb_seconds(start_utc) + offsets
+
+
+def _arc(offsets, tdb, sc_helio) -> EphemerisArc:
+    values = relative_directions(tdb, sc_helio)
+    return EphemerisArc(offsets, tdb, values, float(np.min(np.linalg.norm(values[:, :3], axis=1))),
+                        float(np.min(np.linalg.norm(values[:, 3:], axis=1))))
+
+
+def keplerian_arc(a_km, e, i_rad, raan_rad, argp_rad, mean_anomaly_rad, epoch_utc, start_utc,
+                  duration_s, step_s) -> EphemerisArc:
+    """Arc for a S/C on a heliocentric Keplerian orbit (elements at ``epoch_utc``, ecliptic J2000),
+    from ``start_utc`` over ``duration_s`` every ``step_s``; Sun and Earth from DE421."""
+    elements = KeplerianElements(float(a_km), float(e), float(i_rad), float(raan_rad), float(argp_rad),
+                                 float(mean_anomaly_rad), float(utc_to_tdb_seconds(epoch_utc)))
+    offsets, tdb = _grid(start_utc, float(duration_s), float(step_s))
+    return _arc(offsets, tdb, keplerian_positions(elements, tdb))
+
+
+def trajectory_arc(path, start_utc, duration_s, step_s) -> EphemerisArc:
+    """Arc for a S/C trajectory file (see :func:`read_trajectory_csv`), sampled at the file's own
+    dates: the arc's grid dates must be dates of the file (no interpolation is made)."""
+    trajectory = read_trajectory_csv(path)
+    offsets, tdb = _grid(start_utc, float(duration_s), float(step_s))
+    index = np.searchsorted(trajectory.tdb_s, tdb)
+    found = (index < trajectory.tdb_s.size) & (np.abs(trajectory.tdb_s[np.minimum(index, trajectory.tdb_s.size - 1)] - tdb) < 1e-3)
+    if not np.all(found):
+        first = int(np.argmin(found))
+        raise AlgorithmInputError(
+            f"{path}: no position at the arc date {first * float(step_s):g} s after {start_utc} "
+            f"(TDB {tdb[first]:.3f} s); the file must hold a position at every step of the arc "
+            "(fcp does not interpolate trajectories): export it on the arc's grid")
+    return _arc(offsets, tdb, trajectory.sc_helio_km[index])

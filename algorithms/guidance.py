@@ -148,12 +148,13 @@ def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.
         segments=tuple(segments))
 
 
-def ephemeris_segments(times, values, tc_date, thd_earth=chebyshev.THD_EARTH_DEFAULT,
+def ephemeris_segments(times, values, t_start, tc_date, thd_earth=chebyshev.THD_EARTH_DEFAULT,
                        thd_sun=chebyshev.THD_SUN_DEFAULT, max_order=chebyshev.MAX_ORDER_LIMIT,
                        nb_max=chebyshev.NB_MAX_DEFAULT) -> EphemerisSegments:
     """Ephemerides segments of an arc (seed 000 §5): ``values`` (n, 6) are the Earth->S/C then
-    Sun->S/C positions (km) at OBT ``times`` (s)."""
-    segments = chebyshev.fit_segments(np.asarray(times, dtype=float), values, "ephemeris",
+    Sun->S/C positions (km) at ``times`` (s from the arc start, which is OBT ``t_start``)."""
+    obt = float(t_start) + np.asarray(times, dtype=float)
+    segments = chebyshev.fit_segments(obt, values, "ephemeris",
                                       max_order=max_order, nb_max=nb_max, thd_earth=thd_earth, thd_sun=thd_sun)
     n = len(segments)
     return EphemerisSegments(

@@ -94,15 +94,16 @@ def guidance_profile(hours: float, dt_s: float = 1.0, slew_s: float = 900.0, ram
         up, down = s < ramp_s, s > slew_s - ramp_s
         angle = rate_rad_s * (ramp_s / 2 + (s - ramp_s))
         x = 2 * np.pi * s[up] / ramp_s
-        angle[up] = rate_rad_s * (s[up] ** 2 / (2 * ramp_s) + ramp_s / (4 * np.pi**2) * (np.cos(x) - 1))
+        angle[up] = rate_rad_s * (
+            s[up] ** 2 / (2 * ramp_s) + ramp_s / (4 * np.pi**2) * (np.cos(x) - 1))
         r = slew_s - s[down]
         x = 2 * np.pi * r / ramp_s
         angle[down] = rate_rad_s * (slew_s - ramp_s) - rate_rad_s * (
             r**2 / (2 * ramp_s) + ramp_s / (4 * np.pi**2) * (np.cos(x) - 1))
         step = np.concatenate([np.cos(angle / 2)[:, None], np.sin(angle / 2)[:, None] * axis], 1)
         q[inside] = _qmul(np.broadcast_to(attitude, step.shape), step)
-        attitude = _qmul(attitude, np.concatenate(
-            [[np.cos(rate_rad_s * (slew_s - ramp_s) / 2)], np.sin(rate_rad_s * (slew_s - ramp_s) / 2) * axis]))
+        total = rate_rad_s * (slew_s - ramp_s)
+        attitude = _qmul(attitude, np.concatenate([[np.cos(total / 2)], np.sin(total / 2) * axis]))
     return t, q / np.linalg.norm(q, axis=1, keepdims=True)
 
 
@@ -162,7 +163,8 @@ def compare(fast, baseline) -> str:
     worst = 0.0
     for i, (f, b) in enumerate(zip(fast, baseline)):
         assert (f.start, f.end, f.degree) == (b["start"], b["end"], b["degree"]), \
-            f"segment {i}: fast {(f.start, f.end, f.degree)}, baseline {(b['start'], b['end'], b['degree'])}"
+            f"segment {i}: fast {(f.start, f.end, f.degree)}, " \
+            f"baseline {(b['start'], b['end'], b['degree'])}"
         assert f.accel_flag == b["accel_flag"], f"segment {i}: accel_flag differs"
         c_fast, c_base = f.coefficients, b["coefficients"]
         scale = np.abs(c_base).max(axis=1, keepdims=True)
@@ -203,7 +205,8 @@ def main(argv=None) -> int:
     times, values = ephemerides_profile(args.days)
     ratios = []
     if args.baseline_days is None:
-        ratios.append(run_pair(f"ephemerides {args.days:g} days at 60 s", times, values, "ephemeris"))
+        ratios.append(run_pair(f"ephemerides {args.days:g} days at 60 s", times, values,
+                               "ephemeris"))
     else:
         short = int(round(args.baseline_days * DAY_S / 60.0))
         ratios.append(run_pair(f"ephemerides {args.baseline_days:g} days at 60 s", times[:short],

@@ -67,7 +67,8 @@ def _angle(a, b):
     cx = a[1] * b[2] - a[2] * b[1]
     cy = a[2] * b[0] - a[0] * b[2]
     cz = a[0] * b[1] - a[1] * b[0]
-    return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), a[0] * b[0] + a[1] * b[1] + a[2] * b[2])
+    dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), dot)
 
 
 def segment_errors(segment, degree, kind):

@@ -302,6 +302,10 @@ class _Validator(Scope):
             if found.kind != "string":
                 self.problem(path, f"{what}: expected a string, found {found.describe()}")
             return
+        if kind == "utc":
+            if found.kind != "time":
+                self.problem(path, f"{what}: expected a UTC date (a utc parameter), found {found.describe()}")
+            return
         if kind == "time":
             if found.kind != "time":
                 self.problem(path, f"{what}: expected an on-board time (an obt parameter or a TM event), found {found.describe()}")

@@ -14,7 +14,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from algorithms import flexible_modes, guidance, gyro_simulator, pointing, quaternion, slew
+from algorithms import ephemerides, flexible_modes, guidance, gyro_simulator, pointing, quaternion, slew
 
 from .units import Unit
 
@@ -26,7 +26,7 @@ class Port:
     unit: str
     shape: tuple
     description: str
-    kind: str = "number"  # number | bool | string | time (an OBT date, passed in s) | any
+    kind: str = "number"  # number | bool | string | time (OBT date, passed in s) | utc (passed ISO) | any
 
     @property
     def unit_obj(self) -> Unit:
@@ -310,6 +310,63 @@ ALGORITHMS.update({a.name: a for a in [
             "max_rate_error": Port("rad/s", (), "largest rate error of the segments"),
             "start_error": Port("rad", (), "commanded vs profile attitude at the first sample"),
             "end_error": Port("rad", (), "commanded vs profile attitude at the last sample"),
+        },
+    ),
+]})
+
+_ARC_OUTPUTS = {
+    "offsets": Port("s", (None,), "time from the arc start"),
+    "values": Port("km", (None, 6), "Earth->S/C then Sun->S/C positions, J2000"),
+    "earth_distance_km": Port("km", (), "smallest Earth-S/C distance over the arc"),
+    "sun_distance_km": Port("km", (), "smallest Sun-S/C distance over the arc"),
+}
+_ARC_GRID = {
+    "start_utc": Port("s", (), "arc start (UTC)", kind="utc"),
+    "duration_s": Port("s", (), "arc duration"),
+    "step_s": Port("s", (), "sampling step of the arc"),
+}
+
+ALGORITHMS.update({a.name: a for a in [
+    Algorithm(
+        "ephemerides.keplerian_arc", ephemerides.keplerian_arc,
+        "Earth->S/C and Sun->S/C positions for a heliocentric Keplerian orbit (Sun, Earth: DE421)",
+        "seed 000 §5.2.2.1",
+        inputs={"a_km": Port("km", (), "semi-major axis"), "e": Port("1", (), "eccentricity (< 1)"),
+                "i_rad": Port("rad", (), "inclination on the J2000 ecliptic"),
+                "raan_rad": Port("rad", (), "longitude of the ascending node"),
+                "argp_rad": Port("rad", (), "argument of perihelion"),
+                "mean_anomaly_rad": Port("rad", (), "mean anomaly at the epoch"),
+                "epoch_utc": Port("s", (), "epoch of the elements (UTC)", kind="utc"), **_ARC_GRID},
+        outputs=_ARC_OUTPUTS,
+    ),
+    Algorithm(
+        "ephemerides.trajectory_arc", ephemerides.trajectory_arc,
+        "Earth->S/C and Sun->S/C positions for a S/C trajectory file (heliocentric J2000, km)",
+        "seed 000 §5.2.2.1",
+        inputs={"path": Port("1", (), "trajectory CSV file (utc or tdb_s, x_km, y_km, z_km)", kind="string"), **_ARC_GRID},
+        outputs=_ARC_OUTPUTS,
+    ),
+    Algorithm(
+        "guidance.ephemeris_segments", guidance.ephemeris_segments,
+        "Ephemerides segments of an arc: the fields of TC(172,97)", "seed 000 §5",
+        inputs={"times": Port("s", (None,), "time of each sample from the arc start"),
+                "values": Port("km", (None, 6), "Earth->S/C then Sun->S/C positions"),
+                "t_start": Port("s", (), "OBT of the arc start", kind="time"),
+                "tc_date": Port("s", (), "OBT at which the TC is sent", kind="time"),
+                "thd_earth": Port("rad", (), "Earth->S/C direction threshold"),
+                "thd_sun": Port("rad", (), "Sun->S/C direction threshold"),
+                "max_order": Port("1", (), "highest degree (<= 7)"),
+                "nb_max": Port("1", (), "most dichotomy iterations")},
+        outputs={
+            "count": Port("1", (), "nb_segments"),
+            "tc_date": Port("s", (None,), "tc_date per segment (OBT)"),
+            "start": Port("s", (None,), "segment_start_time (OBT)"),
+            "end": Port("s", (None,), "segment_end_time (OBT)"),
+            "degree": Port("1", (None,), "deg_earth = deg_sun"),
+            **{f"coeff_{body}_{axis}": Port("km", (None, 8), f"{body}->S/C {axis.upper()} coefficients, 1750A")
+               for body in ("earth", "sun") for axis in "xyz"},
+            "max_earth_error": Port("rad", (), "largest Earth->S/C direction error"),
+            "max_sun_error": Port("rad", (), "largest Sun->S/C direction error"),
         },
     ),
 ]})

@@ -26,7 +26,7 @@ from .procedure import Procedure, Step
 from .registry import ALGORITHMS, SIMULATORS
 from .tc_encoding import EncodingError, encode
 from .telemetry import EventNotFound, Telemetry, TmFile, read_tm_csv, write_tm_csv
-from .timebase import OBT, TimeBaseError, TimePoint
+from .timebase import OBT, UTC, TimeBaseError, TimePoint, format_utc
 from .yaml_source import load_yaml
 
 SCHEMA_VERSION = 1
@@ -356,6 +356,11 @@ class Runner:
                     raise InvalidInput(Problem(location, None, None,
                         f"{what} input '{name}': expected an on-board time (OBT), got {value}"))
                 out[name] = value.seconds
+            elif port.kind == "utc":
+                if not isinstance(value, TimePoint) or value.base != UTC:
+                    raise InvalidInput(Problem(location, None, None,
+                        f"{what} input '{name}': expected a UTC date, got {value}"))
+                out[name] = format_utc(value.seconds)
             elif port.kind == "number":
                 shape = np.shape(value)
                 if len(shape) != len(port.shape) or any(e is not None and e != f for f, e in zip(shape, port.shape)):

@@ -34,3 +34,9 @@ FCP-AC0044:
     t_start: "200000"
     t_upload: "199000"
     sun_direction: "1,0,0"
+FCP-AC0172:
+  keplerian_two_weeks:
+    source: keplerian
+    start_utc: "2004-06-01T00:00:00Z"
+    obt_at_start: "8000000"
+    t_upload: "7990000"

@@ -335,3 +335,14 @@ data:
       unit: deg/s
       source: seed 000 §13.2.2
       description: SADE speed at level 4, the limit during the calibration slew
+  ephemerides:
+    thd_earth:
+      value: 0.01
+      unit: deg
+      source: seed 000 §5.2.2.1 (0.01 deg = 0.00017 rad)
+      description: Largest Earth-to-S/C direction error of the on-board ephemerides
+    thd_sun:
+      value: 0.01
+      unit: deg
+      source: seed 000 §5.2.2.1
+      description: Largest Sun-to-S/C direction error of the on-board ephemerides
