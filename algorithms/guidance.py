@@ -106,7 +106,8 @@ def _angle_between(p, q) -> float:
 
 def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.THD_ANGLE_DEFAULT,
                       thd_rate=chebyshev.THD_RATE_DEFAULT, acc_limit=chebyshev.ACC_LIMIT_DEFAULT,
-                      max_order=chebyshev.MAX_ORDER_LIMIT, nb_max=chebyshev.NB_MAX_DEFAULT) -> GuidanceSegments:
+                      max_order=chebyshev.MAX_ORDER_LIMIT, nb_max=chebyshev.NB_MAX_DEFAULT,
+                      progress=None) -> GuidanceSegments:
     """Guidance segments of an attitude profile starting at OBT ``t_start`` (seed 000 §5).
 
     Parameters
@@ -122,6 +123,8 @@ def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.
     thd_angle, thd_rate, acc_limit : float, rad, rad/s, rad/s^2
         §5.2.2.2 thresholds (0.01 deg, 1e-4 deg/s, 3e-5 rad/s^2 nominally; 0.1 deg for the inertia
         calibration slew, §13.2.1).
+    progress : callable(done_s, total_s), optional
+        Called as the segmentation advances (a terminal progress bar).
     """
     times = np.array(times, dtype=float)
     q = continuous_quaternions(quaternions)
@@ -134,7 +137,8 @@ def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.
             times[-1] = times[-2] + dt
     obt = float(t_start) + times
     segments = chebyshev.fit_segments(obt, q, "guidance", max_order=max_order, nb_max=nb_max,
-                                      thd_angle=thd_angle, thd_rate=thd_rate, acc_limit=acc_limit)
+                                      thd_angle=thd_angle, thd_rate=thd_rate, acc_limit=acc_limit,
+                                      progress=progress)
     ends = commanded_attitude(segments, [obt[0], obt[-1]])
     n = len(segments)
     return GuidanceSegments(
@@ -150,12 +154,13 @@ def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.
 
 def ephemeris_segments(times, values, t_start, tc_date, thd_earth=chebyshev.THD_EARTH_DEFAULT,
                        thd_sun=chebyshev.THD_SUN_DEFAULT, max_order=chebyshev.MAX_ORDER_LIMIT,
-                       nb_max=chebyshev.NB_MAX_DEFAULT) -> EphemerisSegments:
+                       nb_max=chebyshev.NB_MAX_DEFAULT, progress=None) -> EphemerisSegments:
     """Ephemerides segments of an arc (seed 000 §5): ``values`` (n, 6) are the Earth->S/C then
     Sun->S/C positions (km) at ``times`` (s from the arc start, which is OBT ``t_start``)."""
     obt = float(t_start) + np.asarray(times, dtype=float)
     segments = chebyshev.fit_segments(obt, values, "ephemeris",
-                                      max_order=max_order, nb_max=nb_max, thd_earth=thd_earth, thd_sun=thd_sun)
+                                      max_order=max_order, nb_max=nb_max, thd_earth=thd_earth, thd_sun=thd_sun,
+                                      progress=progress)
     n = len(segments)
     return EphemerisSegments(
         count=n, tc_date=_column([float(tc_date)] * n), start=_column([s.start for s in segments]),

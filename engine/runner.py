@@ -7,8 +7,10 @@ anything is written.
 """
 from __future__ import annotations
 
+import inspect
 import math
 import shutil
+import sys
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -372,20 +374,23 @@ class Runner:
         algorithm = ALGORITHMS[step.spec["compute"]]
         arguments = self._inputs(step, algorithm.inputs)
         arguments = self._coerce(algorithm, arguments, step.location, f"step '{step.id}'")
+        call_arguments = dict(arguments)
+        if "progress" in inspect.signature(algorithm.function).parameters and sys.stderr.isatty():
+            call_arguments["progress"] = _progress_bar(step.id)
         try:
-            outputs = algorithm.call(arguments)
+            outputs = algorithm.call(call_arguments)
         except AlgorithmInputError as exc:
             raise InvalidInput(Problem(step.location, None, None, f"step '{step.id}' ({algorithm.name}): {exc}")) from None
         self.step_outputs[step.id] = outputs
         record.update(status="done", algorithm=algorithm.name,
-                      inputs={k: {"binding": _source(step.compiled[k]), "value": v, "unit": algorithm.inputs[k].unit} for k, v in arguments.items()},
-                      outputs={k: {"value": v, "unit": algorithm.outputs[k].unit} for k, v in outputs.items()})
+                      inputs={k: {"binding": _source(step.compiled[k]), "value": _reportable(v), "unit": algorithm.inputs[k].unit} for k, v in arguments.items()},
+                      outputs={k: {"value": _reportable(v), "unit": algorithm.outputs[k].unit} for k, v in outputs.items()})
 
     def do_define(self, step: Step, record: dict) -> None:
         outputs = {name: self.evaluate(expr, f"step '{step.id}' define '{name}'") for name, expr in step.compiled.items() if name != "when"}
         self.step_outputs[step.id] = outputs
         units = {name: str(st.unit) if st.unit is not None else None for name, st in step.outputs.items()}
-        record.update(status="done", outputs={k: {"value": v, "binding": _source(step.compiled[k]), "unit": units.get(k)} for k, v in outputs.items()})
+        record.update(status="done", outputs={k: {"value": _reportable(v), "binding": _source(step.compiled[k]), "unit": units.get(k)} for k, v in outputs.items()})
 
     def do_check(self, step: Step, record: dict) -> None:
         spec = step.spec["check"]
@@ -664,6 +669,40 @@ class Runner:
         }
         report = canonical.plain(report)
         return RunResult(p, report, stack, {}, plots, dict(self.simulated), exit_code, stopped, self.workdir)
+
+
+REPORT_ARRAY_LIMIT = 20_000  # elements; larger arrays are summarised in the report
+
+
+def _reportable(value):
+    """A value as the report keeps it: arrays up to REPORT_ARRAY_LIMIT elements in full, larger
+    ones (a year of ephemerides) as shape, range and SHA-256 of their bytes, so the report stays
+    readable and still identifies the data exactly."""
+    if isinstance(value, np.ndarray) and value.size > REPORT_ARRAY_LIMIT and value.dtype.kind in "fiu":
+        data = np.ascontiguousarray(value, dtype=np.float64)
+        import hashlib
+
+        return {"summary": "array too large to list", "shape": list(value.shape), "min": float(data.min()),
+                "max": float(data.max()), "sha256_float64": hashlib.sha256(data.tobytes()).hexdigest()}
+    return value
+
+
+def _progress_bar(label: str):
+    """A one-line progress bar on the terminal (stderr) for long computations."""
+    shown = {"last": -1}
+
+    def show(done: float, total: float) -> None:
+        fraction = 0.0 if total <= 0 else min(1.0, done / total)
+        if round(fraction, 3) == shown["last"]:
+            return
+        shown["last"] = round(fraction, 3)
+        filled = int(30 * fraction)
+        sys.stderr.write(f"\r  {label} [{'#' * filled}{'.' * (30 - filled)}] {100 * fraction:5.1f} %")
+        if fraction >= 1.0:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    return show
 
 
 def waivable_checks(procedure: Procedure) -> list[str]:

@@ -443,7 +443,11 @@ def test_dichotomy_gives_the_seed_depth_first_pieces(ephem, case):
     order = ch.segment_order(profile, final[0], 7, constraints)
     assert (order.start, order.end, order.degree) == (segments[0].start, segments[0].end,
                                                       segments[0].degree)
-    assert np.array_equal(order.coefficients, segments[0].coefficients)
+    # Same fit; tested alone or with other segments of its length, the float64 sums may round
+    # differently, which moves a coefficient by at most one 1750A step or ~1e-16 of the largest.
+    scale = np.abs(segments[0].coefficients).max(axis=1, keepdims=True)
+    assert np.all(np.abs(order.coefficients - segments[0].coefficients)
+                  <= 2.0**-22 * np.abs(segments[0].coefficients) + 1e-14 * scale)
 
 
 def seed_reassembly(segments_list, test, printed_step3=False):
