@@ -38,15 +38,21 @@ Errors (§5.2.4.3), all as maxima over the segment samples, a test failing when 
     - guidance: pointing error ``pointing_rad`` = rotation angle of ``Q^-1 Q_exp``
       (``2 atan2(|vec dQ|, |dQ_0|)``, the seed's ``2 vec(dQ)`` for small errors), and rate error
       ``rate_rad_s`` = ``|(2/dt) vec(Q_k^-1 Q_k+1 - Q_exp,k^-1 Q_exp,k+1)|``, the finite-difference
-      rate over each sample step (a centred estimate of the rate at the step's midpoint);
+      rate over each sample step (a centred estimate of the rate at the step's midpoint; the
+      same difference of the truth and of the fit cancels its own bias).  It bounds the rate of
+      the polynomial's derivative at the step midpoints; at a segment's first and last samples,
+      outside those midpoints, the derivative's error can be larger (measured: up to 1.5 times
+      the step maximum for thd_rate = 1e-7 rad/s on 19-sample segments), so keep a margin in
+      thd_rate if the on-board rate is the derivative at the very ends of segments;
     - guidance acceleration (§5.2.4.8, not a test): ``acc_max`` = max over the segment of
       ``|(2/dt^2) vec(Q_k+1^-1 Q_k+2 - Q_k^-1 Q_k+1)|``, ``accel_flag = acc_max >= acc_limit``.
 
 Corrections to the seed's pseudo-code (each marked ``Seed slip`` where it is applied)
 -------------------------------------------------------------------------------------
 - §5.2.2.1 (line 1117) prints "nominally 0.01° ≅ 0.00017 rad" under *nb_max*, an iteration
-  count: the value belongs to the direction thresholds; we take it as the default of ``thd_earth`` and
-  ``thd_sun`` (it is also the nominal ``thd_angle``, line 1127).  The seed gives no ``nb_max``.
+  count: the value belongs to the direction thresholds; we take it as the default of
+  ``thd_earth`` and ``thd_sun`` (it is also the nominal ``thd_angle``, line 1127).  The seed gives
+  no ``nb_max``.
 - §5.2.4.3 (lines 1293-1295): ``arcsin(|x × x_exp| / (|x| |x_exp|))`` folds an error beyond 90°
   back towards 0; ``atan2(|x × x_exp|, x · x_exp)`` is the same angle below 90° and right above.
 - §5.2.4.3 (lines 1319-1325): ``MAX(ABS(dtheta))`` and ``MAX(ABS(domega))`` of the 3-vectors are
@@ -72,6 +78,11 @@ Corrections to the seed's pseudo-code (each marked ``Seed slip`` where it is app
   concatenation ``prev_segment`` and ``previous_segment``.
 - §5.2.4.8 (line 1616): ``MAX(...)`` of the signed components misses decelerations; we take the
   maximum norm of the acceleration vector.
+- Minor, no effect on the results: H is (n + 1) x (degree + 1), samples t_0..t_n (line 1574
+  prints n x (degree + 1)); the *success* output of segment_dichotomy is TRUE when the maximum
+  number of iterations was *not* reached (line 1402 says the opposite); step 4 of the main
+  processing stores the count of final segments in ``nb_segments_list`` (line 1239), which
+  segment_reassembly returns as ``nb_segments``.
 
 Speed
 -----
@@ -448,8 +459,9 @@ def _checked_values(values, kind: str, n: int) -> np.ndarray:
             i = int(flips[0]) + 1
             raise AlgorithmInputError(
                 f"values: quaternion sign jump between rows {i - 1} and {i} "
-                f"(q_{i - 1} . q_{i} < 0): q and -q are the same attitude but a polynomial cannot follow the jump; negate "
-                f"the rows from {i} on so that consecutive quaternions have a positive dot product")
+                f"(q_{i - 1} . q_{i} < 0): q and -q are the same attitude but a polynomial "
+                f"cannot follow the jump; negate the rows from {i} on so that consecutive "
+                "quaternions have a positive dot product")
     return rows
 
 

@@ -318,27 +318,35 @@ def test_guidance_pointing_error_below_threshold(guid, guid_segments):
         assert segment.max_errors["pointing_rad"] == pytest.approx(angle, rel=1e-5, abs=1e-12)
 
 
+def fitted_body_rate(segment, t):
+    """Rate of the fit from its derivative (chebder): ``omega = 2 vec(q^-1 dq/dt)``, with
+    ``q^-1 = conj(q) / |q|^2`` (the fitted q is not unit)."""
+    tau = chebyshev_time(t, segment)
+    fitted = npcheb.chebval(tau, segment.coefficients.T).T
+    derivative = npcheb.chebval(tau, npcheb.chebder(segment.coefficients.T)).T * (
+        2.0 / (segment.end - segment.start))
+    conj = fitted * [1.0, -1.0, -1.0, -1.0]
+    return 2.0 * qmul(conj, derivative)[:, 1:] / np.sum(fitted**2, axis=1, keepdims=True)
+
+
 def test_guidance_rate_error_from_chebder_below_threshold(guid, guid_segments):
-    """Rate of the fit from its derivative (chebder), ``omega = 2 vec(q^-1 dq/dt)``, against the
-    analytic body rate.  The seed's rate error compares the finite-difference rates of each
-    sample step, i.e. the rates at the step midpoints: that is where it is checked.  The
-    midpoint derivative and the step-mean rate differ by dt^2/24 of the error's second
-    derivative, below 1 % here (2 % allowed)."""
-    t, _, _, _ = guid
+    """The fit's derivative rate against the analytic body rate.  The seed's rate error compares
+    the finite-difference rates of each sample step, i.e. rates at the step midpoints: there it
+    is a bound (the midpoint derivative and the step-mean rate differ by dt^2/24 of the error's
+    second derivative, below 1 % here; 2 % allowed).  At the samples themselves, the segment ends
+    lie outside the midpoints and the derivative error grows there: on this profile it stays
+    below thd_rate too (1.4e-6 rad/s), which is not guaranteed in general (see the module)."""
+    t, _, rate, _ = guid
     for segment in guid_segments:
         inside = in_segment(t, segment)
         midpoints = t[inside][:-1] + 0.5
-        tau = chebyshev_time(midpoints, segment)
-        fitted = npcheb.chebval(tau, segment.coefficients.T).T
-        derivative = npcheb.chebval(tau, npcheb.chebder(segment.coefficients.T)).T * (
-            2.0 / (segment.end - segment.start))
-        conj = fitted * [1.0, -1.0, -1.0, -1.0]
-        omega = 2.0 * qmul(conj, derivative)[:, 1:] / np.sum(fitted**2, axis=1, keepdims=True)
         _, omega_true, _ = guidance(midpoints)
-        error = np.linalg.norm(omega - omega_true, axis=1).max()
+        error = np.linalg.norm(fitted_body_rate(segment, midpoints) - omega_true, axis=1).max()
         assert error < 1.02 * ch.THD_RATE_DEFAULT
         assert error == pytest.approx(segment.max_errors["rate_rad_s"], rel=0.05)
         assert segment.max_errors["rate_rad_s"] < ch.THD_RATE_DEFAULT
+        at_samples = np.linalg.norm(fitted_body_rate(segment, t[inside]) - rate[inside], axis=1)
+        assert at_samples.max() < ch.THD_RATE_DEFAULT
 
 
 def test_guidance_accel_flag_follows_the_analytic_acceleration(guid, guid_segments):
@@ -633,3 +641,32 @@ def test_bad_input_is_named(times, values, kind, kwargs, message):
 def test_too_short_for_a_lower_max_order_is_accepted():
     segments = ch.fit_segments(T8[:5], X8[:5], "ephemeris", max_order=4)
     assert len(segments) == 1 and segments[0].degree == 1  # a constant is a degree-1 fit
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_smooth_attitudes_meet_the_thresholds(seed):
+    """Seeded random profiles: two rotations composed, q = exp(a θ_a(t)) ⊗ exp(b θ_b(t)), with
+    random axes and random smooth angles (a few sines); every segment is checked with scipy."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(0.0, 900.0, float(rng.choice([0.5, 1.0, 2.0])))
+    angles = []
+    for _ in range(2):
+        amplitude, period = rng.uniform(0.05, 0.5, 3), rng.uniform(300, 3000, 3)
+        phase = rng.uniform(0, 6, 3)
+        angles.append((amplitude * np.sin(2 * np.pi * t[:, None] / period + phase)).sum(axis=1))
+    # |θ_a| + |θ_b| <= 3 rad < pi: the composed rotation keeps q0 > 0, no sign jump
+    q = qmul(about(rng.normal(size=3), angles[0]), about(rng.normal(size=3), angles[1]))
+    assert q[:, 0].min() > 0
+    segments = ch.fit_segments(t, q, "guidance")
+    assert segments[0].start == t[0] and segments[-1].end == t[-1]
+    assert all(a.end == b.start for a, b in zip(segments, segments[1:]))
+    for segment in segments:
+        inside = in_segment(t, segment)
+        fitted = ch.evaluate_segment(segment, t[inside])
+        angle = (Rotation.from_quat(q[inside], scalar_first=True).inv()
+                 * Rotation.from_quat(fitted / np.linalg.norm(fitted, axis=1, keepdims=True),
+                                      scalar_first=True)).magnitude().max()
+        assert angle < ch.THD_ANGLE_DEFAULT
+        assert ch.segment_errors(segment, t[inside], q[inside], "guidance")["rate_rad_s"] < \
+            ch.THD_RATE_DEFAULT
+        assert np.array_equal(mil1750a.fvalue1750(segment.coefficients), segment.coefficients)

@@ -37,6 +37,8 @@ AC0600 = REPO / "procedures" / "rosetta" / "FCP-AC0600.yaml"
 BASE_YAML = AC0600.read_text(encoding="utf-8")
 TM_DEFS = load_mission((REPO / "procedures" / "rosetta").resolve()).tm
 MNEMONICS = list(TM_DEFS)
+# the mnemonics FCP-AC0600 reads: the small TM files carry these (the database has more)
+AC0600_MNEMONICS = ["NACW0P00", "NACW0P01", "NACW0P02", "NACW0G06", "NACW0G0I", "NACW0G0U", "AOCMS_PHASE", "RCS_ORB_STATUS"]
 
 EXIT_OK, EXIT_INVALID, EXIT_HOLD = 0, 1, 3
 
@@ -293,7 +295,7 @@ def test_non_utf8_procedure_is_refused_cleanly(tmp_path):
 # -- TM files: reader and queries ---------------------------------------------------------------------------
 def small_tm(base: str = OBT) -> str:
     """A valid 3-second TM file with every Rosetta mnemonic at 8 Hz and a WOL phase."""
-    rows = [",".join([base, *MNEMONICS])]
+    rows = [",".join([base, *AC0600_MNEMONICS])]
     for k in range(25):
         t = 1190.0 + k / 8.0
         date = repr(t) if base == OBT else f"2004-03-02T07:17:{44.5 + k / 8.0:06.3f}Z"
@@ -301,7 +303,7 @@ def small_tm(base: str = OBT) -> str:
         cells = {"NACW0P00": f"{1e-5 * np.sin(k):.6e}", "NACW0P01": "0.0", "NACW0P02": f"{-2e-5 * k:.6e}",
                  "NACW0G06": "8.74", "NACW0G0I": "11.02", "NACW0G0U": "11.41",
                  "AOCMS_PHASE": phase, "RCS_ORB_STATUS": "ON" if k else "OFF"}
-        rows.append(",".join([date, *(cells[m] for m in MNEMONICS)]))
+        rows.append(",".join([date, *(cells[m] for m in AC0600_MNEMONICS)]))
     return "\n".join(rows) + "\n"
 
 
