@@ -86,7 +86,19 @@ class ConstraintResult:
 
 
 @dataclass(frozen=True)
-class SlewProfile:
+class _ProfileTables:
+    """The tables every attitude profile has (see :class:`SlewProfile` for their meaning)."""
+
+    times: np.ndarray = field(compare=False, repr=False)
+    quaternions: np.ndarray = field(compare=False, repr=False)
+    rates: np.ndarray = field(compare=False, repr=False)
+    accelerations: np.ndarray = field(compare=False, repr=False)
+    angles: np.ndarray = field(compare=False, repr=False)
+    wheel_rates: np.ndarray = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True)
+class SlewProfile(_ProfileTables):
     """A slew profile: the §4.2.3 tables plus everything needed to check and plot it.
 
     Attributes
@@ -121,12 +133,6 @@ class SlewProfile:
         direction was given, ``sas_aspect_angle``.
     """
 
-    times: np.ndarray = field(compare=False, repr=False)
-    quaternions: np.ndarray = field(compare=False, repr=False)
-    rates: np.ndarray = field(compare=False, repr=False)
-    accelerations: np.ndarray = field(compare=False, repr=False)
-    angles: np.ndarray = field(compare=False, repr=False)
-    wheel_rates: np.ndarray = field(compare=False, repr=False)
     t_on: float
     t_slew: float
     t_ramp: float
@@ -727,7 +733,7 @@ def _result(name, value, limit, unit, description) -> ConstraintResult:
 
 
 @dataclass(frozen=True)
-class SlewSequence:
+class SlewSequence(_ProfileTables):
     """Single-axis slews one after the other, as one profile on one time grid (seed 000 §13.2.2:
     "sequencing for instance 3 single-axis rotations" for the inertia calibration).
 
@@ -738,19 +744,12 @@ class SlewSequence:
     worst over all slews.
     """
 
-    times: np.ndarray = field(compare=False, repr=False)
-    quaternions: np.ndarray = field(compare=False, repr=False)
-    rates: np.ndarray = field(compare=False, repr=False)
-    accelerations: np.ndarray = field(compare=False, repr=False)
-    angles: np.ndarray = field(compare=False, repr=False)
-    wheel_rates: np.ndarray = field(compare=False, repr=False)
     t_slew: float
     wheel_rate_limit: float
     profiles: tuple[SlewProfile, ...] = field(compare=False, repr=False)
     constraints: tuple[ConstraintResult, ...] = ()
 
-    def constraint(self, name: str) -> ConstraintResult:
-        return SlewProfile.constraint(self, name)  # same lookup
+    constraint = SlewProfile.constraint
 
 
 def slew_sequence(q_initial, axes, angles, sc_inertia, wheel_inertia, sc_to_wheel, h_w_max, omega_w0,

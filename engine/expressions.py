@@ -54,7 +54,7 @@ class SType:
     def describe(self) -> str:
         if self.kind == "number":
             shape = "scalar" if self.shape == () else ("array" if self.shape is None else
-                    "array of shape (" + ", ".join("n" if d is None else str(d) for d in self.shape) + ("," if len(self.shape) == 1 else "") + ")")
+                    "array of shape " + shape_text(self.shape))
             unit = "unit unknown" if self.unit is None else ("no unit" if self.literal else f"in {self.unit}")
             return f"{shape} {unit}"
         if self.kind == "time":
@@ -337,13 +337,17 @@ def _broadcast(a: tuple | None, b: tuple | None, what: str) -> tuple | None:
         return a
     if len(a) == len(b) and all(x is None or y is None or x == y for x, y in zip(a, b)):
         return tuple(x if x is not None else y for x, y in zip(a, b))
-    raise ExpressionProblem(f"{what} combines shapes {_shape_text(a)} and {_shape_text(b)}")
+    raise ExpressionProblem(f"{what} combines shapes {shape_text(a)} and {shape_text(b)}")
 
 
-def _shape_text(shape):
+def shape_text(shape) -> str:
+    """``(n, 3)`` for a shape with a free first dimension, ``scalar`` for (), ``unknown`` for None."""
     if shape is None:
         return "unknown"
+    if shape == ():
+        return "scalar"
     return "(" + ", ".join("n" if d is None else str(d) for d in shape) + ("," if len(shape) == 1 else "") + ")"
+
 
 
 class _Analyser:
@@ -436,7 +440,7 @@ class _Analyser:
             constant = -node.arg.node.value if isinstance(node.arg.node.value, int) else None
         if isinstance(constant, int) and not isinstance(constant, bool) and base.shape[0] is not None:
             if not -base.shape[0] <= constant < base.shape[0]:
-                raise ExpressionProblem(f"index {constant} is out of range for an array of shape {_shape_text(base.shape)}")
+                raise ExpressionProblem(f"index {constant} is out of range for an array of shape {shape_text(base.shape)}")
         return replace(base, shape=base.shape[1:])
 
     def _member(self, base: SType, key: str) -> SType:
@@ -692,7 +696,7 @@ def _helper_type(name: str, args: list[SType]) -> SType:
         if name == "cross":
             for side in (a, b):
                 if side.shape is not None and side.shape != (3,):
-                    raise ExpressionProblem(f"cross() needs 3-vectors, got shape {_shape_text(side.shape)}")
+                    raise ExpressionProblem(f"cross() needs 3-vectors, got shape {shape_text(side.shape)}")
             return SType("number", unit, (3,))
         shape = None
         if a.shape is not None and b.shape is not None:
@@ -703,7 +707,7 @@ def _helper_type(name: str, args: list[SType]) -> SType:
             elif len(a.shape) == 2 and len(b.shape) == 2:
                 shape = (a.shape[0], b.shape[1])
             if len(a.shape) >= 1 and len(b.shape) >= 1 and None not in (a.shape[-1], b.shape[0]) and a.shape[-1] != b.shape[0]:
-                raise ExpressionProblem(f"dot() of shapes {_shape_text(a.shape)} and {_shape_text(b.shape)}: inner dimensions differ")
+                raise ExpressionProblem(f"dot() of shapes {shape_text(a.shape)} and {shape_text(b.shape)}: inner dimensions differ")
         return SType("number", unit, shape)
     if name == "transpose":
         _arity(name, args, 1)

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from .errors import InvalidInput, Problem
-from .expressions import (ANY, BOOL, STRING, Compiled, ExpressionProblem, Scope, SType, analyse, number)
+from .expressions import (ANY, BOOL, STRING, Compiled, ExpressionProblem, Scope, SType, analyse, number, shape_text)
 from .mission import Mission, find_mission_folder, load_mission
 from .registry import ALGORITHMS, SIMULATORS, Port
 from .schema_check import STEP_KINDS, schema_problems
@@ -146,14 +146,6 @@ def shape_compatible(found: tuple | None, expected: tuple) -> bool:
     if len(found) != len(expected):
         return False
     return all(e is None or f is None or e == f for f, e in zip(found, expected))
-
-
-def shape_text(shape) -> str:
-    if shape is None:
-        return "unknown"
-    if shape == ():
-        return "scalar"
-    return "(" + ", ".join("n" if d is None else str(d) for d in shape) + ("," if len(shape) == 1 else "") + ")"
 
 
 def _shape_phrase(shape) -> str:

@@ -16,6 +16,7 @@ import numpy as np
 
 from algorithms import ephemerides, flexible_modes, guidance, gyro_simulator, pointing, quaternion, slew
 
+from .expressions import shape_text
 from .units import Unit
 
 
@@ -35,9 +36,7 @@ class Port:
     def shape_text(self) -> str:
         if self.kind != "number":
             return self.kind
-        if self.shape == ():
-            return "scalar"
-        return "(" + ", ".join("n" if d is None else str(d) for d in self.shape) + ("," if len(self.shape) == 1 else "") + ")"
+        return shape_text(self.shape)
 
 
 @dataclass(frozen=True)
