@@ -6,7 +6,6 @@ that an interrupted or failed run never leaves a partial output folder behind.
 from __future__ import annotations
 
 import os
-import re
 import shutil
 from datetime import datetime, timezone
 from pathlib import Path
@@ -187,6 +186,3 @@ def write_run_folder(result: RunResult, out: Path) -> Path:
         raise
     return out
 
-
-def safe_name(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9._-]+", "_", text)

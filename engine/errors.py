@@ -84,13 +84,3 @@ class UsageError(FcpError):
 class ArchiveError(FcpError):
     """The run archive cannot be opened, written or queried."""
 
-
-class HoldCheckFailed(FcpError):
-    """A ``hold`` check failed and was not waived: the run stops and no TC stack is written."""
-
-    exit_code = EXIT_HOLD
-
-    def __init__(self, message: str, check_id: str, output_dir: str | None = None):
-        self.check_id = check_id
-        self.output_dir = output_dir
-        super().__init__(message)

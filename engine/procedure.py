@@ -185,7 +185,6 @@ class _Validator(Scope):
         self.step_index: dict[str, tuple[int, str]] = {}  # id -> (number, location)
         self.produced: dict[str, dict[str, SType]] = {}
         self.current_number = 0
-        self.current_tm_refs: set[str] = set()
         self.current_refs: set[str] = set()
         self.simulation_refs: dict[str, set[str]] = {}
         self.unknown_outputs: set[str] = set()  # steps whose outputs cannot be known (already reported)

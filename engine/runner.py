@@ -55,7 +55,6 @@ class RunResult:
     procedure: Procedure
     report: dict
     stack: dict | None
-    checklist: dict
     plots: list[dict]
     simulated_tm: dict[str, Path]
     exit_code: int
@@ -290,20 +289,17 @@ class Runner:
         if not simulate:
             self.load_tm(p.phases)
         stopped = None
+        last = p.phases.index(selected[-1])
         try:
-            for phase in p.phases:
+            for index, phase in enumerate(p.phases):
                 self.current_phase = phase
-                if simulate and (phase in selected or any(p.step(s).phase == phase for s in recomputed) or phase in (p.simulation or {})):
-                    if phase in (p.simulation or {}) and p.phases.index(phase) <= p.phases.index(selected[-1]):
+                if simulate and index <= last:
+                    # a phase with a simulator gets the TM it makes from the results so far; the
+                    # others read the TM of the phase before them
+                    if phase in (p.simulation or {}):
                         self.simulate_tm(phase)
-                    elif phase not in self.tm_by_phase:
-                        earlier = [q for q in p.phases[:p.phases.index(phase)] if q in self.tm_by_phase]
-                        if earlier:
-                            self.tm_by_phase[phase] = self.tm_by_phase[earlier[-1]]
-                elif simulate and phase not in self.tm_by_phase:
-                    earlier = [q for q in p.phases[:p.phases.index(phase)] if q in self.tm_by_phase]
-                    if earlier:
-                        self.tm_by_phase[phase] = self.tm_by_phase[earlier[-1]]
+                    elif index and p.phases[index - 1] in self.tm_by_phase:
+                        self.tm_by_phase[phase] = self.tm_by_phase[p.phases[index - 1]]
                 for step in p.steps:
                     if step.phase != phase:
                         continue
@@ -591,10 +587,7 @@ class Runner:
         check = {"id": step.id, "phase": step.phase, "title": step.title, "severity": step.spec.get("severity", "hold"),
                  "expression": condition, "comparison": "within", "unit": "s", "limit": within, "why": step.spec.get("why"),
                  "location": step.location}
-        if self.current_phase not in self.tm_by_phase:
-            check.update(value=None, worst=None, margin=None, passed=False, status_detail="no TM for this phase")
-            self.telemetry(self.current_phase)  # raises the clear message
-        tm = self.tm_by_phase[self.current_phase]
+        tm = self.telemetry(self.current_phase)  # a clear message when the phase has no TM
         try:
             sample = tm.event(spec["tm"], lambda v: bool(test_fn(v, limit)), f"verify '{step.id}': {condition}", after)
         except TelemetryError as exc:
@@ -668,7 +661,7 @@ class Runner:
             "plots": [f"plots/{pl['id']}.png" for pl in plots],
         }
         report = canonical.plain(report)
-        return RunResult(p, report, stack, {}, plots, dict(self.simulated), exit_code, stopped, self.workdir)
+        return RunResult(p, report, stack, plots, dict(self.simulated), exit_code, stopped, self.workdir)
 
 
 REPORT_ARRAY_LIMIT = 20_000  # elements; larger arrays are summarised in the report

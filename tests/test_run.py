@@ -326,3 +326,13 @@ def test_one_file_for_the_whole_pass_gives_the_dry_run_commands(invoke, tmp_path
     assert invoke("dry-run", AC0600, "--param", "mode=out_of_plane", "--out", tmp_path / "dry").exit_code == 0
     run, dry = (json.loads((tmp_path / f / "tc_stack.json").read_text())["commands"] for f in ("run", "dry"))
     assert run == dry
+
+
+def test_dry_run_of_the_evaluation_phase_alone(invoke, tmp_path):
+    # the pass TM is simulated from the preparation results, recomputed for it (delta H_RW)
+    result = invoke("dry-run", AC0600, "--param", "mode=in_plane", "--phase", "evaluation", "--out", tmp_path / "run")
+    assert result.exit_code == 0, result.output
+    report = _report(tmp_path / "run")
+    assert {s["id"] for s in report["steps"] if s.get("recomputed")} == {"participation", "prediction", "dh", "acquisition"}
+    assert _step(report, "freq")["outputs"]["frequencies"]["value"][0] == pytest.approx(0.76, rel=0.01)
+    assert json.loads((tmp_path / "run" / "tc_stack.json").read_text())["commands"] == []
