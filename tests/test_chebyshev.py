@@ -19,13 +19,13 @@ from algorithms import chebyshev as ch
 from algorithms import mil1750a
 from algorithms.errors import AlgorithmInputError
 
+from .synthetic_orbits import relative_positions
+
 RAD = 1.0
 RAD_S = 1.0
 DEG = math.pi / 180.0
 SECOND = 1.0
 DAY = 86400.0 * SECOND
-AU_KM = 149_597_870.7
-MU_SUN_KM3_S2 = 1.32712440018e11
 
 
 def _raises_exactly(message: str):
@@ -34,36 +34,11 @@ def _raises_exactly(message: str):
 
 # ---------------------------------------------------------------- synthetic profiles
 
-EARTH = {"a": 1.0 * AU_KM, "e": 0.0167, "inc": 0.0, "node": 0.0, "argp": 1.8, "m0": 0.0}
-
-
-def kepler_km(t_s, a, e, inc, node, argp, m0):
-    """Heliocentric positions (N, 3) km on a Keplerian ellipse."""
-    mean = m0 + np.sqrt(MU_SUN_KM3_S2 / a**3) * np.asarray(t_s, dtype=float)
-    ecc = mean.copy()
-    for _ in range(12):
-        ecc -= (ecc - e * np.sin(ecc) - mean) / (1.0 - e * np.cos(ecc))
-    cn, sn, ci, si, cw, sw = (np.cos(node), np.sin(node), np.cos(inc), np.sin(inc),
-                              np.cos(argp), np.sin(argp))
-    p_axis = np.array([cn * cw - sn * sw * ci, sn * cw + cn * sw * ci, sw * si])
-    q_axis = np.array([-cn * sw - sn * cw * ci, -sn * sw + cn * cw * ci, cw * si])
-    return (np.outer(a * (np.cos(ecc) - e), p_axis)
-            + np.outer(a * np.sqrt(1.0 - e * e) * np.sin(ecc), q_axis))
-
-
 def ephemerides(days: float, dt_s: float, t_ca_s: float):
     """Earth->S/C and Sun->S/C (km) for an S/C on a 1.2 au, e = 0.2 ellipse passing 1.5e6 km from
     the Earth at t_ca_s (S/C minus the Earth's heliocentric ellipse)."""
-    a, e, inc, u_ca = 1.2 * AU_KM, 0.2, 0.02, np.pi / 6
-    earth_ca = kepler_km([t_ca_s], **EARTH)[0]
-    nu1 = np.arccos((a * (1 - e * e) / np.linalg.norm(earth_ca) - 1) / e)
-    ecc1 = 2 * np.arctan(np.sqrt((1 - e) / (1 + e)) * np.tan(nu1 / 2))
-    sc_elements = {"a": a, "e": e, "inc": inc, "node": np.arctan2(earth_ca[1], earth_ca[0]) - u_ca,
-                   "argp": u_ca - nu1,
-                   "m0": ecc1 - e * np.sin(ecc1) - np.sqrt(MU_SUN_KM3_S2 / a**3) * t_ca_s}
     t = np.arange(0.0, days * DAY + dt_s / 2, dt_s)
-    sc = kepler_km(t, **sc_elements)
-    return t, np.hstack([sc - kepler_km(t, **EARTH), sc])
+    return t, relative_positions(t, t_ca_s)
 
 
 def qmul(p, q):
