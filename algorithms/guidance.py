@@ -38,6 +38,9 @@ class GuidanceSegments:
     max_rate_error: float  # rad/s
     start_error: float  # rad, commanded attitude at the first sample vs the profile's
     end_error: float  # rad, commanded attitude at the last sample vs the profile's
+    # rad/s: the rate the polynomials' derivative commands at the samples against the profile's
+    # rates (NaN when no rates are given); the seed's test (max_rate_error) uses sample-step rates
+    max_derivative_rate_error: float = math.nan
     segments: tuple = ()
 
 
@@ -99,6 +102,26 @@ def commanded_attitude(segments, t) -> np.ndarray:
     return out / np.linalg.norm(out, axis=1, keepdims=True)
 
 
+def commanded_rate(segments, t) -> np.ndarray:
+    """Body rates (rad/s, shape (n, 3)) the segments command at OBT ``t``: ``2 vec(q* dq/dt)``
+    with ``q`` the normalised polynomial attitude (Hamilton product, body frame)."""
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    out = np.empty((t.size, 3))
+    starts = np.array([s.start for s in segments])
+    index = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(segments) - 1)
+    for k in np.unique(index):
+        seg, mask = segments[k], index == k
+        length = seg.end - seg.start
+        tau = (2.0 * (t[mask] - seg.start) - length) / length
+        q = np.stack([np.polynomial.chebyshev.chebval(tau, c) for c in seg.coefficients], -1)
+        dq = np.stack([np.polynomial.chebyshev.chebval(tau, np.polynomial.chebyshev.chebder(c)) * 2.0 / length
+                       for c in seg.coefficients], -1)
+        norm = np.linalg.norm(q, axis=1, keepdims=True)
+        unit, unit_dot = q / norm, dq / norm - q * np.sum(q * dq, axis=1, keepdims=True) / norm**3
+        out[mask] = 2.0 * qmul(qconj(unit), unit_dot)[:, 1:]
+    return out
+
+
 def _angle_between(p, q) -> float:
     dq = qmul(qconj(p), q)
     return float(2.0 * math.atan2(np.linalg.norm(dq[1:]), abs(dq[0])))
@@ -107,7 +130,7 @@ def _angle_between(p, q) -> float:
 def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.THD_ANGLE_DEFAULT,
                       thd_rate=chebyshev.THD_RATE_DEFAULT, acc_limit=chebyshev.ACC_LIMIT_DEFAULT,
                       max_order=chebyshev.MAX_ORDER_LIMIT, nb_max=chebyshev.NB_MAX_DEFAULT,
-                      progress=None) -> GuidanceSegments:
+                      progress=None, rates=None) -> GuidanceSegments:
     """Guidance segments of an attitude profile starting at OBT ``t_start`` (seed 000 §5).
 
     Parameters
@@ -125,6 +148,11 @@ def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.
         calibration slew, §13.2.1).
     progress : callable(done_s, total_s), optional
         Called as the segmentation advances (a terminal progress bar).
+    rates : array_like, shape (n, 3), rad/s, optional
+        The profile's body rates: reported against the rates the polynomials' derivative commands
+        at every sample (``max_derivative_rate_error``).  Information, not a seed test: the seed
+        tests rates over sample steps, and a bang-coast-bang profile's acceleration jumps make the
+        derivative rate differ more near them.
     """
     times = np.array(times, dtype=float)
     q = continuous_quaternions(quaternions)
@@ -141,6 +169,12 @@ def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.
                                       progress=progress)
     ends = commanded_attitude(segments, [obt[0], obt[-1]])
     n = len(segments)
+    derivative_error = math.nan
+    if rates is not None:
+        rates = np.asarray(rates, dtype=float)
+        if rates.shape != (obt.size, 3):
+            raise AlgorithmInputError(f"rates: expected shape ({obt.size}, 3) like the profile, got {rates.shape}")
+        derivative_error = float(np.max(np.linalg.norm(commanded_rate(segments, obt) - rates, axis=1)))
     return GuidanceSegments(
         count=n, tc_date=_column([float(tc_date)] * n), start=_column([s.start for s in segments]),
         end=_column([s.end for s in segments]), degree=_column([s.degree for s in segments]),
@@ -149,7 +183,7 @@ def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.
         max_pointing_error=max(s.max_errors["pointing_rad"] for s in segments),
         max_rate_error=max(s.max_errors["rate_rad_s"] for s in segments),
         start_error=_angle_between(ends[0], q[0]), end_error=_angle_between(ends[1], q[-1]),
-        segments=tuple(segments))
+        max_derivative_rate_error=derivative_error, segments=tuple(segments))
 
 
 def ephemeris_segments(times, values, t_start, tc_date, thd_earth=chebyshev.THD_EARTH_DEFAULT,

@@ -293,6 +293,7 @@ ALGORITHMS.update({a.name: a for a in [
             "acc_limit": Port("rad/s^2", (), "feed-forward torque acceleration limit"),
             "max_order": Port("1", (), "highest degree (<= 7)"),
             "nb_max": Port("1", (), "most dichotomy iterations"),
+            "rates": Port("rad/s", (None, 3), "profile body rates, to report the derivative rate error"),
         },
         outputs={
             "count": Port("1", (), "nb_segments"),
@@ -300,6 +301,7 @@ ALGORITHMS.update({a.name: a for a in [
             "start": Port("s", (None,), "segment_start_time (OBT)"),
             "end": Port("s", (None,), "segment_end_time (OBT)"),
             "degree": Port("1", (None,), "deg_poly"),
+            "max_derivative_rate_error": Port("rad/s", (), "rate from the polynomials' derivative vs the profile (information)"),
             "coeff_q0": Port("1", (None, 8), "coeff_scal, 1750A-representable, zero-padded"),
             "coeff_q1": Port("1", (None, 8), "coeff_vect_X"),
             "coeff_q2": Port("1", (None, 8), "coeff_vect_Y"),

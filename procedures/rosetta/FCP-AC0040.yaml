@@ -143,6 +143,7 @@ phases:
       with:
         times: steps.slew.times
         quaternions: steps.slew.quaternions
+        rates: steps.slew.rates
         t_start: params.t_start
         tc_date: params.t_upload
         thd_angle: rad(sc.guidance.thd_angle)

@@ -109,6 +109,7 @@ phases:
       with:
         times: steps.slew.times
         quaternions: steps.slew.quaternions
+        rates: steps.slew.rates
         t_start: params.t_start
         tc_date: params.t_upload
         thd_angle: rad(sc.inertia_calibration.thd_angle)
