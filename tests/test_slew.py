@@ -531,3 +531,27 @@ def test_bad_input_messages(kwargs, message):
     with pytest.raises(AlgorithmInputError) as err:
         slew_profile(**args)
     assert str(err.value) == message
+
+
+def test_slew_sequence_chains_single_axis_slews_on_one_grid():
+    from algorithms.quaternion import angle_between, from_axis_angle, qmul
+    from algorithms.slew import slew_sequence
+
+    inertia = [[17425.3, 29.9, 171.8], [29.9, 1705.2, -1.8], [171.8, -1.8, 17451.7]]  # seed 000 §13.4.2
+    b = [[0, 1, 0.82], [0.82, -1, 0], [0.82, 0, -0.82]]  # seed 000 §14.3.1
+    angles = np.radians([30.0, 20.0, 30.0])
+    seq = slew_sequence([1, 0, 0, 0], np.eye(3), angles, inertia, 0.108, b, 30.0, [80.9, 102.0, 105.6], 0.1,
+                        sun_direction=[1, 0, 0])
+    assert np.all(np.diff(seq.times) == 1.0)  # one uniform grid, each slew held to the next grid point
+    expected = [1.0, 0.0, 0.0, 0.0]
+    for axis, angle in zip(np.eye(3), angles):
+        expected = qmul(expected, from_axis_angle(axis, angle))
+    assert angle_between(seq.quaternions[-1], expected) < 1e-9
+    # each slew starts from the wheel speeds and attitude the previous one ends with
+    for first, second in zip(seq.profiles, seq.profiles[1:]):
+        assert np.allclose(second.wheel_rates[0], first.wheel_rates[-1], atol=1e-9)
+        assert angle_between(second.quaternions[0], first.quaternions[-1]) < 1e-12
+    # the reported constraints are the worst of the slews
+    for c in seq.constraints:
+        assert c.value == max(p.constraint(c.name).value for p in seq.profiles)
+    assert seq.t_slew == sum(math.ceil(p.t_slew) for p in seq.profiles)
