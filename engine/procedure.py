@@ -446,7 +446,6 @@ class _Validator(Scope):
         for name, need in self.tm_needs.items():
             spec, path = need.spec, ("telemetry", name)
             self.current_refs = set()
-            bad = False
             candidates = list(need.mnemonics or ()) + list((need.cases or {}).values())
             if isinstance(spec.get("snapshot"), dict) and "before_event" in spec["snapshot"]:
                 event = spec["snapshot"]["before_event"]
@@ -489,6 +488,9 @@ class _Validator(Scope):
             need.refs |= self.current_refs
 
     def _step_refs_of(self, spec) -> set[str]:
+        """Steps a need's expressions name, parsed up front: the expressions themselves are typed
+        only after the steps (telemetry_expressions), but the steps reading the need must already
+        know what it waits for."""
         refs = set()
         from .expressions import parse as parse_expr
         from jinja2 import nodes

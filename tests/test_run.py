@@ -336,3 +336,17 @@ def test_dry_run_of_the_evaluation_phase_alone(invoke, tmp_path):
     assert {s["id"] for s in report["steps"] if s.get("recomputed")} == {"participation", "prediction", "dh", "acquisition"}
     assert _step(report, "freq")["outputs"]["frequencies"]["value"][0] == pytest.approx(0.76, rel=0.01)
     assert json.loads((tmp_path / "run" / "tc_stack.json").read_text())["commands"] == []
+
+
+def test_preparation_on_a_tm_extract_taken_before_the_pass(invoke, tmp_path):
+    from algorithms import gyro_simulator
+
+    from .conftest import H_RW_INIT, write_channels
+
+    tm = write_channels(tmp_path / "prep.csv", gyro_simulator.simulate_pre_pass_tm(H_RW_INIT, t_end=1150.0, seed=5))
+    result = invoke("run", AC0600, "--param", "mode=out_of_plane", "--phase", "preparation", "--tm", tm, "--out", tmp_path / "run")
+    assert result.exit_code == 0, result.output
+    sent = [c["parameters"][0]["value"] for c in json.loads((tmp_path / "run" / "tc_stack.json").read_text())["commands"][:3]]
+    assert sent == pytest.approx(SEED_H_RW_REF["out_of_plane"], abs=1e-12)
+    note = _report(tmp_path / "run")["telemetry"]["items"]["h_rw_init"]["note"]
+    assert note == "tm.wol_entry is not in the TM yet: latest sample"
