@@ -19,7 +19,7 @@ from .errors import InvalidInput, Problem
 from .expressions import (ANY, BOOL, STRING, Compiled, ExpressionProblem, Scope, SType, analyse, number, shape_text)
 from .mission import Mission, find_mission_folder, load_mission
 from .registry import ALGORITHMS, SIMULATORS, Port
-from .schema_check import STEP_KINDS, schema_problems
+from .schema_check import STEP_KINDS, only_unknown_keys, schema_problems
 from .units import DEG, DIMENSIONLESS, RAD, SECOND, Unit, UnitSyntaxError
 from .yaml_source import SourceMap, load_yaml
 
@@ -107,16 +107,18 @@ def load_procedure(path: str | Path, _calling: tuple[Path, ...] = ()) -> Procedu
     display = str(path)
     data, smap = load_yaml(path, display)
     problems = schema_problems(data, smap, "procedure")
-    if problems:
+    if problems and not only_unknown_keys(data, "procedure"):
         raise InvalidInput(problems)
+    # Unknown keys (typos of optional keys) leave the structure the validator reads intact: the
+    # static checks run too, so that the author sees every problem of the file at once.
     try:
         mission = load_mission(find_mission_folder(data["mission"], path.resolve().parent))
     except InvalidInput as exc:
-        raise InvalidInput([smap.problem(("mission",), f"mission '{data['mission']}': {p}") for p in exc.problems]) from None
+        raise InvalidInput(problems + [smap.problem(("mission",), f"mission '{data['mission']}': {p}") for p in exc.problems]) from None
     validator = _Validator(path, display, data, smap, mission, _calling + (path.resolve(),))
     procedure = validator.run()
-    if validator.problems:
-        raise InvalidInput(sorted(set(validator.problems), key=lambda p: (p.line or 0, p.col or 0, p.message)))
+    if validator.problems or problems:
+        raise InvalidInput(sorted(set(validator.problems) | set(problems), key=lambda p: (p.line or 0, p.col or 0, p.message)))
     return procedure
 
 

@@ -57,6 +57,12 @@ def schema_problems(data: Any, smap: SourceMap, schema: str) -> list[Problem]:
     return sorted(problems.values(), key=lambda p: (p.line or 0, p.col or 0, p.message))
 
 
+def only_unknown_keys(data: Any, schema: str) -> bool:
+    """True when every schema violation of ``data`` is an unknown key (nothing missing, no wrong
+    type): the document is still structurally what the validator expects."""
+    return all(error.validator == "additionalProperties" for error in validator(schema).iter_errors(data))
+
+
 def _explain(error: jsonschema.ValidationError):
     """(path, key or None, message) for one error, descending into oneOf/anyOf for the best cause."""
     path = tuple(error.absolute_path)

@@ -507,3 +507,20 @@ def test_cli_validate_the_repository_procedures_exits_0(monkeypatch):
     databases = {"spacecraft.yaml", "tc.yaml", "tm.yaml"}
     count = sum(1 for p in (REPO / "procedures").rglob("*.yaml") if p.name not in databases)
     assert result.output.splitlines()[-1] == f"{count} of {count} procedures valid"
+
+
+def test_unknown_keys_and_static_mistakes_are_reported_together(tmp_path):
+    # a typo of an optional key leaves the structure intact: the static checks still run
+    path = tmp_path / "FCP-AC9999.yaml"
+    path.write_text(
+        "id: FCP-AC9999\ntitle: t\nversion: \"1\"\nmission: rosetta\npurpose: p\n"
+        "parameters:\n  h: {type: vector3, unit: deg, description: x, defualt: [0, 0, 1]}\n"
+        "phases:\n  preparation:\n    - id: dh\n      compute: flexible_modes.wheel_momentum_variation\n"
+        "      with: {delta_h_sc: params.h, sc_to_rw: sc.rwa.sc_to_rw}\n      titel: typo\n")
+    with pytest.raises(InvalidInput) as info:
+        load_procedure(path)
+    assert [str(p) for p in info.value.problems] == [
+        f"{path}:7:49: unknown key 'defualt' in parameters.h; did you mean 'default'?",
+        f"{path}:12:26: step 'dh' (flexible_modes.wheel_momentum_variation) input 'delta_h_sc': unit mismatch: expected N.m.s, found deg",
+        f"{path}:13:7: unknown key 'titel' in phases.preparation[0]; did you mean 'title'?",
+    ]
