@@ -116,7 +116,8 @@ class RunArchive:
             connection.execute("COMMIT")
             return int(cursor.lastrowid)
         except sqlite3.Error as exc:
-            connection.execute("ROLLBACK") if connection.in_transaction else None
+            if connection.in_transaction:
+                connection.execute("ROLLBACK")
             raise ArchiveError(f"{self.path}: cannot record the run ({exc})") from None
         finally:
             connection.close()
