@@ -92,6 +92,11 @@ class RunArchive:
                                "give another path with --archive or FCP_ARCHIVE") from None
         return connection
 
+    def check_writable(self) -> None:
+        """Open (and create) the archive now, so that a run is refused before it starts rather
+        than left unarchived after it ran."""
+        self._connect().close()
+
     def record(self, report: dict, output_dir: str | None, started_utc: str, ended_utc: str) -> int:
         """Store one run from its report; returns the run number."""
         outputs = {s["id"]: {k: v.get("value") for k, v in s["outputs"].items()}

@@ -78,6 +78,9 @@ def run_procedure(procedure: str, dry_run: bool, params, params_file, tm, phases
         raise InvalidInput(Problem("--tm", None, None, f"{proc.id} reads TM: give the recorded TM with --tm FILE (or use fcp dry-run for simulated TM)"))
     options = RunOptions(params=parse_cli_params(params), params_file=params_file, tm=tm_files,
                          phases=list(phases) or None, waivers=dict(zip(waive, reasons)), dry_run=dry_run, operator=operator)
+    store = RunArchive(archive)
+    if not dry_run:
+        store.check_writable()
     result = execute(proc, options)
     try:
         folder = artefacts.write_run_folder(result, out or artefacts.default_output_dir(result, Path("fcp-runs")))
@@ -86,7 +89,6 @@ def run_procedure(procedure: str, dry_run: bool, params, params_file, tm, phases
     ended = datetime.now(timezone.utc).isoformat(timespec="seconds").replace("+00:00", "Z")
     run_id = None
     if not dry_run:  # archived before anything is printed: a closed terminal must not lose the record
-        store = RunArchive(archive)
         run_id = store.record(result.report, str(folder.resolve()), started, ended)
     try:
         _print_run(result, folder, dry_run, run_id, store.path if run_id is not None else None)

@@ -350,3 +350,14 @@ def test_preparation_on_a_tm_extract_taken_before_the_pass(invoke, tmp_path):
     assert sent == pytest.approx(SEED_H_RW_REF["out_of_plane"], abs=1e-12)
     note = _report(tmp_path / "run")["telemetry"]["items"]["h_rw_init"]["note"]
     assert note == "tm.wol_entry is not in the TM yet: latest sample"
+
+
+def test_unwritable_archive_refuses_the_run_before_it_starts(invoke, tmp_path, monkeypatch):
+    (tmp_path / "not-a-folder").write_text("a file")
+    monkeypatch.setenv("FCP_ARCHIVE", str(tmp_path / "not-a-folder" / "runs.sqlite"))
+    tm = pass_tm(tmp_path / "pass.csv", "in_plane", (0.0, 0.82, 0.82))
+    result = invoke("run", AC0600, "--param", "mode=in_plane", "--tm", tm, "--out", tmp_path / "run")
+    assert result.exit_code == 1 and "Traceback" not in result.output
+    assert result.output.startswith(f"{tmp_path / 'not-a-folder' / 'runs.sqlite'}: cannot open the run archive")
+    assert "give another path with --archive or FCP_ARCHIVE" in result.output
+    assert not (tmp_path / "run").exists()
