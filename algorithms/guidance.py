@@ -14,7 +14,7 @@ import numpy as np
 
 from algorithms import chebyshev
 from algorithms.errors import AlgorithmInputError
-from algorithms.quaternion import qconj, qmul
+from algorithms.quaternion import angle_between, qconj, qmul
 
 #: Coefficients per component in the TCs: degree <= 7, the flight software limit (§5.2.2).
 N_COEFFICIENTS = chebyshev.MAX_ORDER_LIMIT + 1
@@ -90,15 +90,21 @@ def continuous_quaternions(quaternions) -> np.ndarray:
     return q
 
 
+def _by_segment(segments, t):
+    """``(segment, mask)`` for each segment covering some of the OBTs ``t`` (a time on a boundary
+    belongs to the later segment, the last end to the last one)."""
+    starts = np.array([s.start for s in segments])
+    index = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(segments) - 1)
+    for k in np.unique(index):
+        yield segments[k], index == k
+
+
 def commanded_attitude(segments, t) -> np.ndarray:
     """Unit quaternions the guidance segments command at OBT ``t`` (shape (n, 4))."""
     t = np.atleast_1d(np.asarray(t, dtype=float))
     out = np.empty((t.size, 4))
-    starts = np.array([s.start for s in segments])
-    index = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(segments) - 1)
-    for k in np.unique(index):
-        mask = index == k
-        out[mask] = chebyshev.evaluate_segment(segments[k], t[mask])
+    for segment, mask in _by_segment(segments, t):
+        out[mask] = chebyshev.evaluate_segment(segment, t[mask])
     return out / np.linalg.norm(out, axis=1, keepdims=True)
 
 
@@ -107,10 +113,7 @@ def commanded_rate(segments, t) -> np.ndarray:
     with ``q`` the normalised polynomial attitude (Hamilton product, body frame)."""
     t = np.atleast_1d(np.asarray(t, dtype=float))
     out = np.empty((t.size, 3))
-    starts = np.array([s.start for s in segments])
-    index = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(segments) - 1)
-    for k in np.unique(index):
-        seg, mask = segments[k], index == k
+    for seg, mask in _by_segment(segments, t):
         length = seg.end - seg.start
         tau = (2.0 * (t[mask] - seg.start) - length) / length
         q = np.stack([np.polynomial.chebyshev.chebval(tau, c) for c in seg.coefficients], -1)
@@ -120,11 +123,6 @@ def commanded_rate(segments, t) -> np.ndarray:
         unit, unit_dot = q / norm, dq / norm - q * np.sum(q * dq, axis=1, keepdims=True) / norm**3
         out[mask] = 2.0 * qmul(qconj(unit), unit_dot)[:, 1:]
     return out
-
-
-def _angle_between(p, q) -> float:
-    dq = qmul(qconj(p), q)
-    return float(2.0 * math.atan2(np.linalg.norm(dq[1:]), abs(dq[0])))
 
 
 def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.THD_ANGLE_DEFAULT,
@@ -182,7 +180,7 @@ def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.
         coeff_q3=_padded(segments, 3), accel_flag=_column([1.0 if s.accel_flag else 0.0 for s in segments]),
         max_pointing_error=max(s.max_errors["pointing_rad"] for s in segments),
         max_rate_error=max(s.max_errors["rate_rad_s"] for s in segments),
-        start_error=_angle_between(ends[0], q[0]), end_error=_angle_between(ends[1], q[-1]),
+        start_error=angle_between(ends[0], q[0]), end_error=angle_between(ends[1], q[-1]),
         max_derivative_rate_error=derivative_error, segments=tuple(segments))
 
 
