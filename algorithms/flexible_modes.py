@@ -18,8 +18,8 @@ Two estimators are offered for the calibration, selected by ``method``:
     1990) gives the poles (model order: singular values above three times their median, plus
     four, so noise poles absorb the coloured gyro noise); the significant modes are then refined
     together by nonlinear least squares (variable projection: frequencies and damping ratios
-    nonlinear, amplitudes and a rate offset linear, ``scipy.optimize.least_squares``), which is
-    the maximum-likelihood fit under white noise.  Frequency and damping come from one fit, are
+    nonlinear, amplitudes and a rate offset linear, solved by a bounded Levenberg-Marquardt,
+    ``_bounded_least_squares``), which is the maximum-likelihood fit under white noise.  Frequency and damping come from one fit, are
     off-grid, and use the whole window.
 
 Conventions: rates in rad/s sampled uniformly at ``f_tm`` (Hz) from the window start; frequencies
@@ -175,9 +175,9 @@ def modal_participation_at_com(participation_sa, attachment_point, com, sa_to_sc
     delta[0, 4], delta[0, 5] = -z, y
     delta[1, 3], delta[1, 5] = z, -x
     delta[2, 3], delta[2, 4] = -y, x
-    from scipy import linalg  # imported where used: scipy costs 0.3 s at start-up (issue 7)
-
-    return lsa @ linalg.block_diag(m, m) @ delta
+    m_6x6 = np.zeros((6, 6))  # diag(M, M): the same rotation of the linear and angular parts
+    m_6x6[:3, :3] = m_6x6[3:, 3:] = m
+    return lsa @ m_6x6 @ delta
 
 
 def wheel_momentum_variation(delta_h_sc, sc_to_rw):
@@ -494,16 +494,15 @@ def _seed_damping(y, f_tm, f_est, xi_th):
 
 def _pencil_modes(y, f_tm):
     """Matrix pencil on the SVD-filtered Hankel matrix; modes with amplitudes, by RMS."""
-    from scipy import linalg  # imported where used: scipy costs 0.3 s at start-up (issue 7)
-
     n = y.size
     pencil = n // 3  # L in [N/3, N/2] is the low-variance choice (Hua & Sarkar)
-    hankel = linalg.hankel(y[: n - pencil], y[n - pencil - 1:])
+    # Hankel matrix H[i, j] = y[i + j], (n - L) x (L + 1), as a copy of the sliding windows
+    hankel = np.lib.stride_tricks.sliding_window_view(y, pencil + 1).copy()
     s, vh = np.linalg.svd(hankel, full_matrices=False)[1:]
     order = int(np.count_nonzero(s > 3.0 * np.median(s))) + 4
     order = min(max(order, 2), pencil // 2)
     v = vh[:order].conj().T
-    z = linalg.eigvals(np.linalg.lstsq(v[:-1], v[1:], rcond=None)[0])
+    z = np.linalg.eigvals(np.linalg.lstsq(v[:-1], v[1:], rcond=None)[0])
     z = z[n * np.log(np.abs(z) + 1e-300) < math.log(1e6)]  # drop poles growing > 1e6 (noise)
     powers = z[None, :] ** np.arange(n)[:, None]
     amp = np.linalg.lstsq(powers, y.astype(complex), rcond=None)[0]
@@ -524,8 +523,6 @@ def _refine(y, f_tm, modes):
     """Variable-projection least squares of (fn, xi) of ``modes`` on y = offset + sum of modes."""
     if not modes:
         return []
-    from scipy import optimize  # imported where used: scipy costs 0.3 s at start-up (issue 7)
-
     t = np.arange(y.size) / f_tm
 
     def basis(p):
@@ -545,7 +542,7 @@ def _refine(y, f_tm, modes):
     lo = np.tile([1e-6, -0.3], len(modes))
     hi = np.tile([f_tm / 2.0, 0.9], len(modes))
     scale = np.tile([1e-3, 1e-3], len(modes))
-    p = optimize.least_squares(residual, p0, bounds=(lo, hi), x_scale=scale).x
+    p = _bounded_least_squares(residual, p0, lo, hi, scale)
     b = basis(p)
     coef = np.linalg.lstsq(b, y, rcond=None)[0]
     out = []
@@ -555,6 +552,48 @@ def _refine(y, f_tm, modes):
         out.append(DampedMode(float(fn), float(xi), float(math.hypot(a_cos, a_sin)),
                               float(math.atan2(a_cos, a_sin)), float(np.sqrt(np.mean(part**2)))))
     return out
+
+
+def _bounded_least_squares(residual, p0, lo, hi, scale, max_iterations=200):
+    """Minimise ``|residual(p)|^2`` for ``lo <= p <= hi`` (Levenberg-Marquardt, projected steps).
+
+    Written here rather than calling ``scipy.optimize.least_squares`` because importing
+    scipy.optimize costs a quarter of a whole FCP-AC0600 dry run (issue 7), for a problem of two to
+    four parameters started next to its optimum by the matrix pencil.  tests/test_flexible_modes.py
+    checks that it reaches the optimum scipy's trust-region solver reaches.  ``scale`` is the
+    typical size of each parameter (the variables are ``p / scale``); the Jacobian is a forward
+    difference as scipy's default ``"2-point"``.
+    """
+    p = np.clip(np.asarray(p0, dtype=float), lo, hi)
+    r = residual(p)
+    cost = float(r @ r)
+    damping = 1e-3
+    h = np.sqrt(np.finfo(float).eps)
+    for _ in range(max_iterations):
+        steps = h * np.maximum(np.abs(p), 1.0)
+        steps = np.where(p + steps > hi, -steps, steps)  # stay inside the bounds
+        jac = np.column_stack([(residual(p + dp) - r) / dp[k]
+                               for k, dp in enumerate(np.diag(steps))]) * scale
+        jtj, jtr = jac.T @ jac, jac.T @ r
+        improved = False
+        while damping < 1e12:
+            lhs = jtj + damping * np.diag(np.maximum(np.diag(jtj), 1e-12))
+            trial = np.clip(p - np.linalg.solve(lhs, jtr) * scale, lo, hi)
+            r_trial = residual(trial)
+            cost_trial = float(r_trial @ r_trial)
+            if cost_trial < cost:
+                damping = max(damping / 3.0, 1e-12)
+                improved = True
+                break
+            damping *= 4.0
+        if not improved:
+            return p  # no step lowers the cost: a (bounded) minimum
+        converged = (cost - cost_trial <= 1e-15 * cost
+                     or np.all(np.abs(trial - p) <= 1e-10 * (np.abs(p) + scale)))
+        p, r, cost = trial, r_trial, cost_trial
+        if converged:
+            return p
+    return p
 
 
 def _check_rate(rate) -> np.ndarray:

@@ -14,8 +14,10 @@ and prints each command's ratio to the floor against the goals of issue 7 (valid
 dry-run <= 4x).  Plain Python, no external timing tool; the environment is the caller's (so a
 user's OPENBLAS_NUM_THREADS, if any, is kept), except that the processes keep bytecode caches (in a
 temporary PYTHONPYCACHEPREFIX, even where PYTHONDONTWRITEBYTECODE is set) as an installed fcp does:
-without them every run would compile fcp's modules again, which no user pays.
-``--no-bytecode-cache`` measures with the caller's setting instead.
+without them every run would compile fcp's modules again, which no user pays; likewise fcp's own
+cache of compiled Jinja templates (``FCP_CACHE_DIR``, a temporary folder here) is warmed by a first
+run, as it is after a user's first run.  ``--no-bytecode-cache`` measures with the caller's Python
+setting and without the template cache instead.
 """
 from __future__ import annotations
 
@@ -59,11 +61,14 @@ def main() -> int:
                         help="keep the caller's PYTHONDONTWRITEBYTECODE (fcp's modules compiled at every run)")
     arguments = parser.parse_args()
     repeats = arguments.repeats
-    with tempfile.TemporaryDirectory() as pycache:
+    with tempfile.TemporaryDirectory() as pycache, tempfile.TemporaryDirectory() as fcp_cache:
         env = dict(os.environ)
-        if not arguments.no_bytecode_cache:
+        if arguments.no_bytecode_cache:
+            env["FCP_CACHE_DIR"] = ""  # no template cache
+        else:
             env.pop("PYTHONDONTWRITEBYTECODE", None)
             env["PYTHONPYCACHEPREFIX"] = pycache
+            env["FCP_CACHE_DIR"] = fcp_cache
         validate_command = [*FCP, "validate", "procedures/rosetta/FCP-AC0410.yaml"]
         dry_run_command = [*FCP, "dry-run", "FCP-AC0600", "--param", "mode=out_of_plane"]
         for command, fresh in ((FLOOR, False), (validate_command, False), (dry_run_command, True)):

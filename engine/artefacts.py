@@ -7,12 +7,14 @@ holding a TC stack, behind.
 """
 from __future__ import annotations
 
+import os
 import shutil
 from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
-from jinja2 import Environment, FileSystemLoader, StrictUndefined, select_autoescape
+from jinja2 import (Environment, FileSystemBytecodeCache, FileSystemLoader, StrictUndefined,
+                    select_autoescape)
 from markupsafe import Markup
 
 from . import canonical
@@ -43,10 +45,40 @@ def format_value(value, digits: int = 6) -> str:
     return str(value)
 
 
+class _TemplateCache(FileSystemBytecodeCache):
+    """Compiled templates kept between runs, where the user's cache folder is writable.
+
+    Compiling the stack, checklist and report templates costs more than rendering them (~80 ms of
+    every run, issue 7).  Jinja keys each entry by the template's name and the checksum of its
+    source, so an edited template is compiled again; an unwritable cache only costs the compile.
+    """
+
+    def dump_bytecode(self, bucket) -> None:
+        try:
+            super().dump_bytecode(bucket)
+        except OSError:
+            pass  # a full or read-only cache folder: the run does not depend on the cache
+
+
+def _template_cache() -> _TemplateCache | None:
+    """``$FCP_CACHE_DIR`` or the platform's user cache folder (platformdirs), ``templates/``."""
+    if os.environ.get("FCP_CACHE_DIR") == "":
+        return None  # FCP_CACHE_DIR= (empty): no cache
+    import platformdirs
+
+    root = Path(os.environ.get("FCP_CACHE_DIR") or platformdirs.user_cache_path("fcp", appauthor=False))
+    folder = root / "templates"
+    try:
+        folder.mkdir(mode=0o700, parents=True, exist_ok=True)
+    except OSError:
+        return None
+    return _TemplateCache(str(folder))
+
+
 def _environment() -> Environment:
     env = Environment(loader=FileSystemLoader(str(data_dir("templates"))), undefined=StrictUndefined,
                       autoescape=select_autoescape(["html", "html.j2"]), trim_blocks=True, lstrip_blocks=True,
-                      keep_trailing_newline=True)
+                      keep_trailing_newline=True, bytecode_cache=_template_cache())
     env.filters["fmt"] = format_value
     env.filters["css_string"] = css_string
     return env

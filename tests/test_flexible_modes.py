@@ -538,3 +538,53 @@ def test_wheel_momentum_variation_is_linear(a, b):
         wheel_momentum_variation(np.add(a, b), SC_TO_RW),
         wheel_momentum_variation(a, SC_TO_RW) + wheel_momentum_variation(b, SC_TO_RW),
         atol=1e-12 * NMS)
+
+
+# ------------------------------------------- the refinement solver against scipy's least_squares
+
+@pytest.mark.parametrize("seed", SEEDS)
+@pytest.mark.parametrize("mode", MODES)
+def test_bounded_least_squares_reaches_scipys_optimum(mode, seed):
+    """fit_damped_modes refines with its own Levenberg-Marquardt (scipy.optimize costs a quarter of
+    a dry run to import, issue 7): it must land where scipy's trust-region-reflective solver lands
+    on the same variable-projection problem, from the same matrix-pencil start."""
+    from scipy import optimize
+
+    from fcp.algorithms import flexible_modes as fm
+
+    rate = _window(mode, None, seed)
+    y = rate / np.std(rate)
+    start = fm._significant(fm._pencil_modes(y, F_TM))[:fm._MAX_REFINED_MODES]
+    t = np.arange(y.size) / F_TM
+
+    def residual(p):
+        cols = [np.ones_like(t)]
+        for fn, xi in p.reshape(-1, 2):
+            wn = 2.0 * math.pi * fn
+            env = np.exp(-xi * wn * t)
+            wd = wn * math.sqrt(max(1.0 - xi * xi, 0.0))
+            cols += [env * np.cos(wd * t), env * np.sin(wd * t)]
+        b = np.column_stack(cols)
+        return b @ np.linalg.lstsq(b, y, rcond=None)[0] - y
+
+    p0 = np.array([[m.frequency_hz, min(max(m.damping_ratio, -0.2), 0.5)] for m in start]).ravel()
+    lo, hi = np.tile([1e-6, -0.3], len(start)), np.tile([F_TM / 2.0, 0.9], len(start))
+    scale = np.tile([1e-3, 1e-3], len(start))
+    ours = fm._bounded_least_squares(residual, p0, lo, hi, scale)
+    theirs = optimize.least_squares(residual, p0, bounds=(lo, hi), x_scale=scale,
+                                    xtol=1e-12, ftol=1e-12, gtol=1e-12).x
+    cost = lambda p: float(residual(p) @ residual(p))  # noqa: E731
+    assert cost(ours) <= cost(theirs) * (1 + 1e-9)
+    np.testing.assert_allclose(ours[0::2], theirs[0::2], rtol=1e-8)       # frequencies (Hz)
+    np.testing.assert_allclose(ours[1::2], theirs[1::2], rtol=1e-5)  # damping ratios
+    # and the refinement moved the pencil's start: the solver did work
+    assert cost(ours) < cost(p0)
+
+
+def test_bounded_least_squares_stops_at_a_bound():
+    from fcp.algorithms import flexible_modes as fm
+
+    # minimum of (p - 2)^2 under p <= 1 is the bound itself
+    p = fm._bounded_least_squares(lambda p: np.array([p[0] - 2.0, 0.0]), np.array([0.0]),
+                                  np.array([-5.0]), np.array([1.0]), np.array([1.0]))
+    assert p[0] == pytest.approx(1.0, abs=1e-12)

@@ -54,3 +54,49 @@ def test_the_fcp_command_sets_the_default_before_numpy_loads():
     env = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")}
     assert _probe("algorithms", env=env)["threads"] == "1"
     assert _probe("algorithms", env={**env, "OMP_NUM_THREADS": "2"})["threads"] is None
+
+
+def test_dry_run_of_fcp_ac0600_imports_no_scipy(tmp_path):
+    """The FCP-AC0600 estimator runs on numpy alone (issue 7: scipy.optimize was a quarter of the
+    dry run); plots still import matplotlib."""
+    import os
+
+    env = {**os.environ, "FCP_ARCHIVE": str(tmp_path / "runs.sqlite"), "FCP_CACHE_DIR": str(tmp_path / "cache")}
+    modules = set(_probe("dry-run", "FCP-AC0600", "--param", "mode=out_of_plane", "--out", str(tmp_path / "run"),
+                         env=env)["modules"])
+    assert (tmp_path / "run" / "tc_stack.json").is_file()
+    assert sorted(m for m in modules if m == "scipy" or m.startswith("scipy.")) == []
+    assert "matplotlib.figure" in modules
+
+
+def _dry_run_with_cache(tmp_path, cache: str, out: str):
+    import os
+
+    env = {**os.environ, "FCP_ARCHIVE": str(tmp_path / "runs.sqlite"), "FCP_CACHE_DIR": cache}
+    return subprocess.run([sys.executable, "-m", "fcp", "dry-run", "FCP-AC0410", "--param", "q_target=1,0,0,0",
+                           "--param", "sun_direction=0.9,0.1,-0.3", "--out", str(tmp_path / out)],
+                          cwd=REPO, capture_output=True, text=True, env=env)
+
+
+def test_compiled_templates_are_cached_between_runs(tmp_path):
+    cache = tmp_path / "cache"
+    first = _dry_run_with_cache(tmp_path, str(cache), "run1")
+    assert first.returncode == 0, first.stderr
+    entries = sorted(p.name for p in (cache / "templates").iterdir())
+    assert entries and all(name.endswith(".cache") for name in entries)
+    second = _dry_run_with_cache(tmp_path, str(cache), "run2")
+    assert second.returncode == 0, second.stderr
+    assert sorted(p.name for p in (cache / "templates").iterdir()) == entries  # reused, not rewritten anew
+    assert (tmp_path / "run1" / "checklist.md").read_text() != ""
+    assert ((tmp_path / "run1" / "tc_stack.txt").read_text().splitlines()[2:]
+            == (tmp_path / "run2" / "tc_stack.txt").read_text().splitlines()[2:])
+
+
+def test_an_unusable_template_cache_costs_only_the_compile(tmp_path):
+    blocker = tmp_path / "not-a-folder"
+    blocker.write_text("a file where the cache folder would be\n")
+    for cache, out in ((str(blocker), "run1"), ("", "run2")):  # cannot be made; turned off
+        done = _dry_run_with_cache(tmp_path, cache, out)
+        assert done.returncode == 0, done.stderr
+        assert done.stderr == ""
+        assert (tmp_path / out / "tc_stack.json").is_file()
