@@ -358,6 +358,45 @@ def approvals_command(procedure, files, archive):
     return list_approvals(procedure, archive, files)
 
 
+# -- mission database from and to XTCE (issue 14): engine/xtce_export.py, engine/xtce_import.py --
+@cli.command("export-mdb")
+@click.argument("mission")
+@click.option("--out", "out", required=True, type=click.Path(dir_okay=False, path_type=Path), help="XTCE file to write (FILE.xml).")
+@click.option("--side", "side", type=click.Path(dir_okay=False, path_type=Path),
+              help="Side file to write (default FILE.fcp.yaml beside the XTCE): what XTCE cannot say.")
+@click.option("--force", is_flag=True, help="Replace --out and the side file if they exist.")
+@_handles_errors
+def export_mdb_command(mission, out, side, force):
+    """Write the TC and TM databases of MISSION (a name or a mission folder) as XTCE 1.2 for Yamcs.
+
+    Commands with their arguments (types, units, ranges, MIL-STD-1750A / IEEE 754 / integer
+    encodings, enumerations, arrays), PUS service and APID, criticality and verifiers; TM mnemonics
+    as parameters. fcp's sources, representative flags, rates and verifier policies go to the
+    side file, so that fcp import-mdb gives back identical databases."""
+    from .xtce_export import export_mdb
+
+    return export_mdb(mission, out, side, force)
+
+
+@cli.command("import-mdb")
+@click.argument("xtce", metavar="FILE.xml", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--mission", "mission", required=True, metavar="NAME", help="Mission folder to write (procedures/NAME/).")
+@click.option("--procedures", "procedures", type=click.Path(file_okay=False, path_type=Path),
+              help="Folder of the missions (default: procedures/ of the current folder).")
+@click.option("--side", "side", type=click.Path(dir_okay=False, path_type=Path),
+              help="Side file to read (default FILE.fcp.yaml beside the XTCE, if there).")
+@click.option("--force", is_flag=True, help="Replace the tc.yaml and tm.yaml the mission has already.")
+@_handles_errors
+def import_mdb_command(xtce, mission, procedures, side, force):
+    """Build procedures/NAME/tc.yaml and tm.yaml from an XTCE file (the mission database is the source of truth).
+
+    What fcp cannot represent (an unknown type, a dangling reference, malformed XML) is reported
+    at file:line with the element path, and nothing is written."""
+    from .xtce_import import import_mdb
+
+    return import_mdb(xtce, mission, procedures, side, force)
+
+
 # Environment variables through which a user chooses the BLAS/OpenMP thread count himself.
 THREAD_SETTINGS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "BLIS_NUM_THREADS")
 
