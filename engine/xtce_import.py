@@ -609,6 +609,10 @@ def import_mdb(xml_path: Path, mission: str, procedures: Path | None = None, sid
         data, _ = load_yaml(side_file)
         if not isinstance(data, dict) or data.get("format") != SIDE_FORMAT:
             raise InvalidInput(Problem(str(side_file), 1, None, f"not an fcp side file (format: {SIDE_FORMAT} expected)"))
+        for key in ("commands", "mnemonics"):
+            entries = data.get(key, {})
+            if not isinstance(entries, dict) or not all(isinstance(v, dict) for v in entries.values()):
+                raise InvalidInput(Problem(str(side_file), None, None, f"{key}: a mapping of names to mappings expected (as fcp export-mdb writes it)"))
         side_data = data
     elif side is not None:
         raise InvalidInput(Problem(str(side), None, None, "side file not found"))
@@ -635,7 +639,11 @@ def import_mdb(xml_path: Path, mission: str, procedures: Path | None = None, sid
             raise InvalidInput(problems, hint=f"{xml_path} says something fcp's databases cannot hold; nothing was written")
         if (target / "spacecraft.yaml").is_file():
             shutil.copy2(target / "spacecraft.yaml", temp / "spacecraft.yaml")
-            load_mission(temp)  # verifier references to TM and to the spacecraft database
+            try:
+                load_mission(temp)  # verifier references to TM and to the spacecraft database
+            except InvalidInput as exc:  # named as the files will be, not as the temporary ones
+                raise InvalidInput([Problem(p.file.replace(str(temp), str(target)), p.line, p.col, p.message) for p in exc.problems],
+                                   hint=f"{xml_path} does not fit the mission's spacecraft database; nothing was written") from None
         if target.exists():
             for filename in ("tm.yaml", "tc.yaml"):
                 os.replace(temp / filename, target / filename)

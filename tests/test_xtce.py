@@ -365,3 +365,62 @@ def test_export_never_overwrites_without_force(tmp_path):
     assert done.stderr.strip() == "rosetta.xml: exists already: give another --out, or --force to replace it"
     assert (tmp_path / "rosetta.xml").read_text() == "keep"
     assert not (tmp_path / "rosetta.fcp.yaml").exists()
+
+
+def test_import_with_force_replaces_the_databases_of_a_working_mission(tmp_path):
+    """Into a copy of the Rosetta folder (spacecraft.yaml and procedures kept): the verifiers are
+    checked against its spacecraft database, and the procedures still validate afterwards."""
+    site = tmp_path / "procedures"
+    shutil.copytree(REPO / "procedures" / "rosetta", site / "rosetta")
+    done = _fcp(tmp_path, "export-mdb", "rosetta", "--out", "rosetta.xml")
+    assert done.returncode == 0, done.stderr
+    before = {n: (site / "rosetta" / n).read_bytes() for n in ("spacecraft.yaml", "FCP-AC0600.yaml")}
+    done = _fcp(tmp_path, "import-mdb", "rosetta.xml", "--mission", "rosetta", "--force")
+    assert done.returncode == 0, done.stderr
+    assert {n: (site / "rosetta" / n).read_bytes() for n in before} == before
+    for name in ("tc.yaml", "tm.yaml"):
+        assert load_yaml(site / "rosetta" / name)[0] == load_yaml(REPO / "procedures" / "rosetta" / name)[0]
+    done = _fcp(tmp_path, "validate", site / "rosetta" / "FCP-AC0600.yaml", site / "rosetta" / "FCP-AC0040.yaml")
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert sorted(p.name for p in site.iterdir()) == ["rosetta"]
+
+
+def test_every_verifier_stage_and_comparison_round_trips(tmp_path, schema):
+    """Five stages, five comparisons, a window in minutes and the fcp policies: valid XTCE (one
+    AcceptedVerifier, three named ExecutionVerifiers, one CompleteVerifier), identical back with the
+    side file, the windows in seconds without it."""
+    tc, tm, windows = _raw("rosetta")
+    tc = copy.deepcopy(tc)
+    tc["commands"]["SADE.rotate_and_hold"]["verifiers"] = {
+        "acceptance": {"tm": "TC_ACCEPTED", "eq": "ZAS00410", "window": {"stop": 10}},
+        "start": {"tm": "NACW0P00", "lt": 0.1, "window": {"start": 1, "stop": {"value": 2, "unit": "min"}}, "on_fail": {"retry": 2}},
+        "progress": {"tm": "NACW0P01", "ge": -0.5, "window": {"stop": 30}, "on_fail": "continue"},
+        "execution": {"tm": "RCS_ORB_STATUS", "ne": "ON", "window": {"stop": 30}},
+        "completion": {"tm": "NACW0P02", "le": 0.2, "window": {"start": 5, "stop": 40}, "source": "test"}}
+    xml, side = mission_to_xtce("rosetta", tc, tm, windows)
+    path = tmp_path / "v.xml"
+    path.write_text(xml)
+    assert _errors(schema, path) == []
+    root = etree.parse(str(path)).getroot()
+    vset = root.xpath("//x:SpaceSystem[@name='SADE']//x:MetaCommand[@name='rotate_and_hold']/x:VerifierSet/*", namespaces=NS)
+    assert [(etree.QName(v).localname, v.get("name")) for v in vset] == [
+        ("AcceptedVerifier", "acceptance"), ("ExecutionVerifier", "start"), ("ExecutionVerifier", "progress"),
+        ("ExecutionVerifier", "execution"), ("CompleteVerifier", "completion")]
+    assert read_xtce(path, "rosetta", yaml.safe_load(yaml.safe_dump(side)))[0] == tc
+    bare = read_xtce(path, "rosetta")[0]["commands"]["SADE.rotate_and_hold"]["verifiers"]
+    assert bare["start"] == {"tm": "NACW0P00", "lt": 0.1, "window": {"start": 1, "stop": 120}}
+    assert bare["execution"] == {"tm": "RCS_ORB_STATUS", "ne": "ON", "window": {"start": 0, "stop": 30}}
+
+
+def test_a_free_array_without_count_gets_a_count_argument_fcp_removes_on_import(tmp_path):
+    """Galileo's AOCS.slew_x angles ([null], no nb_segments): XTCE arrays need a length, so the
+    export adds angles_count before it; the side file names it and the import drops it."""
+    path, side = _export("galileo-foc", tmp_path)
+    root = etree.parse(str(path)).getroot()
+    names = root.xpath("//x:SpaceSystem[@name='AOCS']//x:MetaCommand[@name='slew_x']/x:ArgumentList/x:Argument/@name", namespaces=NS)
+    assert names == ["angles_count", "angles"]
+    ss, t = _arg_type(root, "AOCS.slew_x", "angles")
+    assert _scalar(ss, t)[1] == ["angles_count"]
+    assert side["commands"]["AOCS.slew_x"]["count_arguments"] == ["angles_count"]
+    params = read_xtce(path, "galileo-foc", side)[0]["commands"]["AOCS.slew_x"]["parameters"]
+    assert [p["name"] for p in params] == ["angles"] and params[0]["shape"] == [None]
