@@ -32,6 +32,7 @@ history roles, verifier ``on_fail`` policies and the windows as written: they go
 from __future__ import annotations
 
 import os
+import re
 import tempfile
 from pathlib import Path
 
@@ -47,6 +48,9 @@ STAGE_VERIFIERS = {"acceptance": "AcceptedVerifier", "start": "ExecutionVerifier
 # fcp integer encodings: (bits, signed)
 INTEGER_ENCODINGS = {"uint8": (8, False), "uint16": (16, False), "uint32": (32, False), "int16": (16, True), "int32": (32, True)}
 COUNT_ARGUMENT = "nb_segments"
+# XTCE NameType is [^./:\[\] ]+; a command name keeps one '.' (subsystem.command)
+_XTCE_NAME_BAD = re.compile(r"[/:\[\] ]")
+RESERVED = ("pus_tc", "ccsds_space_packet")
 # the PUS-C TC secondary header (ECSS-E-ST-70-41C §7.4.4.1) before the application data
 PUS_VERSION = 2
 ACK_FLAGS = 0b1111
@@ -130,6 +134,14 @@ def mission_to_xtce(mission: str, tc_data: dict, tm_data: dict, windows: dict | 
     """
     from yamcs import pymdb
 
+    problems = [Problem("tc.yaml", None, None, f"command {name}: XTCE names hold no {bad!r} (only the '.' of SUBSYSTEM.command)")
+                for name in tc_data["commands"] for bad in _XTCE_NAME_BAD.findall(name)]
+    problems += [Problem("tc.yaml", None, None, f"command {name}: XTCE names hold no '.': one level SUBSYSTEM.command only")
+                 for name in tc_data["commands"] if name.count(".") > 1]
+    problems += [Problem("tc.yaml", None, None, f"command {name}: the name is the PUS base command of the export; rename it")
+                 for name in tc_data["commands"] if name in RESERVED]
+    if problems:
+        raise InvalidInput(problems)
     root = pymdb.System(mission, short_description=f"{mission}: TC and TM databases of fcp")
     side: dict = {"format": SIDE_FORMAT, "mission": mission, "commands": {}, "mnemonics": {}}
     parameters = {}

@@ -19,6 +19,7 @@ import yaml
 from elementpath.datatypes import Duration
 from lxml import etree
 
+from fcp.engine.errors import InvalidInput
 from fcp.engine.mission import load_mission
 from fcp.engine.yaml_source import load_yaml
 from fcp.engine.xtce_export import mission_to_xtce, split_name
@@ -424,3 +425,13 @@ def test_a_free_array_without_count_gets_a_count_argument_fcp_removes_on_import(
     assert side["commands"]["AOCS.slew_x"]["count_arguments"] == ["angles_count"]
     params = read_xtce(path, "galileo-foc", side)[0]["commands"]["AOCS.slew_x"]["parameters"]
     assert [p["name"] for p in params] == ["angles"] and params[0]["shape"] == [None]
+
+
+def test_export_refuses_names_xtce_cannot_hold():
+    tc = {"mission": "m", "commands": {n: {"id": "X", "description": "d", "source": "s", "parameters": []}
+                                       for n in ("A B.c", "A.B.c", "pus_tc")}}
+    with pytest.raises(InvalidInput) as exc:
+        mission_to_xtce("m", tc, {"mission": "m", "mnemonics": {}})
+    assert str(exc.value) == ("tc.yaml: command A B.c: XTCE names hold no ' ' (only the '.' of SUBSYSTEM.command)\n"
+                              "tc.yaml: command A.B.c: XTCE names hold no '.': one level SUBSYSTEM.command only\n"
+                              "tc.yaml: command pus_tc: the name is the PUS base command of the export; rename it")
