@@ -232,8 +232,9 @@ def utc_to_tdb_seconds(iso_utc_strings_or_datetimes):
     (:func:`tai_minus_utc_s`), then ``TDB = TT + 0.001657 s * sin(g)``, with
     ``g = 357.53 deg + 0.98560028 deg/day * d`` the Earth's mean anomaly and d the TT days from
     J2000 (Explanatory Supplement to the Astronomical Almanac; USNO Circular 179 eq. 2.6 without
-    its 22 us term).  The neglected periodic terms are below ~30 us; the Earth moves at 30 km/s,
-    so they shift positions by < 1 m: irrelevant for km-level ephemerides.  A date beyond the
+    its 22 us term).  The neglected periodic terms reach 50 us (against ERFA's full series ``dtdb``
+    over 1995-2035, tests/test_oem_trajectory.py; "~30 us" was said here before); the Earth moves
+    at 30 km/s, so they shift positions by < 1.5 m: irrelevant for km-level ephemerides.  A date beyond the
     validity of the leap-second table keeps its last TAI - UTC and gives a notice
     (fcp.algorithms.timescales): a leap second announced since would shift it by 1 s.
 
@@ -260,8 +261,7 @@ def utc_to_tdb_seconds(iso_utc_strings_or_datetimes):
         date = _utc_date(value, name)
         dat = _tai_minus_utc(date, name)
         tt[k] = ((date.ordinal - _J2000_ORDINAL) * _DAY_S - 43200.0 + date.seconds_of_day) + dat + _TT_MINUS_TAI_S
-    g = np.radians(357.53 + 0.98560028 * tt / _DAY_S)
-    tdb = tt + 0.001657 * np.sin(g)
+    tdb = timescales.tt_to_tdb_seconds(tt)
     return float(tdb[0]) if scalar else tdb
 
 
@@ -686,10 +686,31 @@ def keplerian_arc(a_km, e, i_rad, raan_rad, argp_rad, mean_anomaly_rad, epoch_ut
     return _arc(offsets, tdb, keplerian_positions(elements, tdb))
 
 
+#: REF_FRAME values accepted in an OEM trajectory: the J2000 equatorial axes of the on-board
+#: ephemerides (EME2000; ICRF and its geocentric GCRF differ from it by the ~20 mas frame bias, see
+#: the module docstring).
+OEM_FRAMES = ("EME2000", "ICRF", "GCRF")
+#: CENTER_NAME values accepted in an OEM trajectory: the bodies DE421 brings to the Sun.
+OEM_CENTERS = ("SUN", "EARTH", "SOLAR SYSTEM BARYCENTER")
+
+
 def trajectory_arc(path, start_utc, duration_s, step_s) -> EphemerisArc:
-    """Arc for a S/C trajectory file (see :func:`read_trajectory_csv`), sampled at the file's own
-    dates: the arc's grid dates must be dates of the file (no interpolation is made)."""
+    """Arc for a S/C trajectory file on the grid ``start_utc + k step_s``.
+
+    A CSV file (see :func:`read_trajectory_csv`) is sampled at its own dates: every grid date must
+    be one of the file (no interpolation is made).  A CCSDS OEM (KVN or XML, recognised by its
+    content; :mod:`fcp.algorithms.oem_trajectory`) is interpolated as each segment's metadata says,
+    inside the segments' useable windows; its segments must be in one of :data:`OEM_FRAMES`, centred
+    on one of :data:`OEM_CENTERS` (an Earth- or barycentre-centred position becomes heliocentric with
+    DE421)."""
     offsets, tdb = _grid(start_utc, float(duration_s), float(step_s))  # bounded before the file is read
+    path = Path(path)
+    with _open_trajectory(path, max_trajectory_bytes()) as handle:
+        head = handle.read(64)
+    from fcp.algorithms import oem_trajectory
+
+    if oem_trajectory.is_oem(head):
+        return _arc(offsets, tdb, _oem_positions(path, start_utc, offsets, tdb))
     trajectory = read_trajectory_csv(path)
     index = np.searchsorted(trajectory.tdb_s, tdb)
     found = (index < trajectory.tdb_s.size) & (np.abs(trajectory.tdb_s[np.minimum(index, trajectory.tdb_s.size - 1)] - tdb) < 1e-3)
@@ -698,5 +719,48 @@ def trajectory_arc(path, start_utc, duration_s, step_s) -> EphemerisArc:
         raise AlgorithmInputError(
             f"{path}: no position at the arc date {first * float(step_s):g} s after {start_utc} "
             f"(TDB {tdb[first]:.3f} s); the file must hold a position at every step of the arc "
-            "(fcp does not interpolate trajectories): export it on the arc's grid")
+            "(fcp does not interpolate trajectory CSV files): export it on the arc's grid, or as a CCSDS OEM")
     return _arc(offsets, tdb, trajectory.sc_helio_km[index])
+
+
+def _oem_positions(path: Path, start_utc, offsets: np.ndarray, tdb: np.ndarray) -> np.ndarray:
+    """Heliocentric J2000 positions (N, 3), km, of an OEM trajectory at ``tdb``."""
+    from fcp.algorithms import oem_trajectory
+
+    trajectory = oem_trajectory.read_oem(path)
+    system = trajectory.segments[0].time_system
+    start = timescales.utc_seconds(_utc_date(start_utc, "start_utc"))
+
+    def describe(k: int) -> str:
+        written = f"; {timescales.format_in_system(tdb[k], system)} in the file's time system" if system != "UTC" else ""
+        return f"{timescales.format_utc(start + offsets[k])} ({offsets[k]:g} s after the arc start{written})"
+
+    owner = np.full(tdb.size, -1)
+    for k, segment in enumerate(trajectory.segments):
+        inside = (owner < 0) & (tdb >= segment.start_tdb_s - oem_trajectory.EXACT_S) \
+            & (tdb <= segment.stop_tdb_s + oem_trajectory.EXACT_S)
+        owner[inside] = k
+    if np.any(owner < 0):
+        raise AlgorithmInputError(
+            f"{path}: the arc date {describe(int(np.argmax(owner < 0)))} is outside the trajectory, which covers "
+            f"{trajectory.covered()} (give a trajectory over the whole arc, or shorten the arc)")
+    out = np.empty((tdb.size, 3))
+    for k in np.unique(owner):
+        segment, rows = trajectory.segments[k], np.flatnonzero(owner == k)
+        first = describe(int(rows[0]))
+        if segment.ref_frame not in OEM_FRAMES:
+            raise AlgorithmInputError(
+                f"{path}: {segment.where}, used from the arc date {first}: expected REF_FRAME "
+                f"{', '.join(OEM_FRAMES[:-1])} or {OEM_FRAMES[-1]} (J2000 equatorial axes), found "
+                f"{oem_trajectory._shown(segment.ref_frame)} (ask flight dynamics for the trajectory in EME2000)")
+        if segment.center not in OEM_CENTERS:
+            raise AlgorithmInputError(
+                f"{path}: {segment.where}, used from the arc date {first}: expected CENTER_NAME "
+                f"{', '.join(OEM_CENTERS[:-1])} or {OEM_CENTERS[-1]} (the bodies DE421 brings to the Sun), found "
+                f"{oem_trajectory._shown(segment.center)} (ask flight dynamics for a heliocentric trajectory)")
+        positions = oem_trajectory.interpolate(segment, tdb[rows], lambda j: describe(int(rows[j])))
+        if segment.center != "SUN":
+            sun, earth = sun_earth_positions(tdb[rows])
+            positions = positions + (earth - sun if segment.center == "EARTH" else -sun)
+        out[rows] = positions
+    return out

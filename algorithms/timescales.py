@@ -24,6 +24,15 @@ Continuous UTC seconds
     :func:`utc_seconds` counts SI seconds: POSIX time plus the leap seconds inserted since
     1972-01-01 (TAI - UTC - 10 s), so that the difference of two dates is their true separation.
     Dates before 1972 (when UTC had fractional steps and a rate offset) are refused.
+
+Other time systems
+    Files written elsewhere (CCSDS OEM trajectories) date their records in a named time system.
+    :func:`parse_calendar` reads a CCSDS ASCII time code (calendar ``2004-06-01T00:00:00.5`` or
+    day of year ``2004-153T00:00:00.5``, no zone designator) and :func:`tdb_seconds` gives TDB
+    seconds since J2000 for one of :data:`TIME_SYSTEMS`: ``TAI = UTC + (TAI - UTC)`` (the table
+    above), ``TT = TAI + 32.184 s``, ``GPS = TAI - 19 s``, and ``TDB = TT + 0.001657 s sin g``
+    (:func:`tt_to_tdb_seconds`, the periodic term of the ephemerides; the terms neglected reach 50 us).
+    :func:`format_in_system` is the inverse, for messages.
 """
 from __future__ import annotations
 
@@ -40,6 +49,7 @@ from dataclasses import dataclass
 __all__ = [
     "UtcError", "UtcDate", "LeapSecondTable", "LeapSecondTableWarning", "parse_utc", "from_datetime",
     "leap_second_table", "tai_minus_utc_s", "utc_seconds", "format_utc", "collect_notices",
+    "TIME_SYSTEMS", "parse_calendar", "tdb_seconds", "tt_to_tdb_seconds", "format_in_system",
 ]
 
 _DAY_S = 86400.0
@@ -278,3 +288,103 @@ def _iso(date: UtcDate) -> str:
     day = _dt.date.fromordinal(date.ordinal).isoformat()
     s = date.seconds_of_day
     return f"{day}T{int(s // 3600):02d}:{int(s % 3600 // 60):02d}:{s % 60:06.3f}Z"
+
+
+# -- other time systems (CCSDS OEM) ----------------------------------------------------------------
+#: Time systems whose dates :func:`tdb_seconds` converts (CCSDS 502.0-B TIME_SYSTEM values).  UT1,
+#: TCB, TCG, MET/MRT and spacecraft clocks are not: they need Earth orientation data, a relativistic
+#: rate or a mission epoch that a trajectory file does not carry.
+TIME_SYSTEMS = ("UTC", "TAI", "TT", "TDB", "GPS")
+_TT_MINUS_TAI_S = 32.184
+_TAI_MINUS_GPS_S = 19.0
+_J2000_ORDINAL = _dt.date(2000, 1, 1).toordinal()
+_CCSDS_TIME = re.compile(
+    r"^(\d{4})-(?:(\d{2})-(\d{2})|(\d{3}))T(\d{2}):(\d{2}):(\d{2}(?:\.\d+)?)(Z?)$")
+_CCSDS_EXAMPLE = "2004-06-01T00:00:00.000 or 2004-153T00:00:00.000"
+
+
+def parse_calendar(text: str, system: str) -> UtcDate:
+    """A CCSDS ASCII time code (CCSDS 301.0-B §3.5: ``YYYY-MM-DDThh:mm:ss[.d...]`` or
+    ``YYYY-DDDThh:mm:ss[.d...]``, an optional trailing ``Z``) in the time system ``system``.
+
+    ``ss = 60`` is accepted in UTC on a leap-second day only, and never in another system
+    (their days all have 86400 s).  Raises :class:`UtcError` with the reason otherwise.
+    """
+    if system not in TIME_SYSTEMS:
+        raise UtcError(f"time system {system!r} is not one of {', '.join(TIME_SYSTEMS)}")
+    match = _CCSDS_TIME.match(text.strip()) if isinstance(text, str) else None
+    if match is None:
+        raise UtcError(f"not a CCSDS ASCII time (expected e.g. {_CCSDS_EXAMPLE})")
+    year, month, day, doy, hour, minute = match.groups()[:6]
+    second = float(match.group(7))
+    try:
+        if doy is not None:
+            if not 1 <= int(doy) <= (366 if _is_leap_year(int(year)) else 365):
+                raise ValueError(f"day of year {int(doy)} does not exist in {year}")
+            ordinal = _dt.date(int(year), 1, 1).toordinal() + int(doy) - 1
+        else:
+            ordinal = _dt.date(int(year), int(month), int(day)).toordinal()
+    except ValueError as exc:
+        raise UtcError(f"not a date: {exc} (expected e.g. {_CCSDS_EXAMPLE})") from None
+    hour, minute = int(hour), int(minute)
+    leap = system == "UTC" and hour == 23 and minute == 59 and _leap_day(ordinal)
+    if hour > 23 or minute > 59 or second >= (61.0 if leap else 60.0):
+        where = ("exist only in the last minute of a UTC leap-second day" if system == "UTC"
+                 else f"do not exist in {system}")
+        raise UtcError(f"not a valid time of day (hours 0-23, minutes 0-59, seconds below 60; seconds = 60 {where})")
+    return UtcDate(ordinal, hour * 3600.0 + minute * 60.0 + second, text.strip())
+
+
+def _is_leap_year(year: int) -> bool:
+    return year % 4 == 0 and (year % 100 != 0 or year % 400 == 0)
+
+
+def tt_to_tdb_seconds(tt_s):
+    """TDB of TT seconds since J2000 (array_like): ``TDB = TT + 0.001657 s sin g``,
+    ``g = 357.53 deg + 0.98560028 deg/day * d`` (d: TT days from J2000; Explanatory Supplement,
+    USNO Circular 179 eq. 2.6 without its 22 us term; the terms neglected reach 50 us against ERFA's
+    full series ``dtdb`` over 1995-2035)."""
+    import numpy as np
+
+    tt = np.asarray(tt_s, dtype=float)
+    g = np.radians(357.53 + 0.98560028 * tt / _DAY_S)
+    return tt + 0.001657 * np.sin(g)
+
+
+def tdb_seconds(date: UtcDate, system: str) -> float:
+    """TDB seconds since J2000 (2000-01-01T12:00:00 TDB) of ``date`` read in the time system ``system``
+    (one of :data:`TIME_SYSTEMS`)."""
+    count = (date.ordinal - _J2000_ORDINAL) * _DAY_S - 43200.0 + date.seconds_of_day
+    if system == "TDB":
+        return count
+    if system == "UTC":  # the arithmetic of ephemerides.utc_to_tdb_seconds, to the bit
+        tt = count + tai_minus_utc_s(date) + _TT_MINUS_TAI_S
+    elif system == "TAI":
+        tt = count + _TT_MINUS_TAI_S
+    elif system == "GPS":
+        tt = count + _TAI_MINUS_GPS_S + _TT_MINUS_TAI_S
+    elif system == "TT":
+        tt = count
+    else:
+        raise UtcError(f"time system {system!r} is not one of {', '.join(TIME_SYSTEMS)}")
+    return float(tt_to_tdb_seconds(tt))
+
+
+def format_in_system(tdb_s: float, system: str) -> str:
+    """The date of TDB seconds ``tdb_s`` written in ``system`` (ISO 8601, milliseconds), for
+    messages: ``2004-06-01T00:00:00.000Z`` in UTC, ``2004-06-01T00:01:04.184 TT`` otherwise.
+    TDB -> TT subtracts the periodic term at TDB (off by < 1e-9 s)."""
+    import numpy as np
+
+    tdb_s = float(tdb_s)
+    if system == "TDB":
+        count = tdb_s
+    else:
+        tt = tdb_s - 0.001657 * float(np.sin(np.radians(357.53 + 0.98560028 * tdb_s / _DAY_S)))
+        tai = tt - _TT_MINUS_TAI_S
+        if system == "UTC":
+            # continuous UTC seconds are TAI seconds since 1970-01-01T00:00:00 TAI minus 10 s (1972: TAI - UTC = 10 s)
+            return format_utc(tai + (_J2000_ORDINAL - _ORDINAL_1970) * _DAY_S + 43200.0 - 10.0)
+        count = {"TT": tt, "TAI": tai, "GPS": tai - _TAI_MINUS_GPS_S}[system]
+    when = _dt.datetime(2000, 1, 1, 12, tzinfo=_dt.timezone.utc) + _dt.timedelta(seconds=round(count, 3))
+    return when.strftime("%Y-%m-%dT%H:%M:%S.") + f"{when.microsecond // 1000:03d} {system}"

@@ -371,9 +371,9 @@ ALGORITHMS.update({a.name: a for a in [
     ),
     Algorithm(
         "ephemerides.trajectory_arc", "ephemerides:trajectory_arc",
-        "Earth->S/C and Sun->S/C positions for a S/C trajectory file (heliocentric J2000, km)",
+        "Earth->S/C and Sun->S/C positions for a S/C trajectory file (heliocentric J2000 CSV, or CCSDS OEM)",
         "seed 000 §5.2.2.1",
-        inputs={"path": Port("1", (), "trajectory CSV file (utc or tdb_s, x_km, y_km, z_km)", kind="string"), **_ARC_GRID},
+        inputs={"path": Port("1", (), "trajectory file: CSV (utc or tdb_s, x_km, y_km, z_km) on the grid, or CCSDS OEM (KVN/XML), interpolated", kind="string"), **_ARC_GRID},
         outputs=_ARC_OUTPUTS,
     ),
     Algorithm(

@@ -41,3 +41,20 @@ def relative_positions(t, t_ca_s):
     """(N, 6) km at times ``t`` (s): Earth->S/C then Sun->S/C."""
     sc = kepler_km(t, **spacecraft_elements(t_ca_s))
     return np.hstack([sc - kepler_km(t, **EARTH), sc])
+
+
+def kepler_velocity_km_s(t_s, a, e, inc, node, argp, m0):
+    """Velocities (N, 3) km/s of :func:`kepler_km`: dE/dt = n / (1 - e cos E) applied to the
+    derivative of its perifocal position (for the OEM tests, whose states carry velocities)."""
+    n = np.sqrt(MU_SUN_KM3_S2 / a**3)
+    mean = m0 + n * np.asarray(t_s, dtype=float)
+    ecc = mean.copy()
+    for _ in range(12):
+        ecc -= (ecc - e * np.sin(ecc) - mean) / (1.0 - e * np.cos(ecc))
+    cn, sn, ci, si, cw, sw = (np.cos(node), np.sin(node), np.cos(inc), np.sin(inc),
+                              np.cos(argp), np.sin(argp))
+    p_axis = np.array([cn * cw - sn * sw * ci, sn * cw + cn * sw * ci, sw * si])
+    q_axis = np.array([-cn * sw - sn * cw * ci, -sn * sw + cn * cw * ci, cw * si])
+    rate = n / (1.0 - e * np.cos(ecc))
+    return (np.outer(-a * np.sin(ecc) * rate, p_axis)
+            + np.outer(a * np.sqrt(1.0 - e * e) * np.cos(ecc) * rate, q_axis))

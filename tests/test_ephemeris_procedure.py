@@ -83,7 +83,7 @@ def test_trajectory_file_off_the_grid_is_refused(invoke, tmp_path):
     result = invoke("dry-run", AC0172, "--param", "source=file", "--param", f"trajectory_file={path}", *BASE, "--out", tmp_path / "run")
     assert result.exit_code == 1 and "Traceback" not in result.output
     assert "no position at the arc date 3600 s after 2004-06-01T00:00:00.000Z" in result.output
-    assert "fcp does not interpolate trajectories" in result.output
+    assert "fcp does not interpolate trajectory CSV files" in result.output
     assert not (tmp_path / "run").exists()
 
 

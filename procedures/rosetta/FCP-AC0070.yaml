@@ -59,7 +59,7 @@ parameters:
   trajectory_file:
     type: string
     default: ""
-    description: CSV of heliocentric J2000 S/C positions (utc or tdb_s, x_km, y_km, z_km) on the arc's grid
+    description: S/C trajectory, a CSV of heliocentric J2000 positions (utc or tdb_s, x_km, y_km, z_km) on the arc's grid, or a CCSDS OEM (KVN or XML, EME2000/ICRF, centred on the Sun, the Earth or the SSB; interpolated as its metadata says)
   a:
     type: number
     unit: km
