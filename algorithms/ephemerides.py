@@ -318,7 +318,7 @@ def _open_trajectory(path: Path, max_bytes: int):
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
     except OSError as exc:
         raise AlgorithmInputError(
-            f"{path}: expected a readable trajectory CSV file, got {exc.strerror or exc} "
+            f"{path}: expected a readable trajectory file (CSV or CCSDS OEM), got {exc.strerror or exc} "
             "(check the path)") from None
     info = os.fstat(fd)
     if not stat.S_ISREG(info.st_mode):
@@ -326,7 +326,7 @@ def _open_trajectory(path: Path, max_bytes: int):
         what = ("a directory" if stat.S_ISDIR(info.st_mode) else "a FIFO (named pipe)"
                 if stat.S_ISFIFO(info.st_mode) else "a device or special file")
         raise AlgorithmInputError(
-            f"{path}: expected a regular trajectory CSV file, got {what} (give the path of the file)")
+            f"{path}: expected a regular trajectory file (CSV or CCSDS OEM), got {what} (give the path of the file)")
     if info.st_size > max_bytes:
         os.close(fd)
         raise AlgorithmInputError(_too_large(path, info.st_size, max_bytes))
@@ -733,7 +733,8 @@ def _oem_positions(path: Path, start_utc, offsets: np.ndarray, tdb: np.ndarray) 
 
     def describe(k: int) -> str:
         written = f"; {timescales.format_in_system(tdb[k], system)} in the file's time system" if system != "UTC" else ""
-        return f"{timescales.format_utc(start + offsets[k])} ({offsets[k]:g} s after the arc start{written})"
+        after = f"{offsets[k]:.3f}".rstrip("0").rstrip(".")
+        return f"{timescales.format_utc(start + offsets[k])} ({after} s after the arc start{written})"
 
     owner = np.full(tdb.size, -1)
     for k, segment in enumerate(trajectory.segments):

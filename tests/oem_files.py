@@ -30,6 +30,17 @@ def calendar(start: str, step_s: float, count: int) -> list[str]:
     return [(origin + dt.timedelta(seconds=k * step_s)).strftime("%Y-%m-%dT%H:%M:%S.%f") for k in range(count)]
 
 
+def tdb_text(tdb_s: float) -> str:
+    """TDB seconds since J2000 written as a TDB calendar date to the nanosecond (exact decimal
+    arithmetic on the float's binary value, so that reading it back gives the float to < 1e-8 s)."""
+    import decimal
+
+    ns = int((decimal.Decimal(float(tdb_s)) * 10**9).to_integral_value(decimal.ROUND_HALF_EVEN))
+    whole, fraction = divmod(ns, 10**9)
+    when = dt.datetime(2000, 1, 1, 12) + dt.timedelta(seconds=whole)
+    return when.strftime("%Y-%m-%dT%H:%M:%S.") + f"{fraction:09d}"
+
+
 def tdb_seconds(texts, system: str) -> np.ndarray:
     """TDB seconds since J2000 of dates written in ``system``, by astropy (GPS = TAI - 19 s)."""
     from astropy.time import Time, TimeDelta

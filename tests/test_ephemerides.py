@@ -256,11 +256,11 @@ def test_a_fifo_or_a_device_is_refused_as_trajectory(tmp_path):
     with pytest.raises(AlgorithmInputError) as err:
         eph.read_trajectory_csv(fifo)
     assert str(err.value) == (
-        f"{fifo}: expected a regular trajectory CSV file, got a FIFO (named pipe) (give the path of the file)")
+        f"{fifo}: expected a regular trajectory file (CSV or CCSDS OEM), got a FIFO (named pipe) (give the path of the file)")
     with pytest.raises(AlgorithmInputError) as err:
         eph.read_trajectory_csv("/dev/zero")
     assert str(err.value) == (
-        "/dev/zero: expected a regular trajectory CSV file, got a device or special file (give the path of the file)")
+        "/dev/zero: expected a regular trajectory file (CSV or CCSDS OEM), got a device or special file (give the path of the file)")
 
 
 def test_a_trajectory_over_the_size_bound_is_refused(tmp_path, monkeypatch):
@@ -283,7 +283,7 @@ def test_read_trajectory_csv_missing_file(tmp_path):
     with pytest.raises(AlgorithmInputError) as err:
         eph.read_trajectory_csv(path)
     assert str(err.value) == (
-        f"{path}: expected a readable trajectory CSV file, got No such file or directory "
+        f"{path}: expected a readable trajectory file (CSV or CCSDS OEM), got No such file or directory "
         "(check the path)")
 
 

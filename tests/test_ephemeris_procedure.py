@@ -116,5 +116,5 @@ def test_trajectory_file_that_is_not_a_regular_file_is_refused(invoke, tmp_path,
     result = invoke("dry-run", AC0172, "--param", "source=file", "--param", f"trajectory_file={path}", *BASE, "--out", tmp_path / "run")
     assert result.exit_code == 1
     assert result.output == (
-        f"{AC0172}:101: step 'file' (ephemerides.trajectory_arc): {path}: expected a regular trajectory CSV file, "
+        f"{AC0172}:101: step 'file' (ephemerides.trajectory_arc): {path}: expected a regular trajectory file (CSV or CCSDS OEM), "
         f"got {what} (give the path of the file)\n")

@@ -139,7 +139,6 @@ def test_a_utc_file_across_a_leap_second(tmp_path):
 def test_segments_with_other_centres_and_frames_join_into_one_heliocentric_arc(tmp_path):
     # segment 1 heliocentric EME2000, segment 2 geocentric ICRF, segment 3 barycentric: DE421 brings
     # each to the Sun, and the arc crosses the boundaries without interpolating across them
-    t1 = oem_files.tdb_seconds(calendar(START, 3600.0, 25), "UTC")
     t2 = oem_files.tdb_seconds(calendar("2004-06-02T00:00:00", 3600.0, 25), "UTC")
     t3 = oem_files.tdb_seconds(calendar("2004-06-03T00:00:00", 3600.0, 25), "UTC")
 
