@@ -22,8 +22,9 @@ Interpolation
     states), ``LINEAR`` between the two states around the date.  Never across two segments, never
     outside a segment's useable window or its states (no extrapolation).  A segment without
     ``INTERPOLATION`` is used at its own epochs only.  The reader's own interpolator (``segment(epoch)``)
-    gives the same positions to 1e-6 km (tests/test_oem_trajectory.py) but costs about 1.5 ms per date
-    through astropy, minutes for an arc of a year at 60 s; the one here is vectorised.
+    gives the same positions to 1e-6 km (tests/test_oem_trajectory.py) but costs 1.7 ms a date
+    through astropy, a quarter of an hour for an arc of a year at 60 s; the one here, vectorised,
+    1.1 us a date (bench/bench_oem_interpolation.py).
 Units
     Positions km, velocities km/s, times TDB seconds since J2000 (2000-01-01T12:00:00 TDB).
 
@@ -197,13 +198,13 @@ def read_oem(path, max_bytes: int | None = None) -> OemTrajectory:
     message = _read_with_library(path)
     if isinstance(message, str):
         raise AlgorithmInputError(_locate(path, message, scanned, xml))
-    library_segments = list(message.segments)
-    if len(library_segments) != len(scanned) or any(
-            len(s.rows) != sum(1 for _ in seg.states) for s, seg in zip(scanned, library_segments)):
+    values = [np.array([np.concatenate([s.position, s.velocity]) for s in segment.states], dtype=float).reshape(-1, 6)
+              for segment in message.segments]
+    if len(values) != len(scanned) or any(len(s.rows) != len(v) for s, v in zip(scanned, values)):
         raise AlgorithmInputError(
             f"{path}: the segments and states fcp finds in the file do not match those the OEM reader "
             "finds (report this file to the fcp maintainers)")
-    segments = tuple(_segment(path, k + 1, s, seg) for k, (s, seg) in enumerate(zip(scanned, library_segments)))
+    segments = tuple(_segment(path, k + 1, s, v) for k, (s, v) in enumerate(zip(scanned, values)))
     return OemTrajectory(str(path), "XML" if xml else "KVN", str(message.version), segments)
 
 
@@ -341,7 +342,7 @@ def _time_system_message(path: Path, entry, number: int) -> str:
             "convert the epochs to one of those)")
 
 
-def _segment(path: Path, number: int, scanned: _ScannedSegment, library) -> OemSegment:
+def _segment(path: Path, number: int, scanned: _ScannedSegment, states: np.ndarray) -> OemSegment:
     keys = scanned.keys
     system = keys["TIME_SYSTEM"][0].upper()
     if system not in timescales.TIME_SYSTEMS:
@@ -355,18 +356,18 @@ def _segment(path: Path, number: int, scanned: _ScannedSegment, library) -> OemS
             raise AlgorithmInputError(f"{path}:{line}: expected {key} in {system} as a CCSDS time, found {_reason(exc)}") from None
 
     lines = np.array([line for line, _ in scanned.rows], dtype=int)
-    tdb = np.empty(lines.size)
-    for k, (line, epoch) in enumerate(scanned.rows):
+    dates = []
+    for line, epoch in scanned.rows:
         try:
-            tdb[k] = timescales.tdb_seconds(timescales.parse_calendar(epoch, system), system)
+            dates.append(timescales.parse_calendar(epoch, system))
         except timescales.UtcError as exc:
             raise AlgorithmInputError(
                 f"{path}:{line}: expected the state's EPOCH in {system} as a CCSDS time, found {_reason(exc)}") from None
+    tdb = timescales.tdb_seconds_array(dates, system)
     for k in np.flatnonzero(np.diff(tdb) <= 0.0):  # the reader compares the texts; a leap second or a day-of-year date is only ordered here
         raise AlgorithmInputError(
             f"{path}:{lines[k + 1]}: expected epochs increasing within segment {number}, found one not after "
             f"that of line {lines[k]}")
-    states = np.array([np.concatenate([s.position, s.velocity]) for s in library.states], dtype=float)
     if not np.all(np.isfinite(states)):
         bad = int(np.flatnonzero(~np.all(np.isfinite(states), axis=1))[0])
         raise AlgorithmInputError(f"{path}:{lines[bad]}: expected finite position and velocity, found NaN or infinity")

@@ -49,7 +49,7 @@ from dataclasses import dataclass
 __all__ = [
     "UtcError", "UtcDate", "LeapSecondTable", "LeapSecondTableWarning", "parse_utc", "from_datetime",
     "leap_second_table", "tai_minus_utc_s", "utc_seconds", "format_utc", "collect_notices",
-    "TIME_SYSTEMS", "parse_calendar", "tdb_seconds", "tt_to_tdb_seconds", "format_in_system",
+    "TIME_SYSTEMS", "parse_calendar", "tdb_seconds", "tdb_seconds_array", "tt_to_tdb_seconds", "format_in_system",
 ]
 
 _DAY_S = 86400.0
@@ -368,6 +368,23 @@ def tdb_seconds(date: UtcDate, system: str) -> float:
     else:
         raise UtcError(f"time system {system!r} is not one of {', '.join(TIME_SYSTEMS)}")
     return float(tt_to_tdb_seconds(tt))
+
+
+def tdb_seconds_array(dates, system: str):
+    """:func:`tdb_seconds` of many dates (ndarray, shape (N,)), with one vectorised TT -> TDB: the
+    same floats, bit for bit."""
+    import numpy as np
+
+    if system not in TIME_SYSTEMS:
+        raise UtcError(f"time system {system!r} is not one of {', '.join(TIME_SYSTEMS)}")
+    count = np.array([(d.ordinal - _J2000_ORDINAL) * _DAY_S - 43200.0 + d.seconds_of_day for d in dates], dtype=float)
+    if system == "TDB":
+        return count
+    if system == "UTC":
+        return tt_to_tdb_seconds(count + np.array([tai_minus_utc_s(d) for d in dates], dtype=float) + _TT_MINUS_TAI_S)
+    if system == "GPS":
+        return tt_to_tdb_seconds(count + _TAI_MINUS_GPS_S + _TT_MINUS_TAI_S)
+    return tt_to_tdb_seconds(count + _TT_MINUS_TAI_S if system == "TAI" else count)
 
 
 def format_in_system(tdb_s: float, system: str) -> str:

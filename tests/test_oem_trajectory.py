@@ -342,6 +342,12 @@ def test_day_of_year_dates_and_the_ccsds_time_parser():
     assert timescales.format_in_system(tdb, "UTC") == "2004-05-31T23:59:28.000Z"
     assert math.isclose(tdb - timescales.tdb_seconds(timescales.parse_calendar("2004-06-01T00:00:32.184", "TT"), "TT"),
                         0.0, abs_tol=1e-9)
+    texts = calendar("2016-12-31T23:59:00", 20.0, 5)
+    for system in timescales.TIME_SYSTEMS:  # the vectorised conversion of the epochs: the same floats
+        dates = [timescales.parse_calendar(t, system) for t in texts]
+        assert timescales.tdb_seconds_array(dates, system).tolist() == [timescales.tdb_seconds(d, system) for d in dates]
+    utc = [timescales.parse_calendar(t, "UTC") for t in texts]
+    assert timescales.tdb_seconds_array(utc, "UTC").tolist() == list(eph.utc_to_tdb_seconds([t + "Z" for t in texts]))
 
 
 def test_the_oem_trajectory_dataclass_is_frozen(tmp_path):
