@@ -744,7 +744,7 @@ def _oem_positions(path: Path, start_utc, offsets: np.ndarray, tdb: np.ndarray) 
     if np.any(owner < 0):
         raise AlgorithmInputError(
             f"{path}: the arc date {describe(int(np.argmax(owner < 0)))} is outside the trajectory, which covers "
-            f"{trajectory.covered()} (give a trajectory over the whole arc, or shorten the arc)")
+            f"{trajectory.covered(tdb[np.argmax(owner < 0)])} (give a trajectory over the whole arc, or shorten the arc)")
     out = np.empty((tdb.size, 3))
     for k in np.unique(owner):
         segment, rows = trajectory.segments[k], np.flatnonzero(owner == k)

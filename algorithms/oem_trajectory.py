@@ -133,9 +133,20 @@ class OemTrajectory:
     version: str
     segments: tuple[OemSegment, ...]
 
-    def covered(self) -> str:
-        """The useable windows of the segments, for messages."""
-        return "; ".join(f"{s.where} from {s.window}" for s in self.segments)
+    def covered(self, tdb_s: float | None = None) -> str:
+        """The useable windows of the segments, for messages: all of them up to six, else the two
+        around ``tdb_s`` and the first and the last."""
+        shown = list(range(len(self.segments)))
+        if len(shown) > 6:
+            after = next((k for k, s in enumerate(self.segments) if s.start_tdb_s > (tdb_s or -np.inf)), len(shown))
+            shown = sorted({0, max(after - 1, 0), min(after, len(shown) - 1), len(shown) - 1})
+        parts, last = [], -1
+        for k in shown:
+            if k > last + 1:
+                parts.append(f"{k - last - 1} more segment{'s' if k - last - 1 > 1 else ''}")
+            parts.append(f"{self.segments[k].where} from {self.segments[k].window}")
+            last = k
+        return "; ".join(parts)
 
 
 # --------------------------------------------------------------------------------------------
@@ -297,12 +308,13 @@ def _locate(path: Path, error: str, scanned: list[_ScannedSegment], xml: bool) -
             return f"{path}:{line}: expected each keyword once per section (CCSDS 502.0-B), found one repeated"
         return f"{path}:{line}: expected {expected or 'a valid OEM line'} (CCSDS 502.0-B), found a line that is not one"
     if not scanned:
-        return f"{path}: expected at least one segment (META_START ... META_STOP then its states), found none"
+        where = "<oem> with <segment> elements" if xml else "META_START ... META_STOP then its states"
+        return f"{path}: expected at least one OEM segment ({where}), found none"
     for number, segment in enumerate(scanned, start=1):
         where = f"{path}:{segment.line}: segment {number}"
         missing = [k for k in _REQUIRED if k not in segment.keys]
         if missing:
-            return f"{where}: expected the metadata keyword{'s' if len(missing) > 1 else ''} {', '.join(missing)} (CCSDS 502.0-B §3.2.3)"
+            return f"{where}: expected the metadata keyword{'s' if len(missing) > 1 else ''} {', '.join(missing)} (CCSDS 502.0-B)"
         system = segment.keys["TIME_SYSTEM"][0].upper()
         if system not in timescales.TIME_SYSTEMS:
             return _time_system_message(path, segment.keys["TIME_SYSTEM"], number)
@@ -325,10 +337,55 @@ def _locate(path: Path, error: str, scanned: list[_ScannedSegment], xml: bool) -
                 except timescales.UtcError as exc:
                     return f"{path}:{line}: expected {key} in {system} as a CCSDS time, found {_reason(exc)}"
         if "INTERPOLATION" in segment.keys and "INTERPOLATION_DEGREE" not in segment.keys:
-            return f"{where}: expected INTERPOLATION_DEGREE with INTERPOLATION (CCSDS 502.0-B §3.2.3)"
+            return f"{where}: expected INTERPOLATION_DEGREE with INTERPOLATION (CCSDS 502.0-B)"
+    located = _constraint(path, scanned)
+    if located:
+        return located
     reason = error.split(": ", 1)[-1].rstrip(".")
+    if not re.fullmatch(r"[A-Za-z0-9_ .,()-]{1,120}", reason):  # the reader's own words only, never the file's
+        reason = "a message that cannot be shown"
     return (f"{path}: expected an OEM as CCSDS 502.0-B writes it, found one the OEM reader refuses: {reason} "
             f"(segments at line{'s' if len(scanned) > 1 else ''} {', '.join(str(s.line) for s in scanned)})")
+
+
+def _constraint(path: Path, scanned: list[_ScannedSegment]) -> str | None:
+    """The first segment breaking a rule of CCSDS 502.0-B between its dates or with the segments
+    before it (the reader says which rule, not where); dates of well-formed texts only."""
+    def date(segment, key):
+        value, _ = segment.keys[key]
+        system = segment.keys["TIME_SYSTEM"][0].upper()
+        return timescales.tdb_seconds(timescales.parse_calendar(value, system), system)
+
+    first = scanned[0]
+    previous_stop = None
+    for number, segment in enumerate(scanned, start=1):
+        keys = segment.keys
+        for key in ("TIME_SYSTEM", "OBJECT_NAME", "OBJECT_ID"):
+            if keys[key][0].strip() != first.keys[key][0].strip():
+                return (f"{path}:{keys[key][1]}: segment {number}: expected the {key} of segment 1 in every segment "
+                        "(one object, one time system per OEM, CCSDS 502.0-B), found another")
+        if date(segment, "START_TIME") > date(segment, "STOP_TIME"):
+            return f"{path}:{keys['START_TIME'][1]}: segment {number}: expected START_TIME at or before STOP_TIME, found it after"
+        useable = [k for k in ("USEABLE_START_TIME", "USEABLE_STOP_TIME") if k in keys]
+        if len(useable) == 1:
+            other = "USEABLE_STOP_TIME" if useable[0] == "USEABLE_START_TIME" else "USEABLE_START_TIME"
+            return f"{path}:{keys[useable[0]][1]}: segment {number}: expected {other} with {useable[0]}, found it alone"
+        if useable:
+            start, stop = date(segment, "USEABLE_START_TIME"), date(segment, "USEABLE_STOP_TIME")
+            if start > stop:
+                return (f"{path}:{keys['USEABLE_START_TIME'][1]}: segment {number}: expected USEABLE_START_TIME at or "
+                        "before USEABLE_STOP_TIME, found it after")
+            if start < date(segment, "START_TIME") or stop > date(segment, "STOP_TIME"):
+                key = "USEABLE_START_TIME" if start < date(segment, "START_TIME") else "USEABLE_STOP_TIME"
+                return (f"{path}:{keys[key][1]}: segment {number}: expected the useable window inside START_TIME .. "
+                        f"STOP_TIME, found {key} outside")
+        else:
+            start, stop = date(segment, "START_TIME"), date(segment, "STOP_TIME")
+        if previous_stop is not None and start < previous_stop:
+            return (f"{path}:{segment.line}: segment {number}: expected it to start at or after the end of segment "
+                    f"{number - 1} (segments in time order, not overlapping, CCSDS 502.0-B), found it earlier")
+        previous_stop = stop
+    return None
 
 
 def _reason(exc: Exception) -> str:

@@ -256,7 +256,16 @@ def _edit(path, old, new):
      "month (expected e.g. 2004-06-01T00:00:00.000 or 2004-153T00:00:00.000)"),
     ("2004-06-01T04:00:00.000000", "2004-06-01T01:30:00.000000", lambda p: line_of(p, "2004-06-01T01:30"),
      "expected epochs increasing within segment 1, found one not after the state before"),
-    ("REF_FRAME = EME2000\n", "", lambda p: 5, "segment 1: expected the metadata keyword REF_FRAME (CCSDS 502.0-B §3.2.3)"),
+    ("REF_FRAME = EME2000\n", "", lambda p: 5, "segment 1: expected the metadata keyword REF_FRAME (CCSDS 502.0-B)"),
+    ("START_TIME = 2004-06-01T00:00:00.000000", "START_TIME = 2004-06-02T00:00:00.000000", lambda p: line_of(p, "START_TIME"),
+     "segment 1: expected START_TIME at or before STOP_TIME, found it after"),
+    ("STOP_TIME", "USEABLE_START_TIME = 2004-06-01T01:00:00\nSTOP_TIME", lambda p: line_of(p, "USEABLE_START_TIME"),
+     "segment 1: expected USEABLE_STOP_TIME with USEABLE_START_TIME, found it alone"),
+    ("STOP_TIME", "USEABLE_START_TIME = 2004-06-01T03:00:00\nUSEABLE_STOP_TIME = 2004-06-01T02:00:00\nSTOP_TIME",
+     lambda p: line_of(p, "USEABLE_START_TIME"), "segment 1: expected USEABLE_START_TIME at or before USEABLE_STOP_TIME, found it after"),
+    ("STOP_TIME", "USEABLE_START_TIME = 2004-05-31T00:00:00\nUSEABLE_STOP_TIME = 2004-06-01T02:00:00\nSTOP_TIME",
+     lambda p: line_of(p, "USEABLE_START_TIME"), "segment 1: expected the useable window inside START_TIME .. STOP_TIME, "
+                                                 "found USEABLE_START_TIME outside"),
     ("TIME_SYSTEM = UTC", "TIME_SYSTEM = UT1", lambda p: line_of(p, "TIME_SYSTEM"),
      "segment 1: expected TIME_SYSTEM UTC, TAI, TT, TDB, GPS, found 'UT1' (UT1, TCB, TCG, MET and spacecraft clocks "
      "need data an OEM does not carry: convert the epochs to one of those)"),
@@ -271,6 +280,21 @@ def test_malformed_kvn_names_the_line_and_what_was_expected(tmp_path, old, new, 
     with pytest.raises(AlgorithmInputError) as error:
         ot.read_oem(path)
     assert str(error.value) == f"{path}:{line(path)}: {message}"
+
+
+@pytest.mark.parametrize("second, key, message", [
+    ({"start": START}, "META_START", "segment 2: expected it to start at or after the end of segment 1 (segments in time "
+                                     "order, not overlapping, CCSDS 502.0-B), found it earlier"),
+    ({"start": "2004-06-02T00:00:00", "system": "TT"}, "TIME_SYSTEM = TT",
+     "segment 2: expected the TIME_SYSTEM of segment 1 in every segment (one object, one time system per OEM, "
+     "CCSDS 502.0-B), found another"),
+])
+def test_segments_that_break_the_rules_between_them(tmp_path, second, key, message):
+    path = oem_files.write(tmp_path / "t.oem", [segment(count=9), segment(count=9, **second)])
+    with pytest.raises(AlgorithmInputError) as error:
+        ot.read_oem(path)
+    line = line_of(path, key, 2) if key == "META_START" else line_of(path, key)
+    assert str(error.value) == f"{path}:{line}: {message}"
 
 
 def test_malformed_xml_names_the_line(tmp_path):
@@ -364,3 +388,17 @@ def test_the_tdb_approximation_is_within_50_us_of_erfa():
     full = erfa.dtdb(2451545.0, tt / DAY_S, 0.0, 0.0, 0.0, 0.0)
     worst = float(np.max(np.abs(timescales.tt_to_tdb_seconds(tt) - tt - full)))
     assert 40e-6 < worst < 50e-6
+
+
+def test_a_date_outside_many_segments_lists_the_neighbours_not_all(tmp_path):
+    segments = [segment(start=f"2004-06-{day:02d}T00:00:00", count=13, system="TDB") for day in range(1, 11)]  # 10 half days
+    path = oem_files.write(tmp_path / "t.oem", segments)
+    with pytest.raises(AlgorithmInputError) as error:  # 2004-06-05T18:00 UTC: in the gap after segment 5
+        eph.trajectory_arc(path, "2004-06-05T06:00:00Z", DAY_S, 3600.0)
+    lines = [line_of(path, "META_START", k) for k in (1, 5, 6, 10)]
+    window = "2004-06-{0:02d}T00:00:00.000000 to 2004-06-{0:02d}T12:00:00.000000 TDB"
+    assert str(error.value).endswith(
+        f"is outside the trajectory, which covers segment 1 (line {lines[0]}) from {window.format(1)}; 3 more segments; "
+        f"segment 5 (line {lines[1]}) from {window.format(5)}; segment 6 (line {lines[2]}) from {window.format(6)}; "
+        f"3 more segments; segment 10 (line {lines[3]}) from {window.format(10)} (give a trajectory over the whole arc, "
+        "or shorten the arc)")
