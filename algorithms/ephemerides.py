@@ -738,8 +738,8 @@ def _oem_positions(path: Path, start_utc, offsets: np.ndarray, tdb: np.ndarray) 
 
     owner = np.full(tdb.size, -1)
     for k, segment in enumerate(trajectory.segments):
-        inside = (owner < 0) & (tdb >= segment.start_tdb_s - oem_trajectory.EXACT_S) \
-            & (tdb <= segment.stop_tdb_s + oem_trajectory.EXACT_S)
+        inside = (owner < 0) & (tdb >= segment.start_tdb_s - oem_trajectory.WINDOW_EDGE_S) \
+            & (tdb <= segment.stop_tdb_s + oem_trajectory.WINDOW_EDGE_S)
         owner[inside] = k
     if np.any(owner < 0):
         raise AlgorithmInputError(
@@ -753,12 +753,12 @@ def _oem_positions(path: Path, start_utc, offsets: np.ndarray, tdb: np.ndarray) 
             raise AlgorithmInputError(
                 f"{path}: {segment.where}, used from the arc date {first}: expected REF_FRAME "
                 f"{', '.join(OEM_FRAMES[:-1])} or {OEM_FRAMES[-1]} (J2000 equatorial axes), found "
-                f"{oem_trajectory._shown(segment.ref_frame)} (ask flight dynamics for the trajectory in EME2000)")
+                f"{oem_trajectory.shown(segment.ref_frame)} (ask flight dynamics for the trajectory in EME2000)")
         if segment.center not in OEM_CENTERS:
             raise AlgorithmInputError(
                 f"{path}: {segment.where}, used from the arc date {first}: expected CENTER_NAME "
                 f"{', '.join(OEM_CENTERS[:-1])} or {OEM_CENTERS[-1]} (the bodies DE421 brings to the Sun), found "
-                f"{oem_trajectory._shown(segment.center)} (ask flight dynamics for a heliocentric trajectory)")
+                f"{oem_trajectory.shown(segment.center)} (ask flight dynamics for a heliocentric trajectory)")
         positions = oem_trajectory.interpolate(segment, tdb[rows], lambda j: describe(int(rows[j])))
         if segment.center != "SUN":
             sun, earth = sun_earth_positions(tdb[rows])

@@ -45,7 +45,7 @@ from fcp.algorithms.errors import AlgorithmInputError
 
 __all__ = [
     "MAX_INTERPOLATION_DEGREE", "OemSegment", "OemTrajectory", "is_oem", "read_oem", "interpolate",
-    "lagrange_interpolate", "hermite_interpolate",
+    "lagrange_interpolate", "hermite_interpolate", "shown",
 ]
 
 #: Highest INTERPOLATION_DEGREE accepted: beyond it, equally spaced Lagrange nodes amplify the noise
@@ -58,6 +58,11 @@ EXACT_S = 1e-3
 #: The same in a segment that interpolates: 1 us (30 um at 30 km/s), so that a file on the arc's grid
 #: gives its states bit for bit, and a date a millisecond off is interpolated, not rounded to a state.
 EXACT_INTERPOLATED_S = 1e-6
+#: How far past its window's ends a segment is still used (s), as the CSV's 1 ms: the arc's grid
+#: counts TDB seconds, a UTC or TT file's dates drift from it by up to 28 us a day (the TDB - TT
+#: periodic term), so an arc ending on a file's last state may end microseconds past it.  The
+#: interpolant over that millisecond beyond the last state moves by micrometres.
+WINDOW_EDGE_S = 1e-3
 _INTERPOLATIONS = ("LAGRANGE", "HERMITE", "LINEAR")
 _COMPRESSED = {b"\x1f\x8b": "gzip", b"BZh": "bzip2", b"\xfd7zXZ\x00": "xz", b"\x5d\x00\x00": "lzma"}
 _IDENTIFIER = re.compile(r"[A-Za-z0-9][A-Za-z0-9 _.+-]{0,39}")
@@ -112,6 +117,11 @@ class OemSegment:
     @property
     def where(self) -> str:
         return f"segment {self.number} (line {self.line})"
+
+    @property
+    def tolerance_s(self) -> float:
+        """How close to a state a date counts as on it, s."""
+        return EXACT_S if self.interpolation is None else EXACT_INTERPOLATED_S
 
     @property
     def nodes(self) -> int:
@@ -206,7 +216,7 @@ def read_oem(path, max_bytes: int | None = None) -> OemTrajectory:
             f"{path}:1: expected the XML declaration <?xml version=\"1.0\" ...?> on the first line of an "
             "OEM in XML (NDM/XML, CCSDS 505.0-B)")
     scanned = _scan_xml(path, data) if xml else _scan_kvn(text)
-    message = _read_with_library(path)
+    message = _read_with_library(data, path.suffix)
     if isinstance(message, str):
         raise AlgorithmInputError(_locate(path, message, scanned, xml))
     values = [np.array([np.concatenate([s.position, s.velocity]) for s in segment.states], dtype=float).reshape(-1, 6)
@@ -219,26 +229,37 @@ def read_oem(path, max_bytes: int | None = None) -> OemTrajectory:
     return OemTrajectory(str(path), "XML" if xml else "KVN", str(message.version), segments)
 
 
-def _read_with_library(path: Path):
-    """The ``oem`` reader's message, or its error text (str).  Its warnings (an unsupported
-    TIME_SYSTEM) are dropped: fcp checks the time system itself, by name.  astropy never
-    downloads a leap-second table during the read."""
+def _read_with_library(data: bytes, suffix: str):
+    """The ``oem`` reader's message, or its error text (str).
+
+    The reader opens files by name: it is given a private copy of the bytes fcp checked and
+    scanned, so that both read the same content (a file replaced meanwhile, by a FIFO say, cannot
+    reach it).  Its warnings (an unsupported TIME_SYSTEM) are dropped: fcp checks the time system
+    itself, by name.  astropy never downloads a leap-second table during the read."""
+    import tempfile
+
     import oem
     from astropy.utils import iers
 
-    with warnings.catch_warnings(), iers.conf.set_temp("auto_download", False):
-        warnings.simplefilter("ignore")
-        try:
-            return oem.OrbitEphemerisMessage.open(str(path))
-        except Exception as exc:  # the reader raises ValueError, KeyError, ParseError, IndexError ...
-            return f"{type(exc).__name__}: {exc}"
+    ending = suffix if re.fullmatch(r"\.[A-Za-z0-9]{1,8}", suffix) else ""
+    with tempfile.TemporaryDirectory(prefix="fcp-oem-") as folder:
+        copy = Path(folder) / f"trajectory{ending}"
+        copy.write_bytes(data)
+        with warnings.catch_warnings(), iers.conf.set_temp("auto_download", False):
+            warnings.simplefilter("ignore")
+            try:
+                return oem.OrbitEphemerisMessage.open(str(copy))
+            except Exception as exc:  # the reader raises ValueError, KeyError, ParseError, IndexError ...
+                return f"{type(exc).__name__}: {exc}"
 
 
 def _scan_kvn(text: str) -> list[_ScannedSegment]:
     """Line of every segment, keyword and state of a KVN OEM, as the standard lays it out."""
     segments: list[_ScannedSegment] = []
     section = "header"
-    for number, raw in enumerate(text.splitlines(), start=1):
+    # lines as the reader's text mode splits them (universal newlines: \n, \r\n, \r), not str.splitlines,
+    # which also breaks at \f, \x1c, \u2028 ... and would shift every line number after one
+    for number, raw in enumerate(text.replace("\r\n", "\n").replace("\r", "\n").split("\n"), start=1):
         line = raw.strip()
         if not line or line.startswith("COMMENT"):
             continue
@@ -285,7 +306,7 @@ def _scan_xml(path: Path, data: bytes) -> list[_ScannedSegment]:
     return segments
 
 
-def _shown(value: str) -> str:
+def shown(value: str) -> str:
     """A metadata value quoted only when it is a short identifier (see the module docstring)."""
     return repr(value) if _IDENTIFIER.fullmatch(value) else "a value that is not an identifier"
 
@@ -395,7 +416,7 @@ def _reason(exc: Exception) -> str:
 def _time_system_message(path: Path, entry, number: int) -> str:
     value, line = entry
     return (f"{path}:{line}: segment {number}: expected TIME_SYSTEM {', '.join(timescales.TIME_SYSTEMS)}, found "
-            f"{_shown(value)} (UT1, TCB, TCG, MET and spacecraft clocks need data an OEM does not carry: "
+            f"{shown(value)} (UT1, TCB, TCG, MET and spacecraft clocks need data an OEM does not carry: "
             "convert the epochs to one of those)")
 
 
@@ -441,7 +462,7 @@ def _segment(path: Path, number: int, scanned: _ScannedSegment, states: np.ndarr
         if interpolation not in _INTERPOLATIONS:
             raise AlgorithmInputError(
                 f"{path}:{line}: segment {number}: expected INTERPOLATION {', '.join(_INTERPOLATIONS)}, found "
-                f"{_shown(value)} (ask for the trajectory with one of those, or sampled on the arc's grid)")
+                f"{shown(value)} (ask for the trajectory with one of those, or sampled on the arc's grid)")
         value, line = keys["INTERPOLATION_DEGREE"]
         try:
             degree = int(value)
@@ -450,7 +471,7 @@ def _segment(path: Path, number: int, scanned: _ScannedSegment, states: np.ndarr
         if not 1 <= degree <= MAX_INTERPOLATION_DEGREE:
             raise AlgorithmInputError(
                 f"{path}:{line}: segment {number}: expected INTERPOLATION_DEGREE an integer from 1 to "
-                f"{MAX_INTERPOLATION_DEGREE}, found {_shown(value) if degree == -1 else degree}")
+                f"{MAX_INTERPOLATION_DEGREE}, found {shown(value) if degree == -1 else degree}")
     return OemSegment(number, scanned.line, keys["CENTER_NAME"][0].strip().upper(), keys["REF_FRAME"][0].strip().upper(),
                       system, tdb, states[:, :3].copy(), states[:, 3:6].copy(), lines, start, stop, window,
                       interpolation, degree)
@@ -542,7 +563,7 @@ def interpolate(segment: OemSegment, tdb_s, describe) -> np.ndarray:
     after = np.minimum(np.searchsorted(epochs, t), epochs.size - 1)
     before = np.maximum(after - 1, 0)
     pick = np.where(np.abs(epochs[before] - t) <= np.abs(epochs[after] - t), before, after)
-    exact = np.abs(epochs[pick] - t) <= (EXACT_S if segment.interpolation is None else EXACT_INTERPOLATED_S)
+    exact = np.abs(epochs[pick] - t) <= segment.tolerance_s
     out[exact] = segment.position_km[pick[exact]]
     todo = np.flatnonzero(~exact)
     if todo.size == 0:
