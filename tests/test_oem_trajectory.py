@@ -402,3 +402,16 @@ def test_a_date_outside_many_segments_lists_the_neighbours_not_all(tmp_path):
         f"segment 5 (line {lines[1]}) from {window.format(5)}; segment 6 (line {lines[2]}) from {window.format(6)}; "
         f"3 more segments; segment 10 (line {lines[3]}) from {window.format(10)} (give a trajectory over the whole arc, "
         "or shorten the arc)")
+
+
+def test_crlf_and_form_feeds_keep_the_line_numbers(tmp_path):
+    # the reader splits lines as Python's text mode does (\n, \r\n, \r); a form feed inside a
+    # COMMENT is no line break for it, nor for fcp's line numbers
+    path = _good(tmp_path)
+    text = path.read_text().replace("ORIGINATOR = FCP TESTS", "COMMENT a\fb\nORIGINATOR = FCP TESTS")
+    bad = text.replace("2004-06-01T03:00:00.000000", "2004-06-01T03:00:0x.000000", 1)
+    line = [n for n, x in enumerate(bad.split("\n"), start=1) if "03:00:0x" in x][0]
+    path.write_bytes(bad.replace("\n", "\r\n").encode())
+    with pytest.raises(AlgorithmInputError) as error:
+        ot.read_oem(path)
+    assert str(error.value).startswith(f"{path}:{line}: expected the state's EPOCH in UTC as a CCSDS time")
