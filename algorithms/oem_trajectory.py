@@ -216,7 +216,7 @@ def read_oem(path, max_bytes: int | None = None) -> OemTrajectory:
             f"{path}:1: expected the XML declaration <?xml version=\"1.0\" ...?> on the first line of an "
             "OEM in XML (NDM/XML, CCSDS 505.0-B)")
     scanned = _scan_xml(path, data) if xml else _scan_kvn(text)
-    message = _read_with_library(data, path.suffix)
+    message = _read_with_library(data.removeprefix(b"\xef\xbb\xbf"), path.suffix)  # the reader takes no BOM
     if isinstance(message, str):
         raise AlgorithmInputError(_locate(path, message, scanned, xml))
     values = [np.array([np.concatenate([s.position, s.velocity]) for s in segment.states], dtype=float).reshape(-1, 6)
@@ -359,7 +359,10 @@ def _locate(path: Path, error: str, scanned: list[_ScannedSegment], xml: bool) -
                     return f"{path}:{line}: expected {key} in {system} as a CCSDS time, found {_reason(exc)}"
         if "INTERPOLATION" in segment.keys and "INTERPOLATION_DEGREE" not in segment.keys:
             return f"{where}: expected INTERPOLATION_DEGREE with INTERPOLATION (CCSDS 502.0-B)"
-    located = _constraint(path, scanned)
+    try:
+        located = _constraint(path, scanned)
+    except timescales.UtcError:  # a metadata date the reader took and fcp cannot convert: said below
+        located = None
     if located:
         return located
     reason = error.split(": ", 1)[-1].rstrip(".")
@@ -441,7 +444,16 @@ def _segment(path: Path, number: int, scanned: _ScannedSegment, states: np.ndarr
         except timescales.UtcError as exc:
             raise AlgorithmInputError(
                 f"{path}:{line}: expected the state's EPOCH in {system} as a CCSDS time, found {_reason(exc)}") from None
-    tdb = timescales.tdb_seconds_array(dates, system)
+    try:
+        tdb = timescales.tdb_seconds_array(dates, system)
+    except timescales.UtcError:  # a UTC date before 1972: find its line
+        for (line, _), date_k in zip(scanned.rows, dates):
+            try:
+                timescales.tdb_seconds(date_k, system)
+            except timescales.UtcError as exc:
+                raise AlgorithmInputError(
+                    f"{path}:{line}: expected the state's EPOCH in {system} as a CCSDS time, found {_reason(exc)}") from None
+        raise
     for k in np.flatnonzero(np.diff(tdb) <= 0.0):  # the reader compares the texts; a leap second or a day-of-year date is only ordered here
         raise AlgorithmInputError(
             f"{path}:{lines[k + 1]}: expected epochs increasing within segment {number}, found one not after "
