@@ -1,0 +1,579 @@
+"""Attitude determination on ground during a star tracker blinding (seed 003, Keil & Herfort).
+
+The public face of the subject: Eq. 1 (residual gyro bias), the §3.2 direction from two
+projected angles, Eq. 2 (orbit to direction uncertainty), the Earth direction in the S/C frame
+from HGA slews (the mirror-symmetry fit of §3.3, in :mod:`fcp.algorithms.hga_signal`), the HGA
+boresight calibration (§3.1, §5.2), the SAS Sun angle (§4.1, §5.3), the self-consistent rotation
+about the Earth direction (§4.3) and Rosetta's Earth Strobing Mode (§6).
+
+Conventions (stated once here, again where they matter):
+
+- Frames: ``E`` the *estimated* S/C frame (the attitude the AOCMS reports in TM), ``T`` the true
+  S/C frame.  The HGA frame is the S/C frame (nominal boresight +Z, slews about X and Y as in
+  seed 003 Fig. 1); the calibrated boresight ``b`` is a unit vector in it.
+- ``delta`` is the rotation matrix of T wrt E (columns: T's axes in E), so that
+  ``R_true = R_est @ delta``.  The *drift* of Eq. 1 is the rotation of E wrt T (``delta.T``): the
+  on-board estimate runs ahead of the truth by it when the frozen bias is too small.
+- Gyro bias: the on-board rate is ``measured - bias``; the residual bias ``r`` of Eq. 1 is
+  ``b_true - b_frozen``, the correction to add to the on-board bias.
+- Angles ``x, y`` of a direction ``d`` (§3.2): ``tan x = d_x / d_z``, ``tan y = d_y / d_z`` (the
+  angles of its projections on the x/z and y/z planes from z).
+- SI: rad, s, rad/s.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.hga_signal import (BoresightCalibration, SymmetryFit, beam_loss_db, boresight_calibration,
+                                       symmetry_axis)
+from fcp.algorithms.quaternion import axis_angle, from_axis_angle, mat2qua, to_matrix
+
+__all__ = ["SAS_PYRAMID_ANGLE", "residual_gyro_bias", "direction_from_angles", "angles_from_direction",
+           "direction_uncertainty", "slew_excursion", "earth_direction_from_slews", "EarthDirectionFit",
+           "SymmetryFit", "symmetry_axis", "BoresightCalibration", "boresight_calibration", "beam_loss_db",
+           "sas_normalised_difference", "sas_sun_angle", "sas_calibration", "sas_calibrated_angle",
+           "AttitudeSolution", "self_consistent_attitude", "hga_slew_profile", "SlewProfile",
+           "bias_update", "BiasUpdate", "esm_peak_times", "esm_gyro_bias", "EsmBias"]
+
+#: Pyramid angle alpha of the SAS tetrahedron of Mars Express, Venus Express and Rosetta (§4.1).
+SAS_PYRAMID_ANGLE = math.radians(22.0)
+
+
+# ------------------------------------------------------------------------ input checks
+
+def _finite(name: str, x, shape=None) -> np.ndarray:
+    a = np.asarray(x, dtype=float)
+    if shape is not None and (a.ndim != len(shape) or any(e is not None and e != f for e, f in zip(shape, a.shape))):
+        raise AlgorithmInputError(f"{name}: expected shape {tuple('n' if e is None else e for e in shape)}, got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise AlgorithmInputError(f"{name}: expected finite numbers, found NaN or infinity")
+    return a
+
+
+def _unit(name: str, v) -> np.ndarray:
+    v = _finite(name, v, (3,))
+    n = np.linalg.norm(v)
+    if n == 0.0:
+        raise AlgorithmInputError(f"{name}: expected a non-zero 3-vector, got [0, 0, 0]")
+    return v / n
+
+
+def _rotation(axis: np.ndarray, angle: float) -> np.ndarray:
+    return to_matrix(from_axis_angle(axis, angle))
+
+
+def _minimal_rotation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The smallest rotation matrix taking unit ``a`` to unit ``b``."""
+    c = np.cross(a, b)
+    s = np.linalg.norm(c)
+    if s < 1e-15:
+        return np.eye(3)
+    return _rotation(c / s, math.atan2(s, float(a @ b)))
+
+
+# ------------------------------------------------------------------------ Eq. 1, §3.2, Eq. 2
+
+def residual_gyro_bias(drift_angle, drift_axis, elapsed) -> np.ndarray:
+    """Average residual gyro bias, Eq. 1: ``bias = drift_angle * drift_axis / elapsed``.
+
+    Parameters
+    ----------
+    drift_angle : float, rad
+        Angle of the drift: the rotation of the estimated S/C frame wrt the true one accumulated
+        since the gyro bias estimation was frozen (§2: "determined minus nominal attitude").
+    drift_axis : array_like, shape (3,)
+        Its axis, S/C frame (normalised here).
+    elapsed : float, s
+        Time since the bias was frozen (Delta t > 0).
+
+    Returns
+    -------
+    ndarray, shape (3,), rad/s
+        Residual bias ``b_true - b_frozen`` (add it to the on-board bias; the on-board rate is
+        measured minus bias).
+    """
+    angle = float(_finite("drift_angle", drift_angle, ()))
+    dt = float(_finite("elapsed", elapsed, ()))
+    if dt <= 0.0:
+        raise AlgorithmInputError(f"elapsed: expected a positive time since the bias was frozen, got {dt} s")
+    return angle * _unit("drift_axis", drift_axis) / dt
+
+
+def direction_from_angles(x, y) -> np.ndarray:
+    """Unit direction whose x/z and y/z projections make the angles ``x`` and ``y`` with z (§3.2).
+
+    ``[tan x, tan y, 1] / sqrt(1 + tan^2 x + tan^2 y)``; the seed writes the third component as
+    ``sqrt(1 - (tan^2 x + tan^2 y) / (1 + tan^2 x + tan^2 y))``, the same number for |x|, |y| < 90 deg
+    (z > 0, the hemisphere of the boresight).  Inverse: :func:`angles_from_direction`.
+    """
+    x = float(_finite("x", x, ()))
+    y = float(_finite("y", y, ()))
+    if abs(x) >= math.pi / 2 or abs(y) >= math.pi / 2:
+        raise AlgorithmInputError(f"x, y: expected angles within +-90 deg of the boresight, got {math.degrees(x):.3f}, "
+                                  f"{math.degrees(y):.3f} deg")
+    tx, ty = math.tan(x), math.tan(y)
+    return np.array([tx, ty, 1.0]) / math.sqrt(1.0 + tx * tx + ty * ty)
+
+
+def angles_from_direction(d) -> tuple[float, float]:
+    """The angles ``(x, y)`` of :func:`direction_from_angles`: ``atan2(d_x, d_z), atan2(d_y, d_z)``."""
+    d = _unit("d", d)
+    if d[2] <= 0.0:
+        raise AlgorithmInputError(f"d: expected a direction in the +Z hemisphere (the boresight side), got {d.tolist()}")
+    return math.atan2(d[0], d[2]), math.atan2(d[1], d[2])
+
+
+def direction_uncertainty(position_sigma, distance) -> float:
+    """Direction uncertainty (rad) of a body seen from the S/C from its orbit uncertainty, Eq. 2.
+
+    Planar geometry: a displacement Delta along the polar angle phi at distance r is
+    ``Delta = r phi``, so ``d phi / d Delta = 1 / r`` (the seed prints ``(r d phi / d phi)^-1``,
+    i.e. ``(d Delta / d phi)^-1``).  ``position_sigma`` and ``distance`` in the same unit (m or km).
+    """
+    sigma = float(_finite("position_sigma", position_sigma, ()))
+    r = float(_finite("distance", distance, ()))
+    if r <= 0.0 or sigma < 0.0:
+        raise AlgorithmInputError(f"distance, position_sigma: expected distance > 0 and sigma >= 0, got {r}, {sigma}")
+    return sigma / r
+
+
+# ------------------------------------------------------------------------ §3: Earth direction from HGA slews
+
+def slew_excursion(quaternions, q_reference) -> np.ndarray:
+    """Angular excursions ``(x, y)`` of the nominal boresight (+Z) during a slew, from attitude TM.
+
+    ``quaternions`` (n, 4) are the *estimated* attitudes in TM (wrt J2000, scalar first; not the
+    commanded ones: the control error is then ruled out, §3.2), ``q_reference`` the nominal
+    attitude the slew is made about, (4,) or one per sample (n, 4) when the guidance moves (the
+    Ephemeris guidance turns by about 0.4 deg/day, §2.1).  The excursion is the angle pair of
+    :func:`direction_from_angles` of the current +Z in the reference frame: a rotation by phi about
+    X moves it to y = -phi, about Y to x = +phi (Fig. 1).  Returns (n, 2), rad.
+    """
+    q = _finite("quaternions", quaternions, (None, 4))
+    ref = _finite("q_reference", q_reference)
+    if ref.shape not in ((4,), q.shape):
+        raise AlgorithmInputError(f"q_reference: expected shape (4,) or {q.shape}, got {ref.shape}")
+    r_ref = to_matrix(ref)
+    z = np.einsum("...ji,...j->...i", r_ref, to_matrix(q)[..., :, 2]) if ref.ndim == 2 else to_matrix(q)[:, :, 2] @ r_ref
+    return np.column_stack([np.arctan2(z[:, 0], z[:, 2]), np.arctan2(z[:, 1], z[:, 2])])
+
+
+@dataclass(frozen=True)
+class EarthDirectionFit:
+    """Earth direction relative to the true boresight from the two slews (§3.3)."""
+
+    x_det: float  # rad, Earth minus boresight angle in the x/z plane (estimated-frame axes)
+    y_det: float  # rad, same in the y/z plane
+    sigma_x: float  # rad, 1 sigma
+    sigma_y: float  # rad
+    used_x: int  # samples with a counterpart on the mirror branch (y slew, giving x_det)
+    used_y: int  # (x slew, giving y_det)
+    earth_direction: np.ndarray  # (3,) Earth in the HGA frame, rotation about Z not yet known
+    depointing: float  # rad, angle between the nominal boresight (+Z) and that Earth direction
+    fit_x: SymmetryFit
+    fit_y: SymmetryFit
+
+
+def earth_direction_from_slews(q_x_slew, signal_x, q_y_slew, signal_y, boresight, q_reference,
+                               min_counterparts=10) -> EarthDirectionFit:
+    """x_det and y_det from the signal strength recorded at the ground station during the slew
+    about X (giving y_det) and about Y (giving x_det), seed 003 §3.
+
+    The signal is a function of the angle between the true boresight and the Earth; during a
+    rotation about X every direction's y angle moves by the same amount, so the signal against the
+    y excursion is symmetric about ``y_det = y(Earth) - y(boresight)`` exactly, whatever the beam
+    shape: :func:`symmetry_axis` finds that axis from the samples that have a counterpart of equal
+    strength on the mirror branch.  The slew axes are the estimated frame's: a drift about the
+    transversal axes enters at second order (§3.2 reason 1), one about Z rotates the x/y
+    coordinates (first order), which :func:`self_consistent_attitude` solves for.
+
+    Parameters
+    ----------
+    q_x_slew, q_y_slew : array_like, shape (n, 4)
+        Estimated attitude TM during each slew (wrt J2000, scalar first), time-correlated with
+    signal_x, signal_y : array_like, shape (n,), dB
+        the ground station signal strength (AGC) at the same times (light time removed).
+    boresight : array_like, shape (3,)
+        Calibrated HGA boresight, HGA = S/C frame (seed: (-0.00205937, 0.000215615, 0.999998)).
+    q_reference : array_like, shape (4,) or (n, 4)
+        Nominal attitude the slews are made about (see :func:`slew_excursion`).
+    """
+    b = _unit("boresight", boresight)
+    qx = _finite("q_x_slew", q_x_slew, (None, 4))
+    qy = _finite("q_y_slew", q_y_slew, (None, 4))
+    ref = np.asarray(q_reference, dtype=float)
+    ref_x = ref if ref.ndim == 1 else ref[: len(qx)]
+    ref_y = ref if ref.ndim == 1 else ref[len(qx): len(qx) + len(qy)] if len(ref) == len(qx) + len(qy) else ref
+    fit_y = symmetry_axis(slew_excursion(qx, ref_x)[:, 1], signal_x, min_counterparts=min_counterparts,
+                          what="slew about X (y excursion)")
+    fit_x = symmetry_axis(slew_excursion(qy, ref_y)[:, 0], signal_y, min_counterparts=min_counterparts,
+                          what="slew about Y (x excursion)")
+    earth = earth_direction_in_sc(fit_x.center, fit_y.center, b)
+    return EarthDirectionFit(
+        x_det=fit_x.center, y_det=fit_y.center, sigma_x=fit_x.sigma, sigma_y=fit_y.sigma, used_x=fit_x.used,
+        used_y=fit_y.used, earth_direction=earth, depointing=math.atan2(math.hypot(earth[0], earth[1]), earth[2]),
+        fit_x=fit_x, fit_y=fit_y)
+
+
+def earth_direction_in_sc(x_det, y_det, boresight, z_rotation=0.0) -> np.ndarray:
+    """Earth direction in the true HGA frame from x_det, y_det measured along axes turned by
+    ``z_rotation`` (rad) about Z from the true ones (§3.2).
+
+    The angles add to the boresight's in the slew frame S (``S = Rz(z_rotation)`` in the true
+    frame): ``e_S = direction_from_angles(x(b_S) + x_det, y(b_S) + y_det)``, ``e = Rz e_S``.  For
+    90 deg this is the seed's illustration ``(-y_det, x_det, sqrt(1 - x_det^2 - y_det^2))`` (for a
+    boresight on Z, to first order in the angles).  §3.3: "these values need to be added to those
+    for the calibrated boresight".
+    """
+    b = _unit("boresight", boresight)
+    rz = _rotation(np.array([0.0, 0.0, 1.0]), float(z_rotation))
+    bx, by = angles_from_direction(rz.T @ b)
+    return rz @ direction_from_angles(bx + float(x_det), by + float(y_det))
+
+
+# ------------------------------------------------------------------------ §3.1 slew design
+
+@dataclass(frozen=True)
+class SlewProfile:
+    times: np.ndarray  # (n,) s from the slew start
+    quaternions: np.ndarray  # (n, 4) attitude wrt J2000
+    rates: np.ndarray  # (n, 3) rad/s body rates
+    angles: np.ndarray  # (n,) rad rotation about the slew axis
+    max_rate: float  # rad/s
+
+
+def hga_slew_profile(q_nominal, axis, amplitude, duration, dt) -> SlewProfile:
+    """Attitude profile of one HGA slew about the S/C ``axis`` (§3.1, Fig. 2).
+
+    The rotation angle is ``amplitude * sin(2 pi t / duration)``: from the nominal attitude to
+    +amplitude, back, to -amplitude and back, with a continuous rate (smooth, so that the seventh
+    order Chebyshev guidance fits it).  About +X a positive angle moves the boresight towards -y,
+    about +Y towards +x, the order of Fig. 2.  ``q_nominal`` wrt J2000, scalar first; ``axis``
+    (3,) S/C frame; ``amplitude`` rad (1 deg in the seed), ``duration`` and ``dt`` s.
+    """
+    q0 = _finite("q_nominal", q_nominal, (4,))
+    u = _unit("axis", axis)
+    a = float(_finite("amplitude", amplitude, ()))
+    T = float(_finite("duration", duration, ()))
+    step = float(_finite("dt", dt, ()))
+    if T <= 0 or step <= 0 or T / step < 8 or T / step > 100_000:
+        raise AlgorithmInputError(f"duration, dt: expected 8 to 100000 steps of dt > 0 in the slew, got {T} s and {step} s")
+    times = np.linspace(0.0, T, int(round(T / step)) + 1)
+    w = 2 * np.pi / T
+    angles = a * np.sin(w * times)
+    rel = from_axis_angle(np.broadcast_to(u, (times.size, 3)), angles)
+    r0 = to_matrix(q0)
+    quats = np.array([mat2qua(r0 @ m) for m in to_matrix(rel)])
+    quats *= np.sign(quats @ q0)[:, None]
+    rates = np.outer(a * w * np.cos(w * times), u)
+    return SlewProfile(times, quats, rates, angles, float(abs(a) * w))
+
+
+# ------------------------------------------------------------------------ §4.1 and §5.3: Sun acquisition sensor
+
+def sas_normalised_difference(v1, v2) -> np.ndarray:
+    """Eq. 4: ``V_n = (V1 - V2) / (V1 + V2)`` of the currents of two opposite cells."""
+    v1 = _finite("v1", v1)
+    v2 = _finite("v2", v2)
+    total = v1 + v2
+    if np.any(total <= 0.0) or np.any(v1 < 0.0) or np.any(v2 < 0.0):
+        raise AlgorithmInputError("v1, v2: expected non-negative cell currents with a positive sum (the Sun on the SAS), "
+                                  f"got v1={np.ravel(v1)[:3].tolist()}, v2={np.ravel(v2)[:3].tolist()}")
+    return (v1 - v2) / total
+
+
+def sas_sun_angle(v1, v2, pyramid_angle=SAS_PYRAMID_ANGLE, method="exact"):
+    """Sun angle theta (rad) in the SAS x/z (or y/z) plane from two opposite cell currents (§4.1).
+
+    Geometry (Fig. 5): the cells' normals make the pyramid angle alpha with the zenith z's
+    perpendicular plane, ``n_1,2 = (+-cos alpha, 0, sin alpha)``.  Under Lambert's law
+    ``V_i ~ s . n_i``, so ``V_n = tan(theta) / tan(alpha)`` whatever the out-of-plane angle and the
+    distance to the Sun, and the exact inversion is ``theta = atan(V_n tan alpha)``; its Taylor
+    expansion at ``V_n = 0`` is ``theta = tan(alpha) V_n`` (``method="linear"``), the seed's
+    coefficient.  Cell 2 is lit only while ``theta < alpha`` (``s . n_2 = sin(alpha - theta)``), hence
+    the validity range Eq. 3, ``|theta| <= alpha``, i.e. ``|V_n| < 1``: at the border one cell gives
+    no current and the angle is unknown beyond it.
+
+    Parameters
+    ----------
+    v1, v2 : float or array_like
+        Currents of the cells facing +x and -x (any unit, same for both).
+    pyramid_angle : float, rad
+        alpha (22 deg for Mars Express, Venus Express and Rosetta).
+    method : "exact" or "linear"
+    """
+    alpha = float(_finite("pyramid_angle", pyramid_angle, ()))
+    if not 0.0 < alpha < math.pi / 2:
+        raise AlgorithmInputError(f"pyramid_angle: expected 0 < alpha < 90 deg, got {math.degrees(alpha):.3f} deg")
+    if method not in ("exact", "linear"):
+        raise AlgorithmInputError(f"method: expected 'exact' or 'linear', got {method!r}")
+    vn = sas_normalised_difference(v1, v2)
+    outside = np.abs(vn) >= 1.0 - 1e-9
+    if np.any(outside):
+        vmin = np.ravel(np.minimum(np.asarray(v1, float), np.asarray(v2, float)))[np.ravel(outside)][0]
+        raise AlgorithmInputError(
+            f"SAS: Sun outside the validity range |theta| <= alpha = {math.degrees(alpha):.1f} deg (Eq. 3): one cell current "
+            f"is {vmin:g} (unlit), V_n = {np.ravel(vn)[np.ravel(outside)][0]:+.4f}; use the other angle of the SAS or "
+            "slew the Sun towards its zenith")
+    theta = np.arctan(vn * math.tan(alpha)) if method == "exact" else vn * math.tan(alpha)
+    return float(theta) if np.ndim(theta) == 0 else theta
+
+
+def sas_calibration(aspect_angles, v_n, theta):
+    """Venus Express style SAS calibration (§5.3): ``theta = c0 + c1 V_n`` fitted per solar aspect.
+
+    The antisymmetry of theta(V_n) is dropped: a constant and a linear coefficient per aspect angle
+    absorb the SAS misalignment and the cell dispersion.  ``aspect_angles`` (n,) rad (the solar
+    aspect angle of the S/C x axis at each sample; samples of one aspect share the same value),
+    ``v_n`` (n,) normalised differences, ``theta`` (n,) rad true angles (from the STR attitude).
+    Returns (m, 3): aspect angle, c0 (rad), c1 (rad) per distinct aspect angle, ascending.
+    """
+    asp = _finite("aspect_angles", aspect_angles, (None,))
+    vn = _finite("v_n", v_n, (asp.size,))
+    th = _finite("theta", theta, (asp.size,))
+    keys = np.unique(np.round(asp, 9))
+    rows = []
+    for k in keys:
+        m = np.abs(asp - k) < 1e-8
+        if m.sum() < 3 or np.ptp(vn[m]) < 1e-6:
+            raise AlgorithmInputError(f"aspect angle {math.degrees(k):.2f} deg: expected at least 3 samples spanning V_n, "
+                                      f"got {int(m.sum())} (elongate the Sun along the calibrated axis)")
+        c1, c0 = np.polyfit(vn[m], th[m], 1)
+        rows.append((k, c0, c1))
+    return np.array(rows)
+
+
+def sas_calibrated_angle(v1, v2, aspect_angle, table) -> float:
+    """theta (rad) from the calibration ``table`` of :func:`sas_calibration`, its coefficients
+    interpolated linearly in the solar aspect angle (rad) within the calibrated range."""
+    t = _finite("table", table, (None, 3))
+    a = float(_finite("aspect_angle", aspect_angle, ()))
+    if not t[0, 0] - 1e-9 <= a <= t[-1, 0] + 1e-9:
+        raise AlgorithmInputError(f"aspect_angle: {math.degrees(a):.2f} deg outside the calibrated range "
+                                  f"{math.degrees(t[0, 0]):.1f} to {math.degrees(t[-1, 0]):.1f} deg")
+    vn = float(sas_normalised_difference(v1, v2))
+    return float(np.interp(a, t[:, 0], t[:, 1]) + np.interp(a, t[:, 0], t[:, 2]) * vn)
+
+
+# ------------------------------------------------------------------------ §4.3 self-consistent attitude
+
+@dataclass(frozen=True)
+class AttitudeSolution:
+    q_true: np.ndarray  # (4,) true attitude wrt J2000
+    earth_direction: np.ndarray  # (3,) Earth in the true S/C frame
+    z_rotation: float  # rad, rotation of the estimated wrt the true frame about Z (the slew frame)
+    rotation_about_earth: float  # rad, rotation (estimated wrt true) about the Earth direction giving the measured theta_y
+    drift_angle: float  # rad, rotation of the estimated wrt the true frame
+    drift_axis: np.ndarray  # (3,)
+    residual_bias: np.ndarray  # (3,) rad/s, Eq. 1
+    separation: float  # rad, Sun-Earth angle seen from the S/C
+    amplification: float  # 1 / sin(separation): theta_y error -> rotation error (§4.3)
+    theta_y_predicted_nominal: float  # rad, theta_y the estimated attitude predicts
+
+
+def _sas_angles(sun_sas: np.ndarray) -> tuple[float, float]:
+    return math.atan2(sun_sas[0], sun_sas[2]), math.atan2(sun_sas[1], sun_sas[2])
+
+
+def self_consistent_attitude(x_det, y_det, boresight, q_estimated, earth_direction, sun_direction, theta_y,
+                             sas_to_sc, elapsed, min_separation=math.radians(10.0)) -> AttitudeSolution:
+    """True attitude from x_det, y_det and the measured SAS angle theta_y (seed 003 §4.3).
+
+    x_det, y_det are measured along the estimated frame's axes, which turn with the unknown drift
+    about the boresight (§3.2), so the Earth direction in the true frame and the rotation about it
+    that brings theta_y to its measured value must be solved together.  The seed describes a
+    fixed point (rotation axis and angle "self-consistent"); it is solved here directly: in the
+    estimated frame the Earth direction ``e_E = R_est^T e`` is known and the slews give the true
+    boresight there, ``b_E = direction_from_angles(x(e_E) - x_det, y(e_E) - y_det)``; the rotation
+    ``delta`` (true wrt estimated) satisfies ``delta b = b_E``, i.e. ``delta = Rot(b_E, a) Rmin(b -> b_E)``,
+    and theta_y fixes the one angle ``a`` (the root nearest zero).  The manifold of §4.3 is the
+    circle of Earth directions ``delta^T e_E`` that ``a`` generates, and the solution's rotation
+    about Z (``z_rotation``) is the generating rotation that makes it self-consistent.
+
+    Parameters
+    ----------
+    x_det, y_det : float, rad
+        From :func:`earth_direction_from_slews`.
+    boresight : array_like (3,)
+        Calibrated HGA boresight, S/C frame.
+    q_estimated : array_like (4,)
+        Estimated attitude (TM) at the time of the SAS reading, wrt J2000, scalar first.
+    earth_direction, sun_direction : array_like (3,)
+        S/C-to-Earth and S/C-to-Sun directions, J2000 (their errors are negligible, Eq. 2).
+    theta_y : float, rad
+        Measured SAS angle in its y/z plane (:func:`sas_sun_angle`).
+    sas_to_sc : array_like (3, 3)
+        Columns: the SAS axes in the S/C frame.
+    elapsed : float, s
+        Time since the gyro bias was frozen, for Eq. 1.
+    """
+    b = _unit("boresight", boresight)
+    r_est = to_matrix(_finite("q_estimated", q_estimated, (4,)))
+    e_j = _unit("earth_direction", earth_direction)
+    s_j = _unit("sun_direction", sun_direction)
+    m = _finite("sas_to_sc", sas_to_sc, (3, 3))
+    if np.max(np.abs(m @ m.T - np.eye(3))) > 1e-6:
+        raise AlgorithmInputError("sas_to_sc: expected a rotation matrix (orthonormal columns)")
+    th = float(_finite("theta_y", theta_y, ()))
+    sep = math.acos(float(np.clip(e_j @ s_j, -1.0, 1.0)))
+    if min(sep, math.pi - sep) < float(min_separation):
+        raise AlgorithmInputError(
+            f"Sun-Earth separation {math.degrees(sep):.2f} deg: a rotation about the Earth direction barely moves the Sun "
+            f"(expected at least {math.degrees(min_separation):.0f} deg from 0 and 180 deg); the rotation cannot be "
+            "determined from the SAS at this date")
+    e_e, s_e = r_est.T @ e_j, r_est.T @ s_j
+    ex, ey = angles_from_direction(e_e)
+    b_e = direction_from_angles(ex - float(x_det), ey - float(y_det))
+    base = _minimal_rotation(b, b_e)
+
+    def delta(a: float) -> np.ndarray:
+        return _rotation(b_e, a) @ base
+
+    def theta_of(a: float) -> float:
+        return _sas_angles(m.T @ (delta(a).T @ s_e))[1]
+
+    def f(a: float) -> float:
+        return math.remainder(theta_of(a) - th, 2 * math.pi)
+
+    from scipy.optimize import brentq
+
+    grid = np.linspace(-math.pi, math.pi, 721)
+    values = np.array([f(a) for a in grid])
+    roots = []
+    for a0, a1, f0, f1 in zip(grid[:-1], grid[1:], values[:-1], values[1:]):
+        if f0 == 0.0:
+            roots.append(a0)
+        elif f0 * f1 < 0.0 and abs(f0 - f1) < 1.0:
+            roots.append(brentq(f, a0, a1, xtol=1e-14, rtol=1e-14))
+    if not roots:
+        raise AlgorithmInputError(
+            f"theta_y = {math.degrees(th):.3f} deg: no rotation about the Earth direction gives it (the attitude reaches "
+            f"{math.degrees(values.min() + th):.2f} to {math.degrees(values.max() + th):.2f} deg); check the SAS and its "
+            "mounting matrix")
+    a = min(roots, key=abs)
+    d = delta(a)
+    q_true = mat2qua(r_est @ d)
+    q_drift = mat2qua(d.T)  # estimated wrt true
+    axis, angle = axis_angle(q_drift)
+    z_rot = math.remainder(2.0 * math.atan2(q_drift[3], q_drift[0]), 2 * math.pi)
+    return AttitudeSolution(
+        q_true=q_true, earth_direction=d.T @ e_e, z_rotation=z_rot, rotation_about_earth=-float(a),
+        drift_angle=float(angle), drift_axis=np.asarray(axis, float),
+        residual_bias=residual_gyro_bias(float(angle), axis, elapsed), separation=sep,
+        amplification=1.0 / math.sin(sep), theta_y_predicted_nominal=_sas_angles(m.T @ s_e)[1])
+
+
+# ------------------------------------------------------------------------ §3.5 gyro bias update
+
+@dataclass(frozen=True)
+class BiasUpdate:
+    drift_back_bias: np.ndarray  # (3,) rad/s per gyro axis, applied for drift_back_duration
+    final_bias: np.ndarray  # (3,) rad/s per gyro axis
+    drift_back_duration: float  # s
+
+
+def bias_update(frozen_bias, residual_bias, elapsed, drift_back_duration, gyro_axes=np.eye(3)) -> BiasUpdate:
+    """Gyro bias TCs after the attitude determination (§3.5).
+
+    The estimate is ahead of the truth by ``residual_bias * elapsed``; applying
+    ``frozen + residual (1 + elapsed / T)`` for ``T = drift_back_duration`` makes the S/C drift back
+    (the seed's "multiple of the negative residual bias": the estimate moves back at
+    ``-residual * elapsed / T``), then ``frozen + residual`` cancels the residual bias.  The bias
+    TCs are per gyro axis: ``gyro_axes`` (3, 3) has the gyro input axes (S/C frame) as rows.
+    ``frozen_bias`` and ``residual_bias`` S/C frame, rad/s.
+    """
+    b0 = _finite("frozen_bias", frozen_bias, (3,))
+    r = _finite("residual_bias", residual_bias, (3,))
+    dt = float(_finite("elapsed", elapsed, ()))
+    t = float(_finite("drift_back_duration", drift_back_duration, ()))
+    g = _finite("gyro_axes", gyro_axes, (3, 3))
+    if dt <= 0 or t <= 0:
+        raise AlgorithmInputError(f"elapsed, drift_back_duration: expected positive times, got {dt} s, {t} s")
+    return BiasUpdate(g @ (b0 + r * (1.0 + dt / t)), g @ (b0 + r), t)
+
+
+# ------------------------------------------------------------------------ §6 Rosetta Earth Strobing Mode
+
+@dataclass(frozen=True)
+class EsmBias:
+    peak_times: np.ndarray  # (k,) s
+    peak_sigmas: np.ndarray  # (k,) s
+    period: float  # s, measured signal-peak period
+    period_sigma: float  # s
+    bias: float  # rad/s, residual bias about the Sun line (add to the on-board bias)
+    bias_sigma: float  # rad/s
+    earth_phase: float  # rad, on-board phase angle of the Earth once the bias is corrected
+    last_peak: float  # s
+
+
+def esm_peak_times(times, signal, commanded_period, depth_db=15.0, min_counterparts=5):
+    """Times of the MGA signal peaks in ESM (§6), each the symmetry axis of its peak.
+
+    The MGA boresight turns on a cone about the Sun line through the Earth at a constant rate, so
+    the angle to the Earth, hence the signal, is symmetric in time about each passage: the peak
+    time is found by :func:`symmetry_axis` on the samples within ``depth_db`` of the peak (below,
+    the ground station sees noise) and half a commanded period of it.  Returns (times, sigmas).
+    """
+    t = _finite("times", times, (None,))
+    s = _finite("signal", signal, (t.size,))
+    p = float(_finite("commanded_period", commanded_period, ()))
+    if p <= 0:
+        raise AlgorithmInputError(f"commanded_period: expected > 0, got {p} s")
+    if t.size < 2 or np.any(np.diff(t) <= 0):
+        raise AlgorithmInputError("times: expected increasing sample times")
+    peaks, sigmas = [], []
+    start = t[0]
+    while start < t[-1]:
+        w = (t >= start) & (t < start + p)
+        if w.sum() >= 3:
+            i = np.flatnonzero(w)[np.argmax(s[w])]
+            near = (np.abs(t - t[i]) <= p / 2) & (s >= s[i] - depth_db)
+            interior = t[i] - t[0] > p / 4 and t[-1] - t[i] > p / 4
+            if interior:
+                try:
+                    fit = symmetry_axis(t[near], s[near], min_counterparts=min_counterparts,
+                                        what=f"ESM peak near t = {t[i]:.0f} s")
+                except AlgorithmInputError:
+                    fit = None
+                if fit is not None and (not peaks or fit.center - peaks[-1] > p / 2):
+                    peaks.append(fit.center)
+                    sigmas.append(fit.sigma)
+            start = t[i] + p / 2
+        else:
+            start += p
+    return np.array(peaks), np.array(sigmas)
+
+
+def esm_gyro_bias(times, signal, phase, commanded_period, t_update, depth_db=15.0) -> EsmBias:
+    """Gyro bias about the Sun line from the signal-peak period in ESM (seed 003 §6).
+
+    The AOCMS holds the estimated rotation rate at ``2 pi / P_cmd``; the true rate is lower by
+    the residual bias ``r = b_true - b_onboard``, so the peaks recur every ``P = 2 pi / (2 pi / P_cmd - r)``:
+    ``r = 2 pi / P_cmd - 2 pi / P`` (``P`` from a straight line through the peak times).  The on-board
+    phase at a peak is the Earth's; it gains ``r`` per second on the truth until the bias update at
+    ``t_update``, after which the Earth is at ``phase(last peak) + r (t_update - last peak)`` (mod 2 pi),
+    where the rotation is stopped.  ``phase`` (n,) rad is the on-board guidance phase TM.
+    """
+    t = _finite("times", times, (None,))
+    ph = _finite("phase", phase, (t.size,))
+    p_cmd = float(_finite("commanded_period", commanded_period, ()))
+    peaks, sig = esm_peak_times(t, signal, p_cmd, depth_db)
+    if peaks.size < 3:
+        raise AlgorithmInputError(
+            f"ESM: expected at least 3 signal peaks to time the period, found {peaks.size} in {t[-1] - t[0]:.0f} s of "
+            f"signal (record at least {3 * p_cmd:.0f} s at the commanded period)")
+    k = np.round((peaks - peaks[0]) / p_cmd)
+    A = np.column_stack([np.ones_like(k), k])
+    coef, *_ = np.linalg.lstsq(A, peaks, rcond=None)
+    resid = peaks - A @ coef
+    cov = np.linalg.inv(A.T @ A) * max(float(resid @ resid) / max(peaks.size - 2, 1), float(np.mean(sig**2)))
+    period, sp = float(coef[1]), math.sqrt(cov[1, 1])
+    bias = 2 * math.pi / p_cmd - 2 * math.pi / period
+    unwrapped = np.unwrap(ph)
+    phase_at_peak = float(np.interp(peaks[-1], t, unwrapped))
+    earth = (phase_at_peak + bias * (float(t_update) - peaks[-1])) % (2 * math.pi)
+    return EsmBias(peaks, sig, period, sp, bias, 2 * math.pi * sp / period**2, earth, float(peaks[-1]))

@@ -1,0 +1,227 @@
+"""Antenna signal strength against pointing: the mirror-symmetry fit of seed 003 §3.3 and the
+boresight calibration of §3.1 / §5.2 (public through :mod:`fcp.algorithms.contingency`).
+
+Signal strengths are in dB (the ground station's AGC reading); angles in rad.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from fcp.algorithms.errors import AlgorithmInputError
+
+#: u of the uniformly illuminated circular aperture where (2 J1(u) / u)^2 = 1/2.
+_AIRY_HALF_POWER_U = 1.616339948
+
+
+def beam_loss_db(offset, half_power_angle, pattern="gaussian"):
+    """Gain loss (dB, >= 0) at ``offset`` rad from the boresight of a rotationally symmetric beam.
+
+    ``gaussian``: ``3 (offset / half_power_angle)^2`` (a Gaussian main lobe, parabolic in dB);
+    ``airy``: ``-10 log10((2 J1(u) / u)^2)`` with ``u = 1.6163 offset / half_power_angle`` (uniform
+    circular aperture, side lobes and nulls).  Both lose 3 dB at the half-power (3 dB half cone)
+    angle, 0.5 deg for the Mars Express X-band HGA (seed 003 §2).
+    """
+    d = np.asarray(offset, dtype=float)
+    h = float(half_power_angle)
+    if not h > 0:
+        raise AlgorithmInputError(f"half_power_angle: expected > 0, got {h}")
+    if pattern == "gaussian":
+        return 3.0 * (d / h) ** 2
+    if pattern == "airy":
+        from scipy.special import j1
+
+        u = _AIRY_HALF_POWER_U * np.abs(d) / h
+        safe = np.where(u > 1e-12, u, 1.0)
+        g = np.where(u > 1e-12, (2.0 * j1(safe) / safe) ** 2, 1.0)
+        return -10.0 * np.log10(np.maximum(g, 1e-30))
+    raise AlgorithmInputError(f"pattern: expected 'gaussian' or 'airy', got {pattern!r}")
+
+
+@dataclass(frozen=True)
+class SymmetryFit:
+    """Symmetry axis of a signal-strength curve (seed 003 §3.3)."""
+
+    center: float  # the excursion (rad, or s for ESM peaks) of the mirror axis
+    sigma: float  # its 1-sigma uncertainty
+    used: int  # samples with a counterpart of equal strength on the other branch
+    total: int  # samples given
+    iterations: int
+
+
+def _inverse_branch(e: np.ndarray, s: np.ndarray, outward: np.ndarray):
+    """Monotone excursion-of-signal on one branch: isotonic regression of the signal against the
+    distance from the axis (no other shape assumed), returned as (levels ascending, excursions)."""
+    from scipy.optimize import isotonic_regression
+
+    order = np.argsort(outward)
+    fit = isotonic_regression(s[order], increasing=False)
+    levels, blocks = fit.x, fit.blocks
+    lv, ex = [], []
+    for k0, k1 in zip(blocks[:-1], blocks[1:]):
+        lv.append(levels[k0])
+        ex.append(float(np.mean(e[order][k0:k1])))
+    lv, ex = np.array(lv[::-1]), np.array(ex[::-1])  # ascending signal = towards the axis
+    keep = np.concatenate([[True], np.diff(lv) > 0])
+    return lv[keep], ex[keep]
+
+
+_JACKKNIFE_GROUPS = 10
+
+
+def _iterate(e, s, c, min_counterparts, what, max_iterations):
+    span = float(np.ptp(e))
+    for iteration in range(1, max_iterations + 1):
+        left, right = e < c, e > c
+        if left.sum() < 3 or right.sum() < 3:
+            raise AlgorithmInputError(
+                f"{what}: the signal strength peaks at the edge of the excursion ({c:+.6g}, range {e.min():+.6g} to "
+                f"{e.max():+.6g}), so the other branch is missing: the slew does not cross the Earth direction; "
+                "enlarge the amplitude or re-centre the slew")
+        lv_r, ex_r = _inverse_branch(e[right], s[right], e[right] - c)
+        lv_l, ex_l = _inverse_branch(e[left], s[left], c - e[left])
+        centers = []
+        for side, (lv, ex) in ((left, (lv_r, ex_r)), (right, (lv_l, ex_l))):
+            if lv.size < 2:
+                continue
+            si = s[side]
+            ok = (si >= lv[0]) & (si <= lv[-1])
+            centers.append(0.5 * (e[side][ok] + np.interp(si[ok], lv, ex)))
+        ci = np.concatenate(centers) if centers else np.array([])
+        if ci.size < min_counterparts:
+            raise AlgorithmInputError(
+                f"{what}: only {ci.size} of {e.size} samples have a counterpart of equal signal strength on the other "
+                f"branch (at least {min_counterparts} needed): the branches are not mirror images of each other "
+                "over a common range of strength; enlarge the slew so that both sides fall off, or check the "
+                "time correlation of the signal with the attitude")
+        new = float(np.mean(ci))
+        if abs(new - c) <= 1e-12 * max(span, 1.0):
+            return new, ci, iteration
+        c = new
+    return c, ci, iteration
+
+
+
+def symmetry_axis(excursion, signal, min_counterparts=10, what="slew", max_iterations=50) -> SymmetryFit:
+    """Mirror axis of the signal strength against the angular excursion (seed 003 §3.3).
+
+    No shape of the branches is assumed, only that the signal falls off monotonically on either
+    side of the axis c: each branch's signal is fitted against the distance from c by isotonic
+    regression, and a sample of one branch whose strength the other branch also reaches (its
+    *counterpart* of equal strength) gives ``c_i = (e_i + e'_i) / 2``.  Samples beyond the other
+    branch's range (the top of the peak, the far end of the longer branch) are not used.  ``c``
+    is the mean of the ``c_i``, iterated with the branches it defines until it stays put; its
+    uncertainty is the standard error of the mean.  Forth and back paths are pooled (Fig. 3, 4).
+
+    Parameters
+    ----------
+    excursion : array_like (n,)
+        Angular excursion of the boresight (rad) from estimated attitude TM (or time, for ESM).
+    signal : array_like (n,), dB
+        Signal strength at the ground station at the same instants.
+    min_counterparts : int
+        Fewest usable samples accepted.
+    what : str
+        Names the data in messages ("slew about X").
+    """
+    e = np.asarray(excursion, dtype=float)
+    s = np.asarray(signal, dtype=float)
+    if e.ndim != 1 or s.shape != e.shape:
+        raise AlgorithmInputError(f"{what}: expected excursion and signal of the same length (n,), got {e.shape} and {s.shape}")
+    if not (np.all(np.isfinite(e)) and np.all(np.isfinite(s))):
+        raise AlgorithmInputError(f"{what}: expected finite excursions and signal strengths, found NaN or infinity")
+    need = 2 * int(min_counterparts)
+    if e.size < need:
+        raise AlgorithmInputError(f"{what}: expected at least {need} samples of signal strength, got {e.size} "
+                                  "(record the whole slew, forth and back)")
+    c, ci, iteration = _iterate(e, s, float(e[np.argmax(s)]), int(min_counterparts), what, max_iterations)
+    # The c_i share the interpolated branches, so their scatter understates the error (by about
+    # 1.6 in simulation); a delete-a-group jackknife over contiguous stretches of the record
+    # accounts for that correlation (tests: the normalised errors of repeated round trips).
+    groups = np.array_split(np.arange(e.size), _JACKKNIFE_GROUPS)
+    centres = []
+    for g in groups:
+        keep = np.ones(e.size, bool)
+        keep[g] = False
+        try:
+            centres.append(_iterate(e[keep], s[keep], c, int(min_counterparts), what, max_iterations)[0])
+        except AlgorithmInputError:
+            continue
+    if len(centres) >= 3:
+        k = len(centres)
+        sigma = float(math.sqrt((k - 1) / k * np.sum((np.array(centres) - np.mean(centres)) ** 2)))
+    else:
+        sigma = float(np.std(ci, ddof=1) / math.sqrt(ci.size))
+    return SymmetryFit(c, sigma, int(ci.size), int(e.size), iteration)
+
+
+@dataclass(frozen=True)
+class BoresightCalibration:
+    boresight: np.ndarray  # (3,) true electrical boresight, HGA frame
+    x: float  # rad, its angle in the x/z plane
+    y: float  # rad, in the y/z plane
+    sigma_x: float  # rad
+    sigma_y: float  # rad
+    separation: float  # rad from the nominal boresight +Z
+    half_power_angle: float  # rad, fitted 3 dB half cone
+    peak_db: float
+    rms_db: float  # residual
+    used: int
+
+
+def boresight_calibration(earth_directions, signal, pattern="gaussian", depth_db=12.0) -> BoresightCalibration:
+    """Electrical boresight in the HGA frame from a raster or spiral scan (seed 003 §3.1, §5.2).
+
+    The signal at each hold point (raster) or sample (spiral) is fitted to a rotationally symmetric
+    pattern about the unknown boresight, ``peak - beam_loss_db(angle(b, e_i), h, pattern)``, by
+    scipy least squares over the boresight angles x, y, the peak and the half-power angle h.  Only
+    samples within ``depth_db`` of the strongest are used (the main lobe; beyond it the ground
+    station sees side lobes and noise).
+
+    Parameters
+    ----------
+    earth_directions : array_like (n, 3)
+        Earth direction in the HGA frame at each sample (estimated attitude with the STR, and
+        the ephemerides: errors negligible, Eq. 2).
+    signal : array_like (n,), dB
+    pattern : "gaussian" or "airy"
+    """
+    from scipy.optimize import least_squares
+
+    from fcp.algorithms.contingency import angles_from_direction, direction_from_angles
+
+    d = np.asarray(earth_directions, dtype=float)
+    s = np.asarray(signal, dtype=float)
+    if d.ndim != 2 or d.shape[1] != 3 or s.shape != (d.shape[0],):
+        raise AlgorithmInputError(f"scan: expected earth_directions (n, 3) and signal (n,), got {d.shape} and {s.shape}")
+    if not (np.all(np.isfinite(d)) and np.all(np.isfinite(s))):
+        raise AlgorithmInputError("scan: expected finite directions and signal strengths, found NaN or infinity")
+    d = d / np.linalg.norm(d, axis=1, keepdims=True)
+    use = s >= s.max() - float(depth_db)
+    if use.sum() < 8:
+        raise AlgorithmInputError(f"scan: expected at least 8 samples within {depth_db:g} dB of the strongest, got "
+                                  f"{int(use.sum())} (scan a finer grid around the nominal boresight)")
+    du, su = d[use], s[use]
+    x0, y0 = angles_from_direction(d[np.argmax(s)])
+    off0 = np.arctan2(np.linalg.norm(np.cross(du, d[np.argmax(s)]), axis=1), du @ d[np.argmax(s)])
+    spread = max(float(np.max(off0)), 1e-4)
+    h0 = spread * math.sqrt(3.0 / max(float(s.max() - su.min()), 1.0))
+
+    def residual(p):
+        b = direction_from_angles(p[0], p[1])
+        off = np.arctan2(np.linalg.norm(np.cross(du, b), axis=1), du @ b)
+        return su - (p[2] - beam_loss_db(off, math.exp(p[3]), pattern))
+
+    fit = least_squares(residual, [x0, y0, float(s.max()), math.log(h0)], method="lm", x_scale="jac")
+    n, k = su.size, 4
+    rms = float(np.sqrt(np.sum(fit.fun**2) / max(n - k, 1)))
+    try:
+        cov = np.linalg.inv(fit.jac.T @ fit.jac) * rms**2
+    except np.linalg.LinAlgError:
+        raise AlgorithmInputError("scan: the samples do not constrain the boresight (all on one line?): scan both axes")
+    b = direction_from_angles(fit.x[0], fit.x[1])
+    return BoresightCalibration(b, float(fit.x[0]), float(fit.x[1]), float(math.sqrt(cov[0, 0])),
+                                float(math.sqrt(cov[1, 1])), float(math.atan2(math.hypot(b[0], b[1]), b[2])),
+                                float(math.exp(fit.x[3])), float(fit.x[2]), rms, int(n))
