@@ -24,11 +24,19 @@ def ground_station_signal(q_true, boresight, earth_direction, half_power_angle, 
     boresight (3,) in the HGA = S/C frame and the S/C-to-Earth direction (3,) J2000 (or (n, 3)).
     ``floor_db``: the receiver noise floor, added in power."""
     q = np.atleast_2d(np.asarray(q_true, dtype=float))
-    b = np.asarray(boresight, dtype=float)
-    b = b / np.linalg.norm(b)
     e = np.asarray(earth_direction, dtype=float)
     e = e / np.linalg.norm(e, axis=-1, keepdims=True)
     e_sc = np.einsum("nji,nj->ni", to_matrix(q), np.broadcast_to(e, (q.shape[0], 3)))
+    return signal_from_directions(e_sc, boresight, half_power_angle, peak_db, noise_db, pattern, rng, floor_db)
+
+
+def signal_from_directions(earth_sc, boresight, half_power_angle, peak_db=-120.0, noise_db=0.0, pattern="gaussian",
+                           rng=None, floor_db=None) -> np.ndarray:
+    """:func:`ground_station_signal` from the Earth directions (n, 3) in the HGA frame."""
+    e_sc = np.atleast_2d(np.asarray(earth_sc, dtype=float))
+    e_sc = e_sc / np.linalg.norm(e_sc, axis=1, keepdims=True)
+    b = np.asarray(boresight, dtype=float)
+    b = b / np.linalg.norm(b)
     off = np.arctan2(np.linalg.norm(np.cross(e_sc, b), axis=1), e_sc @ b)
     s = peak_db - beam_loss_db(off, half_power_angle, pattern)
     if floor_db is not None:
@@ -86,7 +94,8 @@ def simulate_blinding_tm(q_nominal, earth_direction, sun_direction, boresight, d
     px = hga_slew_profile(q0, [1.0, 0.0, 0.0], amplitude, slew_duration, dt)
     py = hga_slew_profile(q0, [0.0, 1.0, 0.0], amplitude, slew_duration, dt)
     n_gap, n_hold = int(round(gap / dt)), int(round(hold / dt))
-    cmd = np.concatenate([px.quaternions, np.tile(q0, (n_gap, 1)), py.quaternions, np.tile(q0, (n_hold, 1))])
+    # the X slew ends at slew_duration, the Y slew starts at slew_duration + gap (both on the dt grid)
+    cmd = np.concatenate([px.quaternions, np.tile(q0, (n_gap - 1, 1)), py.quaternions, np.tile(q0, (n_hold, 1))])
     n = cmd.shape[0]
     obt = float(t_start) + dt * np.arange(n)
     q_est = qmul(cmd, _small_rotations(rng, n, control_noise / math.sqrt(3.0)))

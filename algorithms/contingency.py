@@ -37,7 +37,8 @@ __all__ = ["SAS_PYRAMID_ANGLE", "residual_gyro_bias", "direction_from_angles", "
            "SymmetryFit", "symmetry_axis", "BoresightCalibration", "boresight_calibration", "beam_loss_db",
            "sas_normalised_difference", "sas_sun_angle", "sas_calibration", "sas_calibrated_angle",
            "AttitudeSolution", "self_consistent_attitude", "hga_slew_profile", "SlewProfile",
-           "bias_update", "BiasUpdate", "esm_peak_times", "esm_gyro_bias", "EsmBias"]
+           "bias_update", "BiasUpdate", "esm_peak_times", "esm_gyro_bias", "esm_gyro_bias_uniform", "EsmBias",
+           "earth_direction_in_sc"]
 
 #: Pyramid angle alpha of the SAS tetrahedron of Mars Express, Venus Express and Rosetta (§4.1).
 SAS_PYRAMID_ANGLE = math.radians(22.0)
@@ -380,7 +381,7 @@ def _sas_angles(sun_sas: np.ndarray) -> tuple[float, float]:
 
 
 def self_consistent_attitude(x_det, y_det, boresight, q_estimated, earth_direction, sun_direction, theta_y,
-                             sas_to_sc, elapsed, min_separation=math.radians(10.0)) -> AttitudeSolution:
+                             sas_to_sc, elapsed, min_separation=math.radians(10.0), q_reference=None) -> AttitudeSolution:
     """True attitude from x_det, y_det and the measured SAS angle theta_y (seed 003 §4.3).
 
     x_det, y_det are measured along the estimated frame's axes, which turn with the unknown drift
@@ -410,6 +411,11 @@ def self_consistent_attitude(x_det, y_det, boresight, q_estimated, earth_directi
         Columns: the SAS axes in the S/C frame.
     elapsed : float, s
         Time since the gyro bias was frozen, for Eq. 1.
+    q_reference : array_like (4,), optional
+        The attitude the slews' excursions were measured from (``q_reference`` of
+        :func:`earth_direction_from_slews`); default ``q_estimated``.  Give it when the estimated
+        attitude at the SAS reading carries a control error of its own: x_det, y_det locate the
+        boresight relative to the Earth direction *in the reference attitude*.
     """
     b = _unit("boresight", boresight)
     r_est = to_matrix(_finite("q_estimated", q_estimated, (4,)))
@@ -426,7 +432,8 @@ def self_consistent_attitude(x_det, y_det, boresight, q_estimated, earth_directi
             f"(expected at least {math.degrees(min_separation):.0f} deg from 0 and 180 deg); the rotation cannot be "
             "determined from the SAS at this date")
     e_e, s_e = r_est.T @ e_j, r_est.T @ s_j
-    ex, ey = angles_from_direction(e_e)
+    r_ref = r_est if q_reference is None else to_matrix(_finite("q_reference", q_reference, (4,)))
+    ex, ey = angles_from_direction(r_ref.T @ e_j)
     b_e = direction_from_angles(ex - float(x_det), ey - float(y_det))
     base = _minimal_rotation(b, b_e)
 
@@ -536,7 +543,7 @@ def esm_peak_times(times, signal, commanded_period, depth_db=15.0, min_counterpa
             if interior:
                 try:
                     fit = symmetry_axis(t[near], s[near], min_counterparts=min_counterparts,
-                                        what=f"ESM peak near t = {t[i]:.0f} s")
+                                        what=f"ESM peak near t = {t[i]:.0f} s", unit="s")
                 except AlgorithmInputError:
                     fit = None
                 if fit is not None and (not peaks or fit.center - peaks[-1] > p / 2):
@@ -577,3 +584,13 @@ def esm_gyro_bias(times, signal, phase, commanded_period, t_update, depth_db=15.
     phase_at_peak = float(np.interp(peaks[-1], t, unwrapped))
     earth = (phase_at_peak + bias * (float(t_update) - peaks[-1])) % (2 * math.pi)
     return EsmBias(peaks, sig, period, sp, bias, 2 * math.pi * sp / period**2, earth, float(peaks[-1]))
+
+
+def esm_gyro_bias_uniform(t_start, sample_period, signal, phase, commanded_period, t_update,
+                          depth_db=15.0) -> EsmBias:
+    """:func:`esm_gyro_bias` for a TM window without gaps: sample times ``t_start + k sample_period``."""
+    s = _finite("signal", signal, (None,))
+    dt = float(_finite("sample_period", sample_period, ()))
+    if dt <= 0:
+        raise AlgorithmInputError(f"sample_period: expected > 0, got {dt} s")
+    return esm_gyro_bias(float(t_start) + dt * np.arange(s.size), s, phase, commanded_period, t_update, depth_db)

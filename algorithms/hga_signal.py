@@ -71,15 +71,19 @@ def _inverse_branch(e: np.ndarray, s: np.ndarray, outward: np.ndarray):
 _JACKKNIFE_GROUPS = 10
 
 
-def _iterate(e, s, c, min_counterparts, what, max_iterations):
+def _fmt(x: float, unit: str) -> str:
+    return f"{math.degrees(x):+.4f} deg" if unit == "rad" else f"{x:+.6g} {unit}"
+
+
+def _iterate(e, s, c, min_counterparts, what, max_iterations, unit="rad"):
     span = float(np.ptp(e))
     for iteration in range(1, max_iterations + 1):
         left, right = e < c, e > c
         if left.sum() < 3 or right.sum() < 3:
             raise AlgorithmInputError(
-                f"{what}: the signal strength peaks at the edge of the excursion ({c:+.6g}, range {e.min():+.6g} to "
-                f"{e.max():+.6g}), so the other branch is missing: the slew does not cross the Earth direction; "
-                "enlarge the amplitude or re-centre the slew")
+                f"{what}: the signal strength peaks at the edge of the excursion ({_fmt(c, unit)}, range "
+                f"{_fmt(e.min(), unit)} to {_fmt(e.max(), unit)}), so the other branch is missing: the slew does not "
+                "cross the Earth direction; enlarge the amplitude or re-centre the slew")
         lv_r, ex_r = _inverse_branch(e[right], s[right], e[right] - c)
         lv_l, ex_l = _inverse_branch(e[left], s[left], c - e[left])
         centers = []
@@ -104,7 +108,7 @@ def _iterate(e, s, c, min_counterparts, what, max_iterations):
 
 
 
-def symmetry_axis(excursion, signal, min_counterparts=10, what="slew", max_iterations=50) -> SymmetryFit:
+def symmetry_axis(excursion, signal, min_counterparts=10, what="slew", max_iterations=50, unit="rad") -> SymmetryFit:
     """Mirror axis of the signal strength against the angular excursion (seed 003 §3.3).
 
     No shape of the branches is assumed, only that the signal falls off monotonically on either
@@ -125,6 +129,8 @@ def symmetry_axis(excursion, signal, min_counterparts=10, what="slew", max_itera
         Fewest usable samples accepted.
     what : str
         Names the data in messages ("slew about X").
+    unit : str
+        Unit of the excursion, for messages ("rad" is shown in deg; "s" for ESM peak times).
     """
     e = np.asarray(excursion, dtype=float)
     s = np.asarray(signal, dtype=float)
@@ -136,7 +142,7 @@ def symmetry_axis(excursion, signal, min_counterparts=10, what="slew", max_itera
     if e.size < need:
         raise AlgorithmInputError(f"{what}: expected at least {need} samples of signal strength, got {e.size} "
                                   "(record the whole slew, forth and back)")
-    c, ci, iteration = _iterate(e, s, float(e[np.argmax(s)]), int(min_counterparts), what, max_iterations)
+    c, ci, iteration = _iterate(e, s, float(e[np.argmax(s)]), int(min_counterparts), what, max_iterations, unit)
     # The c_i share the interpolated branches, so their scatter understates the error (by about
     # 1.6 in simulation); a delete-a-group jackknife over contiguous stretches of the record
     # accounts for that correlation (tests: the normalised errors of repeated round trips).
@@ -146,7 +152,7 @@ def symmetry_axis(excursion, signal, min_counterparts=10, what="slew", max_itera
         keep = np.ones(e.size, bool)
         keep[g] = False
         try:
-            centres.append(_iterate(e[keep], s[keep], c, int(min_counterparts), what, max_iterations)[0])
+            centres.append(_iterate(e[keep], s[keep], c, int(min_counterparts), what, max_iterations, unit)[0])
         except AlgorithmInputError:
             continue
     if len(centres) >= 3:

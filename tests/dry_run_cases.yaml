@@ -140,3 +140,8 @@ FCP-AC0300:
 FCP-AC0640:
   plus_z_all_thrusters: {thrust_direction: "0,0,1", map_step: "5"}
   tilted_only_y: {thrust_direction: "0,1,0", use_z_thrusters: "false", map_step: "5"}
+# ---- issue 12: star tracker blinding contingencies (seed 003) ----
+FCP-MX0100:
+  drift_23h: {t_slew_x: "200000", t_upload: "190000", t_frozen: "117200"}
+FCP-AC0512:
+  esm_2h_peaks: {t_period_change: "100000", t_window: "110000", t_update: "140000"}

@@ -120,3 +120,12 @@ def test_help_shows_every_command_summary_whole(invoke):
     for name, command in cli.commands.items():
         summary = " ".join(inspect.getdoc(command.callback).split("\n\n")[0].split())
         assert f"{name} {summary}" in text, name
+
+# star tracker blinding contingencies (seed 003), issue 12
+SIMULATOR_ARGUMENTS.update({
+    "blinding_simulator.slews_tm": {"q_nominal": [1.0, 0, 0, 0], "earth_direction": [0, 0, 1.0],
+                                    "sun_direction": [0.6, 0, 0.8], "boresight": [0, 0, 1.0],
+                                    "drift": [0.001, 0.0, 0.002], "sas_to_sc": [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]],
+                                    "slew_duration": 200.0},
+    "blinding_simulator.esm_tm": {"duration": 7200.0},
+})

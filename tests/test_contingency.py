@@ -43,7 +43,8 @@ def _geometry(separation=38.0 * DEG):
 def _slews(tm, samples_per_slew=181, gap=60):
     q = np.column_stack([tm[f"q{i}"] for i in range(4)])
     n = samples_per_slew
-    return (q[:n], tm["agc"][:n]), (q[n + gap: 2 * n + gap], tm["agc"][n + gap: 2 * n + gap])
+    y0 = n - 1 + gap  # the Y slew starts `gap` samples after the last sample of the X slew
+    return (q[:n], tm["agc"][:n]), (q[y0: y0 + n], tm["agc"][y0: y0 + n])
 
 
 def _truth_det(q_nominal, drift, boresight):
@@ -198,7 +199,9 @@ def test_too_few_samples_are_refused():
 
 def _scan_directions(points):
     """Earth direction in the HGA frame when the nominal boresight is moved to (x, y)."""
-    return np.array([c.direction_from_angles(-x, -y) for x, y in points])
+    p = np.asarray(points, dtype=float)
+    d = np.column_stack([-np.tan(p[:, 0]), -np.tan(p[:, 1]), np.ones(len(p))])
+    return d / np.linalg.norm(d, axis=1, keepdims=True)
 
 
 def test_raster_scan_of_the_seed_recovers_the_mars_express_boresight():
@@ -210,9 +213,11 @@ def test_raster_scan_of_the_seed_recovers_the_mars_express_boresight():
     assert len(points) == 94 and all(x and y for x, y in points[30:])
     d = _scan_directions(points)
     truth = SEED_BORESIGHT / np.linalg.norm(SEED_BORESIGHT)
-    q = np.array([mat2qua(c._minimal_rotation(np.array([0, 0, 1.0]), v).T) for v in d])  # any attitude that sees d
+    q = np.array([mat2qua(c._minimal_rotation(np.array([0, 0, 1.0]), v).T) for v in d])  # an attitude that sees d
     signal = sim.ground_station_signal(q, truth, [0, 0, 1.0], BEAM, noise_db=0.05, rng=np.random.default_rng(1),
                                        pattern="airy")
+    np.testing.assert_allclose(sim.signal_from_directions(d, truth, BEAM, pattern="airy"),
+                               sim.ground_station_signal(q, truth, [0, 0, 1.0], BEAM, pattern="airy"), atol=1e-9)
     cal = c.boresight_calibration(d, signal, pattern="airy")
     assert math.acos(float(np.clip(cal.boresight @ truth, -1, 1))) < 2 * MDEG  # 1/250 of the beam
     assert cal.half_power_angle == pytest.approx(BEAM, rel=0.02)
@@ -225,8 +230,7 @@ def test_spiral_scan_of_venus_express_recovers_a_0_44_deg_offset():
     r, phi = 1.2 * DEG * t, 2 * np.pi * 12 * t
     d = _scan_directions(np.column_stack([r * np.cos(phi), r * np.sin(phi)]))
     truth = c.direction_from_angles(0.35 * DEG, -0.2667 * DEG)
-    q = np.array([mat2qua(c._minimal_rotation(np.array([0, 0, 1.0]), v).T) for v in d[::1]])
-    signal = sim.ground_station_signal(q, truth, [0, 0, 1.0], 0.6 * DEG, noise_db=0.1, rng=np.random.default_rng(2))
+    signal = sim.signal_from_directions(d, truth, 0.6 * DEG, noise_db=0.1, rng=np.random.default_rng(2))
     cal = c.boresight_calibration(d, signal)
     assert math.degrees(cal.separation) == pytest.approx(0.44, abs=0.002)
     assert math.acos(float(np.clip(cal.boresight @ truth, -1, 1))) < 1 * MDEG
@@ -317,12 +321,14 @@ def test_self_consistent_attitude_recovers_the_drift_and_the_bias():
     fit = c.earth_direction_from_slews(qx, sx, qy, sy, b, q_nominal)
     theta_y = c.sas_sun_angle(tm["sas_yp"][-1], tm["sas_ym"][-1])
     q_est = np.array([tm[f"q{i}"][-1] for i in range(4)])
-    sol = c.self_consistent_attitude(fit.x_det, fit.y_det, b, q_est, earth, sun, theta_y, sas, 23 * HOUR)
-    np.testing.assert_allclose(sol.drift_axis * sol.drift_angle, DRIFT, atol=3 * MDEG)
+    sol = c.self_consistent_attitude(fit.x_det, fit.y_det, b, q_est, earth, sun, theta_y, sas, 23 * HOUR,
+                                     q_reference=q_nominal)
+    # x_det, y_det within ~1 mdeg, theta_y exact here (no SAS noise): the drift within 2 mdeg
+    np.testing.assert_allclose(sol.drift_axis * sol.drift_angle, DRIFT, atol=2 * MDEG)
     np.testing.assert_allclose(sol.residual_bias, DRIFT / (23 * HOUR), atol=3 * MDEG / (23 * HOUR))
     # self-consistency (§4.3): the rotation about the Earth direction is the generating rotation about Z
     assert sol.rotation_about_earth == pytest.approx(sol.z_rotation, abs=0.01 * DEG)
-    assert sol.z_rotation == pytest.approx(DRIFT[2], abs=3 * MDEG)
+    assert sol.z_rotation == pytest.approx(DRIFT[2], abs=2 * MDEG)
     assert math.degrees(sol.separation) == pytest.approx(38.0, abs=1e-9)
     assert sol.amplification == pytest.approx(1 / math.sin(38 * DEG), rel=1e-12)  # 1.62
 

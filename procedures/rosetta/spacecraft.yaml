@@ -574,3 +574,45 @@ data:
       unit: s
       source: seed 000 §11.2.1 (on-board software sampling period)
       description: IMP_SWR sampling period Delta T of the size-effect correction
+  # --- Earth Strobing Mode recovery (seed 003 §6), issue 12 ---
+  earth_strobing_mode:
+    initial_period:
+      value: 6
+      unit: h
+      source: seed 003 §6 (the S/C starts to rotate around the Sun line with a revolution period of 6 hours)
+      description: Revolution period about the Sun line at the ESM entry
+    fast_period:
+      value: 2
+      unit: h
+      source: seed 003 §6 (the ground can change the rotation period to 2 hours)
+      description: Revolution period commanded for the peak timing
+    sample_period:
+      value: 10
+      unit: s
+      representative: true
+      source: representative (the 10 s of the Mars Express ground station record, seed 003 §3.1)
+      description: Sampling period of the MGA signal strength and of the phase TM
+    mga_half_power_angle:
+      value: 5
+      unit: deg
+      representative: true
+      source: representative (MGA 3 dB half cone)
+      description: 3 dB half cone of the MGA
+    peak_depth:
+      value: 15
+      unit: "1"
+      representative: true
+      source: representative (dB below each peak used to time it; below, the ground station sees noise)
+      description: Depth of the signal used for the peak timing (dB)
+    bias_sigma_max:
+      value: 0.05
+      unit: deg/h
+      representative: true
+      source: representative
+      description: Largest accepted 1-sigma uncertainty of the bias about the Sun line
+    bias_max:
+      value: 5
+      unit: deg/h
+      representative: true
+      source: representative
+      description: Largest plausible residual bias about the Sun line

@@ -938,3 +938,51 @@ commands:
         min: 0.0
         max: 500.0
         range_source: representative (positive by definition)
+  # --- Earth Strobing Mode recovery (seed 003 §6), issue 12: names, ids and encodings representative ---
+  ESM.set_rotation_period:
+    id: ZAE00001
+    representative: true
+    description: Set the ESM revolution period about the Sun line and the control gain set
+    source: seed 003 §6 (period change to 2 hours with appropriate control gains); name, id and encodings representative
+    parameters:
+      - name: period
+        description: Revolution period about the Sun line
+        type: float
+        unit: s
+        encoding: mil1750a32
+        min: 600.0
+        max: 86400.0
+        range_source: representative
+      - name: gain_set
+        description: Control gain set (tight for the 2 h period)
+        type: enum
+        encoding: enum8
+        values: {nominal: 0, tight: 1}
+  ESM.set_gyro_bias_sun_line:
+    id: ZAE00002
+    representative: true
+    description: Set the gyro bias about the Sun line used by the ESM phase integration (on-board rate = measured - bias)
+    source: seed 003 §6 (the gyro bias can be updated); name, id and encodings representative
+    parameters:
+      - name: bias
+        description: Gyro bias about the Sun line
+        type: float
+        unit: rad/s
+        encoding: mil1750a32
+        min: -1.0e-4
+        max: 1.0e-4
+        range_source: representative (about 20 deg/h)
+  ESM.stop_rotation_at_phase:
+    id: ZAE00003
+    representative: true
+    description: Stop the rotation about the Sun line when the guidance phase angle reaches the given value
+    source: seed 003 §6 (the rotation can be stopped when it reaches the Earth phase angle); name, id and encodings representative
+    parameters:
+      - name: phase
+        description: Guidance phase angle at which the rotation stops (the Earth's)
+        type: float
+        unit: rad
+        encoding: mil1750a32
+        min: 0.0
+        max: 6.2832
+        range_source: representative ([0, 2 pi))

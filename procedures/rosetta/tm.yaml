@@ -131,3 +131,18 @@ mnemonics:
     tc_history: accepted
     representative: true
     source: representative (PUS service 1 acceptance report; mnemonic chosen for fcp)
+  # --- Earth Strobing Mode recovery (seed 003 §6), issue 12 ---
+  GS_MGA_AGC:
+    description: Ground station signal strength of the MGA carrier (AGC, dBm as a number), time-correlated with OBT
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 003 §6, signal strength recorded at the ground station)
+  NACE0PHA:
+    description: ESM guidance phase angle about the Sun line, integrated on board from the gyro rates, [0, 2 pi)
+    unit: rad
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 003 §6, the phase angle the AOCMS integrates)
