@@ -68,7 +68,7 @@ def _inverse_branch(e: np.ndarray, s: np.ndarray, outward: np.ndarray):
     return lv[keep], ex[keep]
 
 
-_JACKKNIFE_GROUPS = 10
+_JACKKNIFE_GROUPS = 20
 
 
 def _fmt(x: float, unit: str) -> str:
@@ -86,21 +86,30 @@ def _iterate(e, s, c, min_counterparts, what, max_iterations, unit="rad"):
                 "cross the Earth direction; enlarge the amplitude or re-centre the slew")
         lv_r, ex_r = _inverse_branch(e[right], s[right], e[right] - c)
         lv_l, ex_l = _inverse_branch(e[left], s[left], c - e[left])
-        centers = []
+        centers, weights = [], []
         for side, (lv, ex) in ((left, (lv_r, ex_r)), (right, (lv_l, ex_l))):
             if lv.size < 2:
                 continue
             si = s[side]
             ok = (si >= lv[0]) & (si <= lv[-1])
-            centers.append(0.5 * (e[side][ok] + np.interp(si[ok], lv, ex)))
+            counterpart = np.interp(si[ok], lv, ex)
+            centers.append(0.5 * (e[side][ok] + counterpart))
+            # inverse-variance weights: the signal noise moves a counterpart by noise / slope, so the
+            # flat top of the peak weighs little; the slope of the other branch is taken over a
+            # tenth of its extent (no shape assumed beyond the monotone fall-off)
+            order = np.argsort(ex)
+            h = max(float(np.ptp(ex)) / 10.0, 1e-300)
+            slope = (np.interp(counterpart + h, ex[order], lv[order]) - np.interp(counterpart - h, ex[order], lv[order])) / (2 * h)
+            weights.append(slope**2)
         ci = np.concatenate(centers) if centers else np.array([])
+        wi = np.concatenate(weights) if weights else np.array([])
         if ci.size < min_counterparts:
             raise AlgorithmInputError(
                 f"{what}: only {ci.size} of {e.size} samples have a counterpart of equal signal strength on the other "
                 f"branch (at least {min_counterparts} needed): the branches are not mirror images of each other "
                 "over a common range of strength; enlarge the slew so that both sides fall off, or check the "
                 "time correlation of the signal with the attitude")
-        new = float(np.mean(ci))
+        new = float(np.average(ci, weights=wi)) if np.sum(wi) > 0 else float(np.mean(ci))
         if abs(new - c) <= 1e-12 * max(span, 1.0):
             return new, ci, iteration
         c = new
@@ -116,8 +125,11 @@ def symmetry_axis(excursion, signal, min_counterparts=10, what="slew", max_itera
     regression, and a sample of one branch whose strength the other branch also reaches (its
     *counterpart* of equal strength) gives ``c_i = (e_i + e'_i) / 2``.  Samples beyond the other
     branch's range (the top of the peak, the far end of the longer branch) are not used.  ``c``
-    is the mean of the ``c_i``, iterated with the branches it defines until it stays put; its
-    uncertainty is the standard error of the mean.  Forth and back paths are pooled (Fig. 3, 4).
+    is the mean of the ``c_i`` weighted by the squared slope of the other branch there (the
+    inverse variance that the signal noise gives them), iterated with the branches it defines
+    until it stays put; its uncertainty is a delete-a-group jackknife (the ``c_i`` share the
+    interpolated branches, so their scatter alone understates it).  Forth and back paths are
+    pooled (Fig. 3, 4).
 
     Parameters
     ----------

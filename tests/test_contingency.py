@@ -389,3 +389,40 @@ def test_esm_too_short_a_record_is_refused():
     with pytest.raises(AlgorithmInputError, match=r"^ESM: expected at least 3 signal peaks to time the period, found 1 "
                                                    r"in 8640 s of signal \(record at least 21600 s at the commanded period\)$"):
         c.esm_gyro_bias(tm["obt"], tm["mga_agc"], tm["phase"], 7200.0, t_update=9000.0)
+
+
+def test_estimated_not_commanded_attitude_rules_out_the_control_error():
+    # §3.2: the forth and back paths differ by the control error (6 mdeg); the excursion taken from
+    # the estimated attitude TM removes it, the commanded one leaves it in the fit
+    q_nominal, earth, sun, sas = _geometry()
+    b = SEED_BORESIGHT / np.linalg.norm(SEED_BORESIGHT)
+    tm = sim.simulate_blinding_tm(q_nominal, earth, sun, b, DRIFT, sas, noise_db=0.01, control_noise=0.006 * DEG, seed=6)
+    (qx, sx), (qy, sy) = _slews(tm)
+    estimated = c.earth_direction_from_slews(qx, sx, qy, sy, b, q_nominal)
+    cmd_x = c.hga_slew_profile(q_nominal, [1.0, 0, 0], 1.0 * DEG, 1800.0, 10.0).quaternions
+    cmd_y = c.hga_slew_profile(q_nominal, [0, 1.0, 0], 1.0 * DEG, 1800.0, 10.0).quaternions
+    commanded = c.earth_direction_from_slews(cmd_x, sx, cmd_y, sy, b, q_nominal)
+    assert commanded.sigma_x > 3 * estimated.sigma_x and commanded.sigma_y > 3 * estimated.sigma_y
+    x_true, y_true = _truth_det(q_nominal, DRIFT, b)
+    assert abs(estimated.x_det - x_true) < 4 * estimated.sigma_x
+
+
+def test_sas_zenith_tilted_14_5_deg_out_of_the_sun_plane_gives_the_nominal_theta_y():
+    # §4.1: the SAS zenith is tilted by 14.5 deg out of the plane the Sun is nominally in; with the
+    # SAS x axis in that plane every Sun position of the plane has theta_y = -14.5 deg, the seed's
+    # nominal -14.6 deg (§4.2) within 0.1 deg
+    tilt = 14.5 * DEG
+    sas = to_matrix(from_axis_angle([-1.0, 0.0, 0.0], tilt))  # SAS axes in a frame whose x/z plane holds the Sun
+    for theta_x in (0.0, 20.0, 34.0):
+        sun = np.array([math.sin(theta_x * DEG), 0.0, math.cos(theta_x * DEG)])
+        v = sim.sas_currents(sun, sas)[0]
+        assert math.degrees(c.sas_sun_angle(v[2], v[3])) == pytest.approx(-14.5, abs=1e-9)
+    assert abs(-14.5 - -14.6) <= 0.1 + 1e-12
+
+
+def test_seed_2_off_pointing_beyond_the_half_cone_after_a_day_means_hundredths_of_deg_per_hour():
+    # §2: "an absolute gyro bias of several tens of a degree per hour" would leave the 0.5 deg half
+    # cone within minutes; "after about 1 day" is 0.02 deg/h, several *hundredths* (seed slip)
+    rate = np.linalg.norm(c.residual_gyro_bias(0.5 * DEG, [1.0, 0, 0], 24 * HOUR))
+    assert math.degrees(rate) * HOUR == pytest.approx(0.0208, abs=1e-4)
+    assert 0.5 / 20.0 * 60 < 2.0  # at 20 deg/h the half cone is left in 1.5 min
