@@ -96,6 +96,9 @@ def residual_gyro_bias(drift_angle, drift_axis, elapsed) -> np.ndarray:
     ndarray, shape (3,), rad/s
         Residual bias ``b_true - b_frozen`` (add it to the on-board bias; the on-board rate is
         measured minus bias).
+
+    The seed prints the axis with a dot (``\dot e_phi``) as if it were a rate; it is the unit
+    vector of the drift axis, the rate being the division by Delta t.
     """
     angle = float(_finite("drift_angle", drift_angle, ()))
     dt = float(_finite("elapsed", elapsed, ()))
@@ -391,7 +394,10 @@ def self_consistent_attitude(x_det, y_det, boresight, q_estimated, earth_directi
     estimated frame the Earth direction ``e_E = R_est^T e`` is known and the slews give the true
     boresight there, ``b_E = direction_from_angles(x(e_E) - x_det, y(e_E) - y_det)``; the rotation
     ``delta`` (true wrt estimated) satisfies ``delta b = b_E``, i.e. ``delta = Rot(b_E, a) Rmin(b -> b_E)``,
-    and theta_y fixes the one angle ``a`` (the root nearest zero).  The manifold of §4.3 is the
+    and theta_y fixes the one angle ``a`` (the root nearest zero; the seed calls it alpha, the
+    symbol of the SAS pyramid angle of §4.1 — renamed here).  The seed's fixed point and this
+    direct solution describe the same family of attitudes: the test checks that the rotation about
+    the Earth equals the generating rotation about Z at the solution.  The manifold of §4.3 is the
     circle of Earth directions ``delta^T e_E`` that ``a`` generates, and the solution's rotation
     about Z (``z_rotation``) is the generating rotation that makes it self-consistent.
 
@@ -557,6 +563,9 @@ def esm_peak_times(times, signal, commanded_period, depth_db=15.0, min_counterpa
 
 def esm_gyro_bias(times, signal, phase, commanded_period, t_update, depth_db=15.0) -> EsmBias:
     """Gyro bias about the Sun line from the signal-peak period in ESM (seed 003 §6).
+
+    The seed has the ground "increase the rotation period to 2 hours" from the 6 h of the ESM
+    entry: it is the rate that increases (the period goes *down* to 2 h, a sharp peak every 2 h).
 
     The AOCMS holds the estimated rotation rate at ``2 pi / P_cmd``; the true rate is lower by
     the residual bias ``r = b_true - b_onboard``, so the peaks recur every ``P = 2 pi / (2 pi / P_cmd - r)``:

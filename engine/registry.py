@@ -1209,6 +1209,22 @@ ALGORITHMS.update({a.name: a for a in [
         optional=("pyramid_angle", "method"),
     ),
     Algorithm(
+        "contingency.sas_calibration", "contingency:sas_calibration",
+        "Venus Express SAS calibration: theta = c0 + c1 V_n fitted per solar aspect angle", "seed 003 §5.3",
+        inputs={"aspect_angles": Port("rad", (None,), "solar aspect angle of the S/C x axis per sample"),
+                "v_n": Port("1", (None,), "normalised current difference per sample"),
+                "theta": Port("rad", (None,), "true angle per sample (STR attitude)")},
+        outputs={"table": Port("rad", (None, 3), "aspect angle, c0, c1 per calibrated aspect angle")},
+    ),
+    Algorithm(
+        "contingency.sas_calibrated_angle", "contingency:sas_calibrated_angle",
+        "SAS angle from the per-aspect calibration, coefficients interpolated in the aspect angle", "seed 003 §5.3",
+        inputs={"v1": Port("A", (), "current of the cell facing +y"), "v2": Port("A", (), "current of the opposite cell"),
+                "aspect_angle": Port("rad", (), "current solar aspect angle"),
+                "table": Port("rad", (None, 3), "contingency.sas_calibration table")},
+        outputs={"theta": Port("rad", (), "calibrated Sun angle")},
+    ),
+    Algorithm(
         "contingency.self_consistent_attitude", "contingency:self_consistent_attitude",
         "True attitude, drift and residual bias from x_det, y_det and the SAS theta_y (rotation about the Earth "
         "solved jointly with the Earth direction)", "seed 003 §4.3",

@@ -9,7 +9,9 @@ purpose: >-
   the cone through the Earth): change the revolution period from 6 h to 2 h with tight control
   gains, time the MGA signal peaks at the ground station, derive the gyro bias about the Sun line
   from the deviation of the peak period from 2 h, update the bias and stop the rotation at the
-  Earth phase angle for a continuous link (seed 003 §6). The procedure identifier is representative.
+  Earth phase angle for a continuous link (seed 003 §6; the seed says "increase the rotation period
+  to 2 hours": from 6 h it is a decrease of the period, an increase of the rate). The procedure
+  identifier is representative.
 references:
   - seed 003 §6 (Rosetta's Earth Strobing Mode), Fig. 8
 applicability:
