@@ -97,7 +97,7 @@ def residual_gyro_bias(drift_angle, drift_axis, elapsed) -> np.ndarray:
         Residual bias ``b_true - b_frozen`` (add it to the on-board bias; the on-board rate is
         measured minus bias).
 
-    The seed prints the axis with a dot (``\dot e_phi``) as if it were a rate; it is the unit
+    The seed prints the axis with a dot over it (e_phi dot) as if it were a rate; it is the unit
     vector of the drift axis, the rate being the division by Delta t.
     """
     angle = float(_finite("drift_angle", drift_angle, ()))
@@ -203,15 +203,21 @@ def earth_direction_from_slews(q_x_slew, signal_x, q_y_slew, signal_y, boresight
         the ground station signal strength (AGC) at the same times (light time removed).
     boresight : array_like, shape (3,)
         Calibrated HGA boresight, HGA = S/C frame (seed: (-0.00205937, 0.000215615, 0.999998)).
-    q_reference : array_like, shape (4,) or (n, 4)
-        Nominal attitude the slews are made about (see :func:`slew_excursion`).
+    q_reference : array_like, shape (4,) or (n_x + n_y, 4)
+        Nominal attitude the slews are made about (see :func:`slew_excursion`): one, or one per
+        sample of the X slew then of the Y slew when the guidance moves.
     """
     b = _unit("boresight", boresight)
     qx = _finite("q_x_slew", q_x_slew, (None, 4))
     qy = _finite("q_y_slew", q_y_slew, (None, 4))
-    ref = np.asarray(q_reference, dtype=float)
-    ref_x = ref if ref.ndim == 1 else ref[: len(qx)]
-    ref_y = ref if ref.ndim == 1 else ref[len(qx): len(qx) + len(qy)] if len(ref) == len(qx) + len(qy) else ref
+    ref = _finite("q_reference", q_reference)
+    if ref.shape == (4,):
+        ref_x = ref_y = ref
+    elif ref.shape == (len(qx) + len(qy), 4):
+        ref_x, ref_y = ref[: len(qx)], ref[len(qx):]
+    else:
+        raise AlgorithmInputError(f"q_reference: expected shape (4,) or ({len(qx) + len(qy)}, 4) (one per sample of the X "
+                                  f"slew then of the Y slew), got {ref.shape}")
     fit_y = symmetry_axis(slew_excursion(qx, ref_x)[:, 1], signal_x, min_counterparts=min_counterparts,
                           what="slew about X (y excursion)")
     fit_x = symmetry_axis(slew_excursion(qy, ref_y)[:, 0], signal_y, min_counterparts=min_counterparts,
@@ -523,13 +529,15 @@ class EsmBias:
     last_peak: float  # s
 
 
-def esm_peak_times(times, signal, commanded_period, depth_db=15.0, min_counterparts=5):
+def esm_peak_times(times, signal, commanded_period, depth_db=15.0, min_counterparts=5, min_prominence_db=10.0):
     """Times of the MGA signal peaks in ESM (§6), each the symmetry axis of its peak.
 
     The MGA boresight turns on a cone about the Sun line through the Earth at a constant rate, so
     the angle to the Earth, hence the signal, is symmetric in time about each passage: the peak
     time is found by :func:`symmetry_axis` on the samples within ``depth_db`` of the peak (below,
-    the ground station sees noise) and half a commanded period of it.  Returns (times, sigmas).
+    the ground station sees noise) and half a commanded period of it.  A stretch of one commanded
+    period whose strongest sample stands less than ``min_prominence_db`` above its median holds
+    no peak (noise only).  Returns (times, sigmas).
     """
     t = _finite("times", times, (None,))
     s = _finite("signal", signal, (t.size,))
@@ -546,7 +554,7 @@ def esm_peak_times(times, signal, commanded_period, depth_db=15.0, min_counterpa
             i = np.flatnonzero(w)[np.argmax(s[w])]
             near = (np.abs(t - t[i]) <= p / 2) & (s >= s[i] - depth_db)
             interior = t[i] - t[0] > p / 4 and t[-1] - t[i] > p / 4
-            if interior:
+            if interior and s[i] - np.median(s[w]) >= min_prominence_db:
                 try:
                     fit = symmetry_axis(t[near], s[near], min_counterparts=min_counterparts,
                                         what=f"ESM peak near t = {t[i]:.0f} s", unit="s")

@@ -426,3 +426,23 @@ def test_seed_2_off_pointing_beyond_the_half_cone_after_a_day_means_hundredths_o
     rate = np.linalg.norm(c.residual_gyro_bias(0.5 * DEG, [1.0, 0, 0], 24 * HOUR))
     assert math.degrees(rate) * HOUR == pytest.approx(0.0208, abs=1e-4)
     assert 0.5 / 20.0 * 60 < 2.0  # at 20 deg/h the half cone is left in 1.5 min
+
+
+def test_esm_noise_only_stretches_give_no_peak():
+    tm = sim.simulate_esm_tm(7200.0, 0.0, duration=4 * 7200.0, first_peak=3000.0, seed=2)
+    signal = tm["mga_agc"].copy()
+    lost = (tm["obt"] > 9000) & (tm["obt"] < 12000)  # the second passage not received (station outage)
+    signal[lost] = -160.0 + np.random.default_rng(3).normal(0.0, 0.1, lost.sum())
+    peaks, _ = c.esm_peak_times(tm["obt"], signal, 7200.0)
+    np.testing.assert_allclose(peaks, [3000.0, 17400.0, 24600.0], atol=2.0)
+
+
+def test_slews_reference_per_sample_when_the_guidance_moves():
+    q_nominal, earth, sun, sas = _geometry()
+    (qx, sx), (qy, sy) = _slews(sim.simulate_blinding_tm(q_nominal, earth, sun, [0, 0, 1.0], DRIFT, sas, seed=1))
+    one = c.earth_direction_from_slews(qx, sx, qy, sy, [0, 0, 1.0], q_nominal)
+    each = c.earth_direction_from_slews(qx, sx, qy, sy, [0, 0, 1.0], np.tile(q_nominal, (len(qx) + len(qy), 1)))
+    np.testing.assert_allclose([one.x_det, one.y_det], [each.x_det, each.y_det], rtol=0, atol=1e-15)
+    with pytest.raises(AlgorithmInputError, match=r"^q_reference: expected shape \(4,\) or \(362, 4\) \(one per sample "
+                                                   r"of the X slew then of the Y slew\), got \(3, 4\)$"):
+        c.earth_direction_from_slews(qx, sx, qy, sy, [0, 0, 1.0], np.tile(q_nominal, (3, 1)))
