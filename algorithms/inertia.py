@@ -59,6 +59,10 @@ class InertiaEstimate:
         on h; biases (unmodelled momentum, inertia drift) are not in it.
     sigma_matrix : ndarray, shape (3, 3)
         ``sigma`` laid out as J.
+    diagonal_sigma_percent : ndarray, shape (3,)
+        ``100 sigma_ii / J_ii`` for J11, J22, J33 (%), to compare with the +/-3 % requirement.
+    cross_sigma : ndarray, shape (3,)
+        ``sigma`` of J12, J13, J23 (kg.m^2), to compare with the 50 kg.m^2 goal.
     times : ndarray, shape (N,)
         Time of each sample from the reference (s), at ``f_tm``; for plots.
     condition_number : float
@@ -80,6 +84,8 @@ class InertiaEstimate:
     residual_rms: np.ndarray
     sigma: np.ndarray
     sigma_matrix: np.ndarray
+    diagonal_sigma_percent: np.ndarray
+    cross_sigma: np.ndarray
     times: np.ndarray
     condition_number: float
     h: np.ndarray
@@ -240,6 +246,7 @@ def estimate_inertia(q_est, rate, h_rw, f_tm: float = 8.0) -> InertiaEstimate:
     return InertiaEstimate(
         inertia=j_to_matrix(j), j=j, residuals=residuals,
         residual_rms=np.sqrt(np.mean(residuals ** 2, axis=0)), sigma=sigma, sigma_matrix=j_to_matrix(sigma),
+        diagonal_sigma_percent=100.0 * sigma[:3] / np.abs(j[:3]), cross_sigma=sigma[3:],
         times=np.arange(n) / float(f_tm), condition_number=condition, h=rhs,
         reference_rate=w[0].copy(), excitation=excitation, samples=n)
 

@@ -433,7 +433,9 @@ def simulate_calibration_slew_tm(times, quaternions, rates, t_start: float, whee
                      arw_deg_sqrt_h=_positive("gyro_arw", gyro_arw, True), lsb_rad=_positive("gyro_lsb", gyro_lsb))
     noise = SlewNoise(gyro=gyro, gyro_factor=gyro_factor, tacho_noise_rad_s=tacho_noise,
                       attitude_noise_rad=attitude_noise)
-    tm = measure_slew(truth, b, i_w, noise, seed=seed)
+    if float(seed) != int(seed) or int(seed) < 0:
+        raise AlgorithmInputError(f"seed: expected a non-negative integer, got {seed!r}")
+    tm = measure_slew(truth, b, i_w, noise, seed=int(seed))
     obt = float(t_start) + truth.t
     out: dict[str, np.ndarray] = {"obt": obt}
     for i in range(4):
@@ -458,7 +460,7 @@ def simulate_pre_slew_tm(q_attitude, wheel_speeds, sc_to_rw, wheel_inertia: floa
     of :func:`fcp.algorithms.gyro_simulator.simulate_pointing_tm` for the same seed."""
     from fcp.algorithms.gyro_simulator import simulate_pointing_tm
 
-    tm = simulate_pointing_tm(q_attitude, wheel_speeds, t_end=t_end, duration=duration, f_tm=f_tm, seed=seed)
+    tm = simulate_pointing_tm(q_attitude, wheel_speeds, t_end=t_end, duration=duration, f_tm=f_tm, seed=int(seed))
     b = _matrix3("sc_to_rw", sc_to_rw)
     i_w = _positive("wheel_inertia", wheel_inertia)
     n = tm["obt"].size

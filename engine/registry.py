@@ -1129,3 +1129,93 @@ SIMULATORS.update({a.name: a for a in [
     ),
 ]})
 SIMULATOR_CHANNELS.update({"thrusters.rcs_orb_tm": ("ctrl_period",)})
+
+# --- spacecraft inertia calibration (seed 000 §13), issue 11 --------------------------------------
+ALGORITHMS.update({a.name: a for a in [
+    Algorithm(
+        "inertia.estimate_inertia", "inertia:estimate_inertia",
+        "S/C inertia matrix from the calibration slew TM: 6-parameter least squares on the momentum (E1-E3)",
+        "seed 000 §13.3",
+        inputs={"q_est": Port("1", (None, 4), "estimated attitude, S/C wrt inertial, scalar first (sample 0 at rest)"),
+                "rate": Port("rad/s", (None, 3), "measured body rates, S/C axes"),
+                "h_rw": Port("N.m.s", (None, 3), "wheel angular momentum, S/C axes"),
+                "f_tm": Port("Hz", (), "sampling rate of the series (for the times output)")},
+        outputs={"inertia": Port("kg.m^2", (3, 3), "estimated inertia matrix (estim_inertia_matrix)"),
+                 "j": Port("kg.m^2", (6,), "[J11, J22, J33, J12, J13, J23]"),
+                 "sigma": Port("kg.m^2", (6,), "formal 1-sigma of j from the residuals"),
+                 "sigma_matrix": Port("kg.m^2", (3, 3), "formal 1-sigma laid out as J"),
+                 "diagonal_sigma_percent": Port("%", (3,), "formal 1-sigma of J11, J22, J33 relative to them"),
+                 "cross_sigma": Port("kg.m^2", (3,), "formal 1-sigma of J12, J13, J23"),
+                 "residuals": Port("N.m.s", (None, 3), "Omega j - h per sample"),
+                 "residual_rms": Port("N.m.s", (3,), "rms residual per axis"),
+                 "times": Port("s", (None,), "sample times from the reference"),
+                 "condition_number": Port("1", (), "condition number of Omega"),
+                 "reference_rate": Port("rad/s", (3,), "rate at the reference sample (assumed 0)"),
+                 "excitation": Port("1", (3,), "energy z-score of each axis' rate over the noise"),
+                 "samples": Port("1", (), "number of samples N")},
+        optional=("f_tm",),
+    ),
+    Algorithm(
+        "inertia.inertia_errors", "inertia:inertia_errors",
+        "Percent error per diagonal term, absolute error per cross term, of an inertia vs a reference",
+        "seed 000 §13.4.2",
+        inputs={"inertia": Port("kg.m^2", (3, 3), "inertia matrix"),
+                "reference": Port("kg.m^2", (3, 3), "reference inertia matrix")},
+        outputs={"diagonal_percent": Port("%", (3,), "J11, J22, J33 relative differences (signed)"),
+                 "cross": Port("kg.m^2", (3,), "J12, J13, J23 differences (signed)"),
+                 "max_diagonal_percent": Port("%", (), "largest |diagonal_percent|"),
+                 "max_cross": Port("kg.m^2", (), "largest |cross|")},
+    ),
+]})
+
+_SLEW_TM_CHANNELS = {
+    **_OBT, **{f"q{i}": _channel("1", f"commanded attitude q{i} (scalar first)") for i in range(4)},
+    **{f"w_{w}": _channel("rad/s", f"measured speed of RWA {w.upper()}, wheel frame") for w in "abc"},
+    **_GYRO, **{f"q_est{i}": _channel("1", f"gyro-stellar estimated attitude q{i}") for i in range(4)},
+    **{f"h_sc_{a}": _channel("N.m.s", f"on-board wheel momentum estimate, S/C {a.upper()}") for a in "xyz"},
+    "aocms_phase": _channel("1", "AOCMS phase: WDP, GSP", "string")}
+_SLEW_TM_SETTINGS = {
+    "true_inertia": Port("kg.m^2", (3, 3), "true S/C inertia at the slew start"),
+    "onboard_inertia": Port("kg.m^2", (3, 3), "inertia of the controller's feed-forward"),
+    "inertia_change": Port("kg.m^2", (3, 3), "true inertia change over the TM span (solar arrays)"),
+    "sade": Port("1", (), "SADE speed limitation: off, limited (level 4), unlimited", kind="string"),
+    "gyro_factor": Port("1", (), "noise amplification factor of the gyro configuration (on sigma)"),
+    "gyro_read_out_noise": Port("rad", (), "gyro read-out noise on the accumulated angle, 1 sigma"),
+    "gyro_arw": Port("deg/h^0.5", (), "gyro angular random walk"),
+    "gyro_lsb": Port("rad", (), "gyro angle quantisation step"),
+    "tacho_noise": Port("rad/s", (), "wheel tachometer noise, 1 sigma"),
+    "attitude_noise": Port("rad", (), "attitude estimation noise per axis, 1 sigma"),
+    "t_before": Port("s", (), "inertial pointing at rest before the slew"),
+    "t_after": Port("s", (), "attitude hold after the slew"),
+    "seed": Port("1", (), "random seed of every noise")}
+SIMULATORS.update({a.name: a for a in [
+    Algorithm(
+        "inertia_simulator.pre_slew_tm", "inertia_simulator:simulate_pre_slew_tm",
+        "TM of the inertial pointing before the inertia calibration slew (NM/WDP)", "seed 000 §13.4.1",
+        inputs={"q_attitude": Port("1", (4,), "attitude, scalar first"),
+                "wheel_speeds": Port("rad/s", (3,), "wheel speeds, wheel frame"),
+                "sc_to_rw": Port("1", (3, 3), "S/C to wheel frame matrix"),
+                "wheel_inertia": Port("kg.m^2", (), "inertia of each wheel"),
+                "t_end": Port("s", (), "OBT of the last sample", kind="time"),
+                "seed": Port("1", (), "random seed of the gyro noise")},
+        outputs={"tm": Port("1", (), "channels", kind="any")}, channels=_SLEW_TM_CHANNELS,
+        optional=("t_end", "seed"),
+    ),
+    Algorithm(
+        "inertia_simulator.calibration_slew_tm", "inertia_simulator:simulate_calibration_slew_tm",
+        "TM of the inertia calibration slew: rigid body, wheels and arrays following the profile, gyro, "
+        "tachometer and attitude estimation noise", "seed 000 §13.2, §13.4",
+        inputs={"times": Port("s", (None,), "profile times from the slew start"),
+                "quaternions": Port("1", (None, 4), "attitude profile, scalar first"),
+                "rates": Port("rad/s", (None, 3), "profile body rates"),
+                "t_start": Port("s", (), "OBT of the GSP entry (slew start)", kind="time"),
+                "wheel_speeds": Port("rad/s", (3,), "wheel speeds before the slew, wheel frame"),
+                "sc_to_rw": Port("1", (3, 3), "S/C to wheel frame matrix"),
+                "wheel_inertia": Port("kg.m^2", (), "inertia of each wheel"),
+                **_SLEW_TM_SETTINGS},
+        outputs={"tm": Port("1", (), "channels", kind="any")}, channels=_SLEW_TM_CHANNELS,
+        optional=tuple(_SLEW_TM_SETTINGS),
+    ),
+]})
+SIMULATOR_CHANNELS.update({name: tuple(c for c in _SLEW_TM_CHANNELS if c != "obt")
+                           for name in ("inertia_simulator.pre_slew_tm", "inertia_simulator.calibration_slew_tm")})

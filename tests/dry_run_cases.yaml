@@ -34,6 +34,14 @@ FCP-AC0044:
     t_start: "200000"
     t_upload: "199000"
     sun_direction: "1,0,0"
+  # issue 11: the slew flown with the SADE in autonomous tracking (seed 000 Table 13.4-2, run 4):
+  # J22 comes out ~2.5 % off and J12, J23 ~80 kg.m^2: the on-board cross-products comparison warns
+  sade_unlimited:
+    q_initial: "1,0,0,0"
+    t_start: "200000"
+    t_upload: "199000"
+    sun_direction: "1,0,0"
+    sim_sade: unlimited
 FCP-AC0172:
   keplerian_two_weeks:
     source: keplerian

@@ -335,6 +335,52 @@ data:
       unit: deg/s
       source: seed 000 §13.2.2
       description: SADE speed at level 4, the limit during the calibration slew
+    # evaluation of the slew (seed 000 §13.3), issue 11
+    accuracy_requirement:
+      value: 3.0
+      unit: "%"
+      source: seed 000 §13.1 (+/-3 % on the diagonal moments in NM during comet observation)
+      description: Required accuracy of the on-board diagonal moments of inertia
+    cross_goal:
+      value: 50.0
+      unit: kg.m^2
+      source: seed 000 §13.1 (typical figure retained as a goal for the cross products)
+      description: Goal on the accuracy of the cross products of inertia
+    prediction_accuracy:
+      value: 15.0
+      unit: "%"
+      source: seed 000 §13.1 (+/-15 % from the mass balancing prediction tools)
+      description: Accuracy of the predicted (on-board before calibration) diagonal moments
+    window_before:
+      value: 10.0
+      unit: s
+      representative: true
+      source: representative (seed 000 §13.3.1 asks for a first sample at rest, before the slew)
+      description: TM kept before the GSP entry, the inertial reference at rest
+    window_after:
+      value: 10.0
+      unit: s
+      representative: true
+      source: representative
+      description: TM kept after the end of the slew profile
+    max_reference_rate:
+      value: 0.01
+      unit: deg/s
+      representative: true
+      source: representative (seed 000 §13.3.1 assumes omega(0) ~ 0, "well converged")
+      description: Largest body rate norm at the reference sample
+    simulation:
+      true_inertia:
+        value: [[17404.4, 24.7, 168.8], [24.7, 1693.3, 0.8], [168.8, 0.8, 17391.9]]
+        unit: kg.m^2
+        representative: true
+        source: representative (seed 000 §13.4.2 estimate minus its error matrix |dJ|, signs chosen by fcp)
+        description: True S/C inertia of the dry-run simulation of the slew
+      inertia_change:
+        value: [[10.4, 1.2, 4.5], [1.2, 0.03, 0.7], [4.5, 0.7, 10.4]]
+        unit: kg.m^2
+        source: seed 000 §13.4.2 (SA motion during the reference run, +0.06 %, +0.002 %, +0.06 %, +1.2, +4.5, +0.7 kg.m^2)
+        description: Change of the true inertia over the simulated slew (solar arrays)
   ephemerides:
     thd_earth:
       value: 0.01

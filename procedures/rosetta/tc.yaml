@@ -938,3 +938,20 @@ commands:
         min: 0.0
         max: 500.0
         range_source: representative (positive by definition)
+  # --- spacecraft inertia calibration (seed 000 §13), issue 11 ---
+  AOCMS_COMMON.set_sc_inertia_matrix:
+    id: ZAC17278
+    service: [172, 78]
+    representative: true
+    description: Up-link the S/C inertia matrix used on board (feed-forward and gyroscopic torques in SHM, NM, NSHM, AFM)
+    source: seed 000 §13.1 (name and service TC(172,78)); the identifier, encoding and range are representative
+    parameters:
+      - name: inertia_matrix
+        description: S/C inertia matrix in S/C axes (symmetric, 3 x 3)
+        type: float
+        unit: kg.m^2
+        encoding: mil1750a32
+        shape: [3, 3]
+        min: -50000.0
+        max: 50000.0
+        range_source: representative (Rosetta's moments are below 20,000 kg.m^2, seed 000 §13.4.2)

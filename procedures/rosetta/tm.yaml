@@ -131,3 +131,53 @@ mnemonics:
     tc_history: accepted
     representative: true
     source: representative (PUS service 1 acceptance report; mnemonic chosen for fcp)
+  # --- spacecraft inertia calibration (seed 000 §13.3.2), issue 11 ---
+  NACE0Q00:
+    description: Gyro-stellar estimated attitude (stl_est_gys_pred_qua), scalar part, S/C wrt J2000
+    unit: "1"
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative (mnemonic chosen for fcp; seed 000 §13.3.2 names stl_est_gys_pred_qua)
+  NACE0Q01:
+    description: Gyro-stellar estimated attitude (stl_est_gys_pred_qua), X component
+    unit: "1"
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative
+  NACE0Q02:
+    description: Gyro-stellar estimated attitude (stl_est_gys_pred_qua), Y component
+    unit: "1"
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative
+  NACE0Q03:
+    description: Gyro-stellar estimated attitude (stl_est_gys_pred_qua), Z component
+    unit: "1"
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative
+  NACW0H0X:
+    description: On-board estimated wheel angular momentum in S/C axes (rwao_sc_meas_ang_mom_vect), X
+    unit: N.m.s
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative (mnemonic chosen for fcp; seed 000 §13.3.2 names rwao_sc_meas_ang_mom_vect)
+  NACW0H0Y:
+    description: On-board estimated wheel angular momentum in S/C axes (rwao_sc_meas_ang_mom_vect), Y
+    unit: N.m.s
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative
+  NACW0H0Z:
+    description: On-board estimated wheel angular momentum in S/C axes (rwao_sc_meas_ang_mom_vect), Z
+    unit: N.m.s
+    type: float
+    rate_hz: 8
+    representative: true
+    source: representative
