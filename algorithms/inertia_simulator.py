@@ -463,10 +463,11 @@ def simulate_pre_slew_tm(q_attitude, wheel_speeds, sc_to_rw, wheel_inertia: floa
     tm = simulate_pointing_tm(q_attitude, wheel_speeds, t_end=t_end, duration=duration, f_tm=f_tm, seed=int(seed))
     b = _matrix3("sc_to_rw", sc_to_rw)
     i_w = _positive("wheel_inertia", wheel_inertia)
-    n = tm["obt"].size
+    phase = tm.pop("aocms_phase")
     for i in range(4):
         tm[f"q_est{i}"] = tm[f"q{i}"].copy()
     h_sc = np.linalg.solve(b, np.stack([tm["w_a"], tm["w_b"], tm["w_c"]]) * i_w)
     for i, axis in enumerate("xyz"):
-        tm[f"h_sc_{axis}"] = h_sc[i].copy() if h_sc.shape[1] == n else np.full(n, h_sc[i, 0])
+        tm[f"h_sc_{axis}"] = h_sc[i]
+    tm["aocms_phase"] = phase  # last, as simulate_calibration_slew_tm orders its channels
     return tm

@@ -27,6 +27,16 @@ SIMULATOR_ARGUMENTS.update({
                                      "inertia_deployed": _I3, "duration": 20.0},
     "leop_simulator.sam_tm": {"days": 0.1},
 })
+# spacecraft inertia calibration (seed 000 §13), issue 11
+_SC_TO_RW = [[0, 1, 0.82], [0.82, -1, 0], [0.82, 0, -0.82]]
+SIMULATOR_ARGUMENTS.update({
+    "inertia_simulator.pre_slew_tm": {"q_attitude": [1, 0, 0, 0], "wheel_speeds": [80.9, 102.0, 105.6],
+                                      "sc_to_rw": _SC_TO_RW, "wheel_inertia": 0.108},
+    "inertia_simulator.calibration_slew_tm": {
+        "times": [0.0, 1.0, 2.0], "quaternions": [[1, 0, 0, 0]] * 3, "rates": [[0.0, 0.0, 0.0]] * 3,
+        "t_start": 1000.0, "wheel_speeds": [80.9, 102.0, 105.6], "sc_to_rw": _SC_TO_RW, "wheel_inertia": 0.108,
+        "t_before": 1.0, "t_after": 1.0},
+})
 
 
 @pytest.mark.parametrize("name", sorted(SIMULATORS))

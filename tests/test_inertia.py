@@ -64,6 +64,20 @@ def test_momentum_equations_matrix_equivalence():
     np.testing.assert_allclose(momentum_equations(q, h), expected, atol=1e-12)
 
 
+def test_seed_vector_quaternion_sign_cancels():
+    # §13.3.1 writes the quaternion of a vector as [0, -v]: E1 written literally with it,
+    # [0, -J w_n] = Q_n~ Q_0 [0, -H_0] Q_0~ Q_n - [0, -H_n], gives the same h_n as step 3's [0, h]
+    from fcp.algorithms.quaternion import qmul
+
+    rng = np.random.default_rng(3)
+    q = np.array([from_axis_angle(a / np.linalg.norm(a), t) for a, t in zip(rng.normal(size=(4, 3)), rng.uniform(0, 3, 4))])
+    h = rng.normal(size=(4, 3))
+    minus = lambda v: np.concatenate((np.zeros(v.shape[:-1] + (1,)), -v), axis=-1)  # noqa: E731
+    rhs = qmul(qmul(qmul(qmul(qconj(q), q[0]), minus(h[0])), qconj(q[0])), q) - minus(h)
+    np.testing.assert_allclose(-rhs[:, 1:], momentum_equations(q, h), atol=1e-12)
+    np.testing.assert_allclose(rhs[:, 0], 0.0, atol=1e-12)
+
+
 @pytest.fixture(scope="module")
 def reference_truth():
     profile = sim.reference_slew_profile()
