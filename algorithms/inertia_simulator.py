@@ -321,7 +321,7 @@ def simulate_slew(times, quaternions, rates, inertia, h_wheels_0, onboard_inerti
     rate = np.empty((n, 3))
     q[0] = q_ref[0]
     wheels[0] = h_w
-    big_h[0] = j0 @ np.zeros(3) + h_w + h_sa[0]
+    big_h[0] = h_w + h_sa[0]  # at rest: the wheels' and the arrays' momentum
     for k in range(n):
         hk, qk, ak = big_h[k], q[k], angle[k]
         w = inv_start[k] @ (hk - wheels[k] - h_sa[k])

@@ -28,7 +28,7 @@ def _estimate(steps) -> np.ndarray:
     return np.array(steps["inertia"]["outputs"]["inertia"]["value"])
 
 
-def test_evaluation_recovers_the_simulated_inertia(invoke, tmp_path):
+def test_evaluation_recovers_the_simulated_inertia(invoke, approve, tmp_path):
     result = invoke("dry-run", AC0044, *BASE, "--out", tmp_path / "run")
     assert result.exit_code == 0, result.output
     steps, checks = _steps(tmp_path / "run")
@@ -48,6 +48,7 @@ def test_evaluation_recovers_the_simulated_inertia(invoke, tmp_path):
     assert {"tm_inputs_attitude.png", "tm_inputs_rates.png", "tm_inputs_wheel_momentum.png", "residuals.png"} <= plots
     checklist = (tmp_path / "run" / "checklist.md").read_text()
     assert "AOCMS_COMMON.set_sc_inertia_matrix" in checklist and "Calibrated diagonal moments accurate to 3 %" in checklist
+    _evaluation_on_recorded_slew_tm(invoke, approve, tmp_path, steps)
 
 
 def test_simulation_settings_vary_from_the_command_line(invoke, tmp_path):
@@ -80,3 +81,25 @@ def test_slew_without_y_rate_through_dry_run(tmp_path):
                          "axis (seed 000 §13.2.2: at least 0.05 deg/s about X and Z, 0.2 deg/s about Y): "
                          "slew about every axis within the TM window")
     assert not (tmp_path / "run").exists()
+
+
+def _evaluation_on_recorded_slew_tm(invoke, approve, tmp_path, dry_steps):
+    # the operator's evaluation after the dump: fcp run --phase evaluation on the slew TM file (the
+    # dry run's); the window starts window_before s before the GSP entry found in it, and the
+    # profile (its duration) is recomputed from the wheel speeds and attitude of the last sample
+    # before it
+    approve(AC0044)
+    result = invoke("run", AC0044, *BASE, "--phase", "evaluation", "--tm", tmp_path / "run" / "tm_simulated_execution.csv",
+                    "--out", tmp_path / "recorded")
+    assert result.exit_code == 0, result.output
+    steps, _ = _steps(tmp_path / "recorded")
+    np.testing.assert_array_equal(_estimate(steps), _estimate(dry_steps))
+    report = json.loads((tmp_path / "recorded" / "report.json").read_text())
+    items = report["telemetry"]["items"]
+    t_slew = dry_steps["slew"]["outputs"]["t_slew"]["value"]
+    assert items["rate_y"]["kind"] == "window"
+    assert items["rate_y"]["start"]["seconds"] == 200000.0 - 10.0
+    assert items["rate_y"]["end"]["seconds"] == 200000.0 + t_slew + 10.0
+    assert items["rate_y"]["samples"] == steps["inertia"]["outputs"]["samples"]["value"] == round((t_slew + 20.0) * 8) + 1
+    # the wheel speeds of the profile: the last sample before the GSP entry, from the slew TM
+    assert items["wheel_speeds"]["samples"][0]["time"]["seconds"] == 200000.0 - 0.125

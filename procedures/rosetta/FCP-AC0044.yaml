@@ -119,12 +119,15 @@ parameters:
 telemetry:
   wheel_speeds:
     mnemonics: [NACW0W06, NACW0W0I, NACW0W0U]
-    snapshot: latest
-    description: Wheel speeds (RWA A, B, C) before the slew
+    snapshot: {before_event: gsp_entry}
+    description: >-
+      Wheel speeds (RWA A, B, C) before the slew: the latest sample of a TM extract taken before
+      it, the last one before the GSP entry in the recorded slew (so the evaluation recomputes the
+      profile that was commanded)
   commanded_attitude:
     mnemonics: [NACG0Q00, NACG0Q01, NACG0Q02, NACG0Q03]
-    snapshot: latest
-    description: Attitude commanded on board before the slew
+    snapshot: {before_event: gsp_entry}
+    description: Attitude commanded on board before the slew (the last sample before the GSP entry)
   # evaluation (seed 000 §13.3.2): the slew window from window_before s before the GSP entry
   # (the inertial reference at rest) to window_after s after the end of the profile
   gsp_entry:
