@@ -170,8 +170,9 @@ def estimate_inertia(q_est, rate, h_rw, f_tm: float = 8.0) -> InertiaEstimate:
     Parameters
     ----------
     q_est : array_like, shape (N, 4)
-        Estimated attitude of the S/C frame w.r.t. the inertial frame (gyro-stellar estimate,
-        stl_est_gys_pred_qua), scalar first, unit norm.  Sample 0 is the inertial reference.
+        Estimated attitude of the S/C frame w.r.t. the inertial frame, i.e. inertial -> S/C
+        (gyro-stellar estimate stl_est_gys_pred_qua, the seed's Q_Ri->Rsat), scalar first, unit
+        norm: ``to_matrix(q_est[n]) @ v_sc == v_inertial``.  Sample 0 is the inertial reference.
     rate : array_like, shape (N, 3)
         Measured inertial body rates in S/C axes (imp_orb_rate_meas), rad/s; ``rate[0] ~ 0``.
     h_rw : array_like, shape (N, 3)
@@ -191,6 +192,13 @@ def estimate_inertia(q_est, rate, h_rw, f_tm: float = 8.0) -> InertiaEstimate:
     AlgorithmInputError
         Mismatched shapes, fewer than :data:`MIN_SAMPLES` samples, NaN, non-unit quaternions, an
         axis the slew does not excite (named), or rates that do not separate the six terms.
+    Notes
+    -----
+    Seed slip: §13.3.4 step 1 initialises W_sc, Hwheel_sc and Qest to 0 and step 2 appends to
+    them, while its comments say they end N x 3 and N x 4, and step 3 takes the reference as
+    ``Q(0)``, ``h(0)`` with n running from 1 to N: the initial zeros are not data (a zero
+    quaternion is no attitude).  Here sample 0 of the window is the reference, as §13.3.1 says
+    ("at t = 0 s ... omega(0) ~ 0"), and it is kept in the fit (its equation is ``J omega_0 ~ 0``).
     """
     q = _series(q_est, "q_est", 4, "attitude quaternions, scalar first")
     w = _series(rate, "rate", 3, "S/C rates in rad/s")
@@ -199,6 +207,8 @@ def estimate_inertia(q_est, rate, h_rw, f_tm: float = 8.0) -> InertiaEstimate:
         raise AlgorithmInputError(
             f"q_est, rate and h_rw: expected the same number of samples (one row per date), got "
             f"{q.shape[0]}, {w.shape[0]} and {h.shape[0]}: take the three from the same TM window")
+    if not (np.isfinite(f_tm) and f_tm > 0):
+        raise AlgorithmInputError(f"f_tm: expected a positive sampling rate in Hz, got {f_tm!r}")
     n = q.shape[0]
     if n < MIN_SAMPLES:
         raise AlgorithmInputError(
@@ -237,8 +247,6 @@ def estimate_inertia(q_est, rate, h_rw, f_tm: float = 8.0) -> InertiaEstimate:
             f"rate: the rates do not separate the six inertia terms (condition number of Omega "
             f"{condition:.3g}, expected at most {MAX_CONDITION:g}): rotate about the three axes in turn "
             f"rather than about one fixed axis")
-    if not (np.isfinite(f_tm) and f_tm > 0):
-        raise AlgorithmInputError(f"f_tm: expected a positive sampling rate in Hz, got {f_tm!r}")
     j, *_ = np.linalg.lstsq(omega, rhs.reshape(-1), rcond=None)
     residuals = (omega @ j).reshape(n, 3) - rhs
     variance = float(np.sum(residuals ** 2)) / (3 * n - 6)
