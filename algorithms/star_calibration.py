@@ -45,10 +45,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
-from fcp.algorithms.quaternion import _unit_quaternion, qmul, to_matrix
+from fcp.algorithms.quaternion import _unit_quaternion, canonical, mat2qua, qmul, to_matrix
 from fcp.algorithms.star_catalogue import StarCatalogue, declination_band
 
-__all__ = ["CAM_FOV_DEG", "CAM_MAX_STARS", "sensor_axes", "cam_boresight_j2000", "boresight_declination",
+__all__ = ["CAM_FOV_DEG", "CAM_MAX_STARS", "attitude_sequence", "AttitudePlan", "attitude_plan", "sensor_axes",
+           "cam_boresight_j2000", "boresight_declination", "cam_star_windows", "PairCalibration", "calibrate_pair",
            "predicted_coordinates", "select_cam_stars", "CamStarWindows", "cam_preprocessing",
            "innovations", "mean_innovations", "observation_matrix", "select_str_stars",
            "SensorObservations", "sensor_observations", "linear_dependence", "MisalignmentEstimate",
@@ -83,6 +84,58 @@ def sensor_axes(q_sensor) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
     m = to_matrix(_unit(q_sensor, "q_sensor"))
     return m[..., :, 0], m[..., :, 1], m[..., :, 2]
+
+
+def attitude_sequence(n_attitudes: int, q_cam, roll_step_deg: float = 137.5) -> np.ndarray:
+    """``n_attitudes`` inertial attitudes whose CAM bore-sights cover the sky evenly (Fibonacci lattice).
+
+    Representative (the seed's attitude profile is in its ref. [7]): the bore-sight of attitude k
+    is the k-th point of a Fibonacci sphere, rolled by ``k * roll_step_deg`` about it, so that the
+    STR sees varied star patterns too.  Returns ``q_cmd`` (S/C wrt J2000), shape (n, 4).
+    """
+    if int(n_attitudes) != n_attitudes or n_attitudes < 1:
+        raise AlgorithmInputError(f"n_attitudes: expected a positive integer, got {n_attitudes!r}")
+    n = int(n_attitudes)
+    k = np.arange(n) + 0.5
+    z = 1.0 - 2.0 * k / n
+    phi = np.pi * (3.0 - np.sqrt(5.0)) * k
+    w = np.stack([np.sqrt(1 - z ** 2) * np.cos(phi), np.sqrt(1 - z ** 2) * np.sin(phi), z], axis=1)
+    ref = np.where(np.abs(w[:, 2:3]) < 0.9, [[0.0, 0.0, 1.0]], [[1.0, 0.0, 0.0]])
+    a = np.cross(ref, w)
+    a /= np.linalg.norm(a, axis=1, keepdims=True)
+    b = np.cross(w, a)
+    roll = np.radians(roll_step_deg) * np.arange(n)
+    x = np.cos(roll)[:, None] * a + np.sin(roll)[:, None] * b
+    y = np.cross(w, x)
+    m_cam_j2000 = np.stack([x, y, w], axis=-1)  # CAM axes in J2000 as columns
+    m_sc_j2000 = m_cam_j2000 @ to_matrix(_unit(q_cam, "q_cam")).T[None]  # R_cmd = R_cam_j2000 R_cam^T
+    return canonical(mat2qua(m_sc_j2000))
+
+
+@dataclass(frozen=True)
+class AttitudePlan:
+    """The inertial attitudes of the calibration and their hold phases."""
+
+    q_cmd: np.ndarray
+    """Commanded S/C attitude wrt J2000 of each hold (ref_cmd_qua), shape (N, 4)"""
+    hold_start: np.ndarray
+    """OBT of the start of each hold (s), shape (N,)"""
+    window_duration: float
+    """From the first hold start to the end of the last hold (s): the TM window of the evaluation"""
+
+
+def attitude_plan(n_attitudes, q_cam, t_start: float, hold_duration: float = 100.0,
+                  transition_duration: float = 200.0, roll_step_deg: float = 137.5) -> AttitudePlan:
+    """Attitude sequence (:func:`attitude_sequence`) and hold dates: hold n starts at
+    ``t_start + (n - 1) (hold_duration + transition_duration)`` (OBT, s), whole seconds, so that the
+    1 Hz STR and 0.1 Hz CAM samples of a hold fall on the TM grid."""
+    for name, value in (("hold_duration", hold_duration), ("transition_duration", transition_duration)):
+        if not (np.isfinite(value) and value > 0 and abs(value / 10.0 - round(value / 10.0)) < 1e-9):
+            raise AlgorithmInputError(f"{name}: expected a positive multiple of 10 s (the CAM TM period), got {value!r} s")
+    q = attitude_sequence(n_attitudes, q_cam, roll_step_deg)
+    period = float(hold_duration + transition_duration)
+    starts = float(t_start) + period * np.arange(q.shape[0])
+    return AttitudePlan(q, starts, float(starts[-1] - t_start + hold_duration))
 
 
 def cam_boresight_j2000(q_cmd, q_cam) -> np.ndarray:
@@ -184,7 +237,7 @@ class CamStarWindows:
 
 def cam_preprocessing(q_cmd, q_cam, catalogue: StarCatalogue | None = None, fov_deg: float = CAM_FOV_DEG,
                       n_stars: int = CAM_MAX_STARS, min_stars: int = MIN_STARS,
-                      form: str = "direction_cosines", sensor: str = "CAM") -> CamStarWindows:
+                      form: str = "direction_cosines", sensor: str = "CAM", mag_max: float = 11.0) -> CamStarWindows:
     """CAM data pre-processing for every inertial attitude (seed 000 §12.2.4.1).
 
     Parameters
@@ -218,13 +271,13 @@ def cam_preprocessing(q_cmd, q_cam, catalogue: StarCatalogue | None = None, fov_
     mag = np.zeros((n, n_stars))
     valid = np.zeros((n, n_stars), dtype=bool)
     for i in range(n):
-        rows = select_cam_stars(z[i], catalogue, fov_deg, n_stars, form)
+        rows = select_cam_stars(z[i], catalogue, fov_deg, n_stars, form, mag_max)
         if rows.size < min_stars:
             dec, ra = np.degrees(boresight_declination(z[i])), np.degrees(np.arctan2(z[i, 1], z[i, 0])) % 360
             raise AlgorithmInputError(
-                f"attitude {i + 1} of {n}: {rows.size} star(s) of magnitude <= 11 in the {fov_deg:g} deg {sensor} field "
+                f"attitude {i + 1} of {n}: {rows.size} star(s) of magnitude <= {mag_max:g} in the {fov_deg:g} deg {sensor} field "
                 f"(bore-sight RA {ra:.2f} deg, Dec {dec:.2f} deg), at least {min_stars} needed: move this "
-                f"attitude to a denser star field")
+                f"attitude to a denser star field (or raise the catalogue magnitude limit)")
         k = rows.size
         ids[i, :k], u[i, :k], mag[i, :k], valid[i, :k] = catalogue.ids[rows], catalogue.u[rows], catalogue.mag[rows], True
     # padded slots get the bore-sight itself so that the prediction stays defined (then zeroed)
@@ -523,3 +576,98 @@ def correct_alignment(q_old, delta) -> np.ndarray:
                                   "needs |delta| < 2 rad (a calibration is a fraction of a degree: check the units)")
     p = np.concatenate([[np.sqrt(1.0 - half2)], -d / 2.0])
     return qmul(p, q)
+
+
+# ------------------------------------------------------------------ procedure glue (FCP-AC0220)
+
+#: STR Autonomous Tracking packet, per star slot: J2000 direction cosines then CCD coordinates
+STR_PACKET_FIELDS = ("ux", "uy", "uz", "x", "y")
+STR_SLOTS = 9
+#: CAM Point Target Tracking packet, per window: CCD coordinates
+CAM_PACKET_FIELDS = ("x", "y")
+
+
+def cam_star_windows(q_cmd, q_cam, fov: float = np.radians(CAM_FOV_DEG), mag_max: float = 11.0,
+                     epoch_jyear: float = 2000.0, sensor: str = "CAM") -> CamStarWindows:
+    """:func:`cam_preprocessing` on the Hipparcos catalogue at ``epoch_jyear``, field ``fov`` in rad."""
+    from fcp.algorithms.star_catalogue import hipparcos
+    return cam_preprocessing(q_cmd, q_cam, hipparcos(float(mag_max), float(epoch_jyear)), float(np.degrees(fov)),
+                             sensor=sensor, mag_max=float(mag_max))
+
+
+def _hold_samples(packet, name: str, hold_start, window_start: float, rate: float, n_samples: int,
+                  columns: int) -> np.ndarray:
+    """The samples of every hold, shape (N, n_samples, columns), from a uniform TM window."""
+    p = np.asarray(packet, dtype=float)
+    if p.ndim != 2 or p.shape[1] != columns:
+        raise AlgorithmInputError(f"{name}: expected the packet TM as (samples, {columns}) columns, got shape {p.shape}")
+    first = np.rint((np.asarray(hold_start, dtype=float) - window_start) * rate).astype(int)
+    if first.min() < 0 or first.max() + n_samples > p.shape[0]:
+        i = int(np.argmax((first < 0) | (first + n_samples > p.shape[0])))
+        raise AlgorithmInputError(f"{name}: hold {i + 1} ({n_samples} samples from OBT {float(hold_start[i]):.0f} s) is "
+                                  f"outside the TM window of {p.shape[0]} samples from OBT {window_start:.0f} s: "
+                                  "record TM covering every hold")
+    return p[first[:, None] + np.arange(n_samples)[None, :]]
+
+
+def _observations(kind: str, name: str, q_cmd, q_sensor, packet, hold_start, window_start, rate, n_samples,
+                  u=None, valid=None) -> SensorObservations:
+    if kind == "str":
+        samples = _hold_samples(packet, f"{name} packet", hold_start, window_start, rate, n_samples,
+                                STR_SLOTS * len(STR_PACKET_FIELDS))
+        samples = samples.reshape(samples.shape[0], n_samples, STR_SLOTS, len(STR_PACKET_FIELDS))
+        # the direction cosines stay the same over an inertial hold (§12.2.2): the first sample's
+        u_str = samples[:, 0, :, :3]
+        return sensor_observations(q_cmd, q_sensor, u_str, samples[..., 3], samples[..., 4], sensor=name)
+    if kind == "cam":
+        samples = _hold_samples(packet, f"{name} packet", hold_start, window_start, rate, n_samples,
+                                CAM_MAX_STARS * len(CAM_PACKET_FIELDS))
+        samples = samples.reshape(samples.shape[0], n_samples, CAM_MAX_STARS, 2)
+        return sensor_observations(q_cmd, q_sensor, u, samples[..., 0], samples[..., 1],
+                                   valid=np.asarray(valid) > 0.5, sensor=name)
+    raise AlgorithmInputError(f"kind of {name}: expected 'str' or 'cam', got {kind!r}")
+
+
+@dataclass(frozen=True)
+class PairCalibration:
+    """One sensor pair of FCP-AC0220: the estimate and the corrected quaternion of sensor a."""
+
+    delta: np.ndarray
+    """Delta delta = delta_a - delta_b (rad, S/C axes), shape (3,)"""
+    sigma: np.ndarray
+    """Formal 1-sigma (rad), shape (3,)"""
+    q_new: np.ndarray
+    """Corrected quaternion of sensor a (:func:`correct_alignment`), shape (4,)"""
+    max_abs_delta: float
+    """Largest component of delta (rad)"""
+    rms_residual: float
+    """RMS of the least-squares residuals (CCD units, tangent)"""
+    n_rows: int
+    """Rows of the stacked least squares"""
+    condition: float
+    """Condition number of the stacked observation matrix"""
+    convergence: np.ndarray
+    """Estimate with the first n attitudes (rad), shape (K, 3)"""
+    convergence_attitudes: np.ndarray
+    """n of each convergence row, shape (K,)"""
+
+
+def calibrate_pair(q_cmd, hold_start, window_start: float, q_a, packet_a, rate_a: float, samples_a: int,
+                   q_b, packet_b, rate_b: float, samples_b: int, u_b, valid_b, kind_a: str = "str",
+                   u_a=None, valid_a=None, pair: str = "STR A/CAM A") -> PairCalibration:
+    """Misalignment of sensor a (STR, or CAM B) with respect to CAM b from the packet TM (§12.2.4.2-3).
+
+    ``packet_a``: STR packet, 9 slots x (ux, uy, uz, x, y) per sample, or CAM packet, 5 windows x
+    (x, y); ``packet_b``: CAM A packet.  ``u_b, valid_b`` (and ``u_a, valid_a`` for a CAM): the
+    star windows of the preparation.  Samples of hold n: ``samples`` from ``hold_start[n]`` at
+    ``rate`` (Hz) in a TM window starting at ``window_start`` (OBT, s).
+    """
+    names = pair.split("/")
+    name_a, name_b = (names + ["sensor b"])[:2] if len(names) == 2 else ("sensor a", "sensor b")
+    q = _attitudes(q_cmd)
+    obs_a = _observations(kind_a, name_a, q, q_a, packet_a, hold_start, window_start, rate_a, int(samples_a), u_a, valid_a)
+    obs_b = _observations("cam", name_b, q, q_b, packet_b, hold_start, window_start, rate_b, int(samples_b), u_b, valid_b)
+    est = estimate_misalignment(obs_a, obs_b, pair)
+    return PairCalibration(est.delta, est.sigma, correct_alignment(q_a, est.delta), float(np.max(np.abs(est.delta))),
+                           float(np.sqrt(np.mean(est.residuals ** 2))), est.n_rows, est.condition, est.convergence,
+                           est.convergence_attitudes.astype(float))

@@ -25,11 +25,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
-from fcp.algorithms.quaternion import canonical, from_axis_angle, mat2qua, qmul, to_matrix
+from fcp.algorithms.quaternion import from_axis_angle, qmul, to_matrix
 from fcp.algorithms.star_catalogue import StarCatalogue
 
-__all__ = ["ARCSEC", "from_rotvec", "misaligned", "str_tracked_stars", "measure", "attitude_sequence",
-           "StarMeasurements"]
+__all__ = ["ARCSEC", "from_rotvec", "misaligned", "str_tracked_stars", "measure", "StarMeasurements",
+           "simulate_calibration_tm", "calibration_channels"]
 
 ARCSEC = np.pi / (180.0 * 3600.0)
 #: Representative STR field (full width, deg) and tracking limits
@@ -49,32 +49,6 @@ def from_rotvec(rotvec) -> np.ndarray:
 def misaligned(q_nominal, delta) -> np.ndarray:
     """True sensor quaternion of a sensor misaligned by ``delta`` (rad, S/C axes): ``from_rotvec(-delta) (x) q``."""
     return qmul(from_rotvec(-np.asarray(delta, dtype=float)), q_nominal)
-
-
-def attitude_sequence(n_attitudes: int, q_cam, roll_step_deg: float = 137.5) -> np.ndarray:
-    """``n_attitudes`` inertial attitudes whose CAM bore-sights cover the sky evenly (Fibonacci lattice).
-
-    Representative (the seed's attitude profile is in its ref. [7]): the bore-sight of attitude k
-    is the k-th point of a Fibonacci sphere, rolled by ``k * roll_step_deg`` about it, so that the
-    STR sees varied star patterns too.  Returns ``q_cmd`` (S/C wrt J2000), shape (n, 4).
-    """
-    if int(n_attitudes) != n_attitudes or n_attitudes < 1:
-        raise AlgorithmInputError(f"n_attitudes: expected a positive integer, got {n_attitudes!r}")
-    n = int(n_attitudes)
-    k = np.arange(n) + 0.5
-    z = 1.0 - 2.0 * k / n
-    phi = np.pi * (3.0 - np.sqrt(5.0)) * k
-    w = np.stack([np.sqrt(1 - z ** 2) * np.cos(phi), np.sqrt(1 - z ** 2) * np.sin(phi), z], axis=1)
-    ref = np.where(np.abs(w[:, 2:3]) < 0.9, [[0.0, 0.0, 1.0]], [[1.0, 0.0, 0.0]])
-    a = np.cross(ref, w)
-    a /= np.linalg.norm(a, axis=1, keepdims=True)
-    b = np.cross(w, a)
-    roll = np.radians(roll_step_deg) * np.arange(n)
-    x = np.cos(roll)[:, None] * a + np.sin(roll)[:, None] * b
-    y = np.cross(w, x)
-    m_cam_j2000 = np.stack([x, y, w], axis=-1)  # CAM axes in J2000 as columns
-    m_sc_j2000 = m_cam_j2000 @ to_matrix(q_cam).T[None]  # R_cmd = R_cam_j2000 R_cam^T
-    return canonical(mat2qua(m_sc_j2000))
 
 
 def str_tracked_stars(q_cmd, q_str, catalogue: StarCatalogue, fov_deg: float = STR_FOV_DEG,
@@ -134,3 +108,71 @@ def measure(q_cmd, q_sensor_true, u_j2000, n_samples: int, noise_rad: float = 17
     xy = np.stack([x, y], axis=-1)[:, None] + bias + noise
     xy = np.where(empty[:, None, :, None], 0.0, xy)
     return StarMeasurements(xy[..., 0], xy[..., 1])
+
+
+def calibration_channels() -> dict[str, tuple[str, str]]:
+    """Channel name -> (unit, description) of :func:`simulate_calibration_tm` (besides ``obt``)."""
+    out = {}
+    for sensor in ("str_a", "str_b"):
+        for j in range(1, STR_MAX_STARS + 1):
+            for field, what in (("ux", "J2000 direction cosine X"), ("uy", "J2000 direction cosine Y"),
+                                ("uz", "J2000 direction cosine Z"), ("x", "measured X (tangent)"),
+                                ("y", "measured Y (tangent)")):
+                out[f"{sensor}_s{j}_{field}"] = ("1", f"{sensor.upper().replace('_', ' ')} star {j}: {what}")
+    for sensor in ("cam_a", "cam_b"):
+        for j in range(1, 6):
+            for field in ("x", "y"):
+                out[f"{sensor}_w{j}_{field}"] = ("1", f"{sensor.upper().replace('_', ' ')} window {j}: measured {field.upper()} (tangent)")
+    return out
+
+
+def simulate_calibration_tm(q_cmd, hold_start, t_start: float, window_duration: float, q_str_a, q_str_b, q_cam_a,
+                            q_cam_b, cam_u_a, cam_valid_a, cam_u_b, cam_valid_b, catalogue_mag_max: float = 11.0,
+                            epoch_jyear: float = 2000.0, delta_str_a=(0.0, -0.1 * np.pi / 180, 0.2 * np.pi / 180),
+                            delta_str_b=(0.0, 0.0, 0.0), delta_cam_b=(0.0, 0.0, 0.0), noise: float = 17 * ARCSEC,
+                            bias: float = 17 * ARCSEC, pointing_error: float = 20 * ARCSEC, hold_duration: float = 100.0,
+                            str_rate: float = 1.0, cam_rate: float = 0.1, seed: int = 0) -> dict[str, np.ndarray]:
+    """STR A/B (1 Hz) and CAM A/B (0.1 Hz) packet TM of the calibration, from ``t_start`` for
+    ``window_duration`` s (both ends included).
+
+    During the holds the sensors measure (:func:`measure`, misalignments ``delta_*`` in rad, S/C
+    axes; CAM A is the reference, aligned); between them (slews) the STR slots and CAM windows
+    hold 0 (nothing tracked).  CAM channels are empty between their 10 s samples.
+    """
+    from fcp.algorithms.star_catalogue import hipparcos
+    q = np.asarray(q_cmd, dtype=float)
+    n = q.shape[0]
+    starts = np.asarray(hold_start, dtype=float)
+    obt = float(t_start) + np.arange(int(round(window_duration * str_rate)) + 1) / str_rate
+    catalogue = hipparcos(float(catalogue_mag_max), float(epoch_jyear))
+    rng = np.random.default_rng(seed)
+    pointing = rng.normal(0.0, pointing_error, (n, 3))
+    seeds = np.random.SeedSequence(seed).spawn(4)
+    tm: dict[str, np.ndarray] = {"obt": obt}
+    n_str, n_cam = int(round(hold_duration * str_rate)), int(round(hold_duration * cam_rate))
+    for k, (name, q_nom, delta) in enumerate((("str_a", q_str_a, delta_str_a), ("str_b", q_str_b, delta_str_b))):
+        u = str_tracked_stars(q, q_nom, catalogue)
+        m = measure(q, misaligned(q_nom, delta), u, n_str, noise, bias, pointing, seeds[k])
+        values = np.zeros((obt.size, STR_MAX_STARS, 5))
+        for i in range(n):
+            rows = int(round((starts[i] - t_start) * str_rate)) + np.arange(n_str)
+            values[rows, :, :3] = u[i]
+            values[rows, :, 3], values[rows, :, 4] = m.xm[i], m.ym[i]
+        for j in range(STR_MAX_STARS):
+            for f, field in enumerate(("ux", "uy", "uz", "x", "y")):
+                tm[f"{name}_s{j + 1}_{field}"] = values[:, j, f]
+    cam_rows = np.flatnonzero(np.abs(np.mod((obt - t_start) * cam_rate + 0.5, 1.0) - 0.5) < 1e-9)
+    for k, (name, q_nom, delta, u, valid) in enumerate((("cam_a", q_cam_a, (0.0, 0.0, 0.0), cam_u_a, cam_valid_a),
+                                                       ("cam_b", q_cam_b, delta_cam_b, cam_u_b, cam_valid_b))):
+        u = np.where(np.asarray(valid, dtype=float)[..., None] > 0.5, np.asarray(u, dtype=float), 0.0)
+        m = measure(q, misaligned(q_nom, delta), u, n_cam, noise, bias, pointing, seeds[2 + k])
+        values = np.zeros((obt.size, 5, 2))
+        for i in range(n):
+            rows = int(round((starts[i] - t_start) * str_rate)) + np.arange(n_cam) * int(round(str_rate / cam_rate))
+            values[rows, :, 0], values[rows, :, 1] = m.xm[i], m.ym[i]
+        for j in range(5):
+            for f, field in enumerate(("x", "y")):
+                column = np.full(obt.size, "", dtype=object)
+                column[cam_rows] = [float(v) for v in values[cam_rows, j, f]]
+                tm[f"{name}_w{j + 1}_{field}"] = column
+    return tm

@@ -454,8 +454,8 @@ class _Validator(Scope):
                 self.key_problem(path, "mnemonics", f"tm.{name}: give mnemonic or mnemonics, not both")
             if "mnemonics" in spec:
                 mnemonics = tuple(spec["mnemonics"])
-                if "snapshot" not in spec:
-                    self.key_problem(path, "mnemonics", f"tm.{name}: a vector of mnemonics is read as a snapshot only")
+                if "snapshot" not in spec and "window" not in spec:
+                    self.key_problem(path, "mnemonics", f"tm.{name}: a vector of mnemonics is read as a snapshot or a window only")
             elif isinstance(spec.get("mnemonic"), str):
                 mnemonics = (spec["mnemonic"],)
             elif isinstance(spec.get("mnemonic"), dict):
@@ -500,7 +500,8 @@ class _Validator(Scope):
                     else:
                         unit = Unit.parse(first.unit)
                         if "window" in spec:
-                            stype = number(unit, (None,))
+                            # a window of several mnemonics (a packet's fields): one column each
+                            stype = number(unit, (None, len(mnemonics)) if mnemonics and len(mnemonics) > 1 else (None,))
                         else:
                             stype = number(unit, (len(mnemonics),) if mnemonics and len(mnemonics) > 1 else ())
             need = TmNeed(name, spec, stype, mnemonics, switch, cases)

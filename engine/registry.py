@@ -1129,3 +1129,126 @@ SIMULATORS.update({a.name: a for a in [
     ),
 ]})
 SIMULATOR_CHANNELS.update({"thrusters.rcs_orb_tm": ("ctrl_period",)})
+
+# --- STR / CAM misalignments in-flight calibration (seed 000 §12, FCP-AC0220), issue 11 ---------
+_Q = Port("1", (4,), "quaternion, scalar first")
+_Q_CMD = Port("1", (None, 4), "commanded S/C attitude wrt J2000 per hold (ref_cmd_qua), scalar first")
+_PAIR_OUTPUTS = {
+    "delta": Port("rad", (3,), "Delta delta = delta_a - delta_b, S/C axes"),
+    "sigma": Port("rad", (3,), "formal 1-sigma of delta"),
+    "q_new": Port("1", (4,), "corrected quaternion of sensor a (sensor frame wrt S/C)"),
+    "max_abs_delta": Port("rad", (), "largest component of delta"),
+    "rms_residual": Port("1", (), "RMS of the least-squares residuals (tangent CCD units)"),
+    "n_rows": Port("1", (), "rows of the stacked least squares"),
+    "condition": Port("1", (), "condition number of the stacked observation matrix"),
+    "convergence": Port("rad", (None, 3), "estimate with the first n attitudes"),
+    "convergence_attitudes": Port("1", (None,), "n of each convergence row"),
+}
+ALGORITHMS.update({a.name: a for a in [
+    Algorithm(
+        "star_calibration.attitude_plan", "star_calibration:attitude_plan",
+        "Inertial attitudes of the STR/CAM calibration (CAM bore-sights over the sky) and their hold dates",
+        "seed 000 §12.2.1",
+        inputs={"n_attitudes": Port("1", (), "number of inertial attitudes (100 in the seed)"),
+                "q_cam": Port("1", (4,), "cam_to_sat_qua of CAM A"),
+                "t_start": Port("s", (), "OBT of the first hold start", kind="time"),
+                "hold_duration": Port("s", (), "inertial hold (100 s)"),
+                "transition_duration": Port("s", (), "slew between two holds")},
+        outputs={"q_cmd": _Q_CMD, "hold_start": Port("s", (None,), "OBT of each hold start"),
+                 "window_duration": Port("s", (), "first hold start to last hold end")},
+        optional=("hold_duration", "transition_duration"),
+    ),
+    Algorithm(
+        "star_calibration.cam_star_windows", "star_calibration:cam_star_windows",
+        "CAM pre-processing: stars of the 4.9 deg field (Hipparcos 2), the five farthest, predicted CCD coordinates",
+        "seed 000 §12.2.4.1",
+        inputs={"q_cmd": _Q_CMD, "q_cam": Port("1", (4,), "cam_to_sat_qua of the CAM"),
+                "fov": Port("rad", (), "field used for the selection (4.9 deg)"),
+                "mag_max": Port("1", (), "faintest magnitude (11, the CAM sensitivity)"),
+                "epoch_jyear": Port("1", (), "epoch of the star positions (Julian year)"),
+                "sensor": Port("1", (), "name of the CAM in messages, e.g. 'CAM A'", kind="string")},
+        outputs={"x": Port("1", (None, 5), "predicted Xp per attitude and window"),
+                 "y": Port("1", (None, 5), "predicted Yp per attitude and window"),
+                 "mag": Port("1", (None, 5), "star magnitudes"),
+                 "n_stars": Port("1", (None,), "stars per attitude"),
+                 "star_ids": Port("1", (None, 5), "HIP numbers (0: empty window)"),
+                 "u": Port("1", (None, 5, 3), "star directions, J2000"),
+                 "valid": Port("1", (None, 5), "1 where the window holds a star"),
+                 "declination": Port("rad", (None,), "CAM bore-sight declination")},
+        extract={"valid": lambda r: r.valid.astype(float), "n_stars": lambda r: r.n_stars.astype(float)},
+        optional=("fov", "mag_max", "epoch_jyear", "sensor"),
+    ),
+    Algorithm(
+        "star_calibration.calibrate_pair", "star_calibration:calibrate_pair",
+        "Misalignment of a STR (or CAM B) wrt CAM A from the packet TM: innovations, H, §12.4, least squares, Q_new",
+        "seed 000 §12.2.4.2, §12.2.4.3, §12.4",
+        inputs={"q_cmd": _Q_CMD, "hold_start": Port("s", (None,), "OBT of each hold start"),
+                "window_start": Port("s", (), "OBT of the first sample of the TM windows", kind="time"),
+                "q_a": Port("1", (4,), "str_to_sat_qua (or cam_to_sat_qua_B) to calibrate"),
+                "packet_a": Port("1", (None, None), "sensor a packet TM: STR 9 x (ux, uy, uz, x, y) or CAM 5 x (x, y)"),
+                "rate_a": Port("Hz", (), "sensor a packet rate"),
+                "samples_a": Port("1", (), "sensor a samples per hold (100 STR, 10 CAM)"),
+                "q_b": Port("1", (4,), "cam_to_sat_qua_A (the reference)"),
+                "packet_b": Port("1", (None, 10), "CAM A packet TM: 5 x (x, y)"),
+                "rate_b": Port("Hz", (), "CAM A packet rate"),
+                "samples_b": Port("1", (), "CAM A samples per hold"),
+                "u_b": Port("1", (None, 5, 3), "CAM A star windows: directions, J2000"),
+                "valid_b": Port("1", (None, 5), "CAM A star windows: 1 where a star"),
+                "kind_a": Port("1", (), "'str' or 'cam'", kind="string"),
+                "u_a": Port("1", (None, 5, 3), "CAM B star windows (kind_a 'cam')"),
+                "valid_a": Port("1", (None, 5), "CAM B windows: 1 where a star (kind_a 'cam')"),
+                "pair": Port("1", (), "name of the pair in messages, e.g. 'STR A/CAM A'", kind="string")},
+        outputs=_PAIR_OUTPUTS,
+        optional=("kind_a", "u_a", "valid_a", "pair"),
+    ),
+    Algorithm(
+        "star_calibration.correct_alignment", "star_calibration:correct_alignment",
+        "Q_new = Q_old . [sqrt(1 - |dd|^2/4), dd/2] in fcp's convention", "seed 000 §12.2.4.3",
+        inputs={"q_old": _Q, "delta": Port("rad", (3,), "relative misalignment, S/C axes")},
+        outputs={"q_new": _Q},
+    ),
+]})
+
+
+def _star_tm_channels() -> dict[str, Port]:
+    """The packet channels of star_simulator.calibration_tm (kept equal to its
+    calibration_channels() by tests/test_star_calibration.py, without importing it here)."""
+    out = {}
+    for sensor in ("str_a", "str_b"):
+        for j in range(1, 10):
+            for name in ("ux", "uy", "uz", "x", "y"):
+                out[f"{sensor}_s{j}_{name}"] = _channel("1", f"{sensor.upper()} star {j} {name}")
+    for sensor in ("cam_a", "cam_b"):
+        for j in range(1, 6):
+            for name in ("x", "y"):
+                out[f"{sensor}_w{j}_{name}"] = _channel("1", f"{sensor.upper()} window {j} {name}")
+    return out
+
+
+SIMULATORS.update({a.name: a for a in [
+    Algorithm(
+        "star_simulator.calibration_tm", "star_simulator:simulate_calibration_tm",
+        "STR A/B (1 Hz) and CAM A/B (0.1 Hz) packet TM of the holds: true misalignments, 17 arcsec noise, "
+        "+-17 arcsec per-star bias", "seed 000 §12.3.1",
+        inputs={"q_cmd": _Q_CMD, "hold_start": Port("s", (None,), "OBT of each hold start"),
+                "t_start": Port("s", (), "OBT of the first sample", kind="time"),
+                "window_duration": Port("s", (), "TM span"),
+                "q_str_a": _Q, "q_str_b": _Q, "q_cam_a": _Q, "q_cam_b": _Q,
+                "cam_u_a": Port("1", (None, 5, 3), "CAM A windows directions"),
+                "cam_valid_a": Port("1", (None, 5), "CAM A windows used"),
+                "cam_u_b": Port("1", (None, 5, 3), "CAM B windows directions"),
+                "cam_valid_b": Port("1", (None, 5), "CAM B windows used"),
+                "epoch_jyear": Port("1", (), "epoch of the star positions"),
+                "delta_str_a": Port("rad", (3,), "true STR A misalignment"),
+                "delta_str_b": Port("rad", (3,), "true STR B misalignment"),
+                "delta_cam_b": Port("rad", (3,), "true CAM B misalignment"),
+                "noise": Port("rad", (), "measurement noise, 1 sigma"),
+                "bias": Port("rad", (), "per-star bias bound"),
+                "seed": Port("1", (), "random seed")},
+        outputs={"tm": Port("1", (), "channels", kind="any")},
+        channels={**_OBT, **_star_tm_channels()},
+        optional=("epoch_jyear", "delta_str_a", "delta_str_b", "delta_cam_b", "noise", "bias", "seed"),
+    ),
+]})
+SIMULATOR_CHANNELS["star_simulator.calibration_tm"] = tuple(
+    c for c in SIMULATORS["star_simulator.calibration_tm"].channels if c != "obt")

@@ -180,6 +180,14 @@ class Runner:
                     raise InvalidInput(Problem(self.p.display, None, None, f"tm.{name}: the window start is not a date ({start!r})"))
                 window = tm.window(mnemonics[0], start, duration, rate)
                 self.tm_provenance[name] = {"phase": phase, "kind": "window", **window.provenance()}
+                if len(mnemonics) > 1:  # a packet's fields, sampled together: (samples, mnemonics)
+                    columns = [window.values] + [tm.window(m, start, duration, rate).values for m in mnemonics[1:]]
+                    lengths = {m: len(c) for m, c in zip(mnemonics, columns)}
+                    if len(set(lengths.values())) > 1:
+                        raise InvalidInput(Problem(self.p.display, None, None,
+                            f"tm.{name}: the window's mnemonics have different sample counts "
+                            f"({', '.join(f'{m}: {k}' for m, k in lengths.items())}): export them sampled together"))
+                    return np.column_stack([np.asarray(c, dtype=float) for c in columns])
                 return np.array(window.values, dtype=float)
             snap = spec["snapshot"]
             note = None

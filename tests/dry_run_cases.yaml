@@ -140,3 +140,6 @@ FCP-AC0300:
 FCP-AC0640:
   plus_z_all_thrusters: {thrust_direction: "0,0,1", map_step: "5"}
   tilted_only_y: {thrust_direction: "0,1,0", use_z_thrusters: "false", map_step: "5"}
+# --- STR / CAM misalignments (seed 000 §12), issue 11 ---
+FCP-AC0220:
+  six_attitudes: {t_start: "300000", n_attitudes: "6"}

@@ -43,7 +43,7 @@ def catalogue():
 def campaign(catalogue, q_sensor, delta, n_attitudes=100, noise=NOISE, bias=BIAS, seed=0, q_ref=Q_CAM,
              delta_ref=np.zeros(3), ref_samples=10, sensor_samples=100, str_sensor=True):
     """Simulate truth -> measurements for one pair (sensor, reference CAM) and return both observations."""
-    q_cmd = sim.attitude_sequence(n_attitudes, Q_CAM, roll_step_deg=137.5 + seed)
+    q_cmd = sc.attitude_sequence(n_attitudes, Q_CAM, roll_step_deg=137.5 + seed)
     windows = sc.cam_preprocessing(q_cmd, q_ref, catalogue)
     pointing = np.random.default_rng(seed).normal(0.0, 20 * ARCSEC, (n_attitudes, 3))
     s1, s2 = np.random.SeedSequence(seed).spawn(2)
@@ -112,7 +112,7 @@ def test_boresight_is_the_seeds_formula_with_the_conjugate_sensor_quaternion():
 
 def test_predicted_coordinates_are_the_seeds_ratio():
     """§12.2.4.1.4: Q_star = Q_X/SC (x) conj(Q_cmd) (x) [0 u] (x) Q_cmd (x) conj(Q_X/SC); Xp = Q(2)/Q(4)."""
-    q_cmd = sim.attitude_sequence(4, Q_STR_B)
+    q_cmd = sc.attitude_sequence(4, Q_STR_B)
     z = sc.cam_boresight_j2000(q_cmd, Q_STR_B)
     u = z[:, None, :] + 0.03 * np.random.default_rng(0).normal(size=(4, 3, 3))
     u /= np.linalg.norm(u, axis=-1, keepdims=True)
@@ -125,7 +125,7 @@ def test_predicted_coordinates_are_the_seeds_ratio():
 
 
 def test_cam_selection_keeps_the_five_farthest_stars_in_the_field(catalogue):
-    q_cmd = sim.attitude_sequence(30, Q_CAM)
+    q_cmd = sc.attitude_sequence(30, Q_CAM)
     for form in ("ra_dec", "direction_cosines"):
         windows = sc.cam_preprocessing(q_cmd, Q_CAM, catalogue, form=form)
         for i in range(30):
@@ -148,7 +148,8 @@ def test_fewer_than_three_stars_names_the_attitude():
         sc.cam_preprocessing(q_cmd, Q_CAM, sparse, sensor="CAM A")
     assert str(info.value) == (
         "attitude 2 of 2: 0 star(s) of magnitude <= 11 in the 4.9 deg CAM A field (bore-sight RA 0.00 deg, "
-        "Dec -90.00 deg), at least 3 needed: move this attitude to a denser star field")
+        "Dec -90.00 deg), at least 3 needed: move this attitude to a denser star field (or raise the catalogue "
+        "magnitude limit)")
 
 
 # ------------------------------------------------------------------ innovations and H
@@ -166,7 +167,7 @@ def test_innovation_is_the_direction_difference_over_the_measured_d_z():
 @pytest.mark.parametrize("q_sensor", [Q_CAM, Q_STR_A])
 def test_observation_matrix_linearises_the_exact_geometry(q_sensor):
     """dZ = H (dtheta + delta) with H = [v - Yp w; -u + Xp w]; the seed's printed H does not."""
-    q_cmd = sim.attitude_sequence(1, q_sensor)
+    q_cmd = sc.attitude_sequence(1, q_sensor)
     _, _, w = sc.sensor_axes(q_sensor)
     star = to_matrix(q_cmd[0]) @ to_matrix(q_sensor) @ np.array([0.035, -0.028, 1.0])
     star /= np.linalg.norm(star)

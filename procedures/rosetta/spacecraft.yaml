@@ -574,3 +574,81 @@ data:
       unit: s
       source: seed 000 §11.2.1 (on-board software sampling period)
       description: IMP_SWR sampling period Delta T of the size-effect correction
+  # --- STR / CAM misalignments in-flight calibration (seed 000 §12, FCP-AC0220), issue 11 ---
+  star_calibration:
+    str_to_sat_qua_a:
+      value: [0.853553390593, 0.353553390593, -0.146446609407, -0.353553390593]
+      unit: "1"
+      representative: true
+      source: representative (STR A bore-sight (-0.5, -0.5, 0.707) in S/C axes, away from the Sun on +X; the seeds give no STR orientation)
+      description: STR A frame wrt the S/C frame (str_to_sat_qua_A, fcp convention; the seed's Q_STR/SC is its conjugate)
+    str_to_sat_qua_b:
+      value: [0.353553390593, 0.146446609407, -0.353553390593, -0.853553390593]
+      unit: "1"
+      representative: true
+      source: representative (STR B bore-sight (-0.5, 0.5, 0.707) in S/C axes)
+      description: STR B frame wrt the S/C frame (str_to_sat_qua_B)
+    cam_to_sat_qua_a:
+      value: [1.0, 0.0, 0.0, 0.0]
+      unit: "1"
+      representative: true
+      source: representative (NAVCAM bore-sight +Z as sc.flyby's payload axis; CAM axes = S/C axes)
+      description: CAM A frame wrt the S/C frame (cam_to_sat_qua_A), the reference of the calibration
+    cam_to_sat_qua_b:
+      value: [1.0, 0.0, 0.0, 0.0]
+      unit: "1"
+      representative: true
+      source: representative (same nominal orientation as CAM A, the case of seed 000 §12.2.4.2.2)
+      description: CAM B frame wrt the S/C frame (cam_to_sat_qua_B)
+    n_attitudes:
+      value: 100
+      unit: "1"
+      source: seed 000 §12.2.1 (up to 100 star patterns filter the STR random bias)
+      description: Number of inertial attitudes
+    hold_duration:
+      value: 100
+      unit: s
+      source: seed 000 §12.2.1 (100 STR measurements at 1 Hz, 10 CAM measurements at 0.1 Hz)
+      description: Inertial hold per attitude
+    transition_duration:
+      value: 200
+      unit: s
+      representative: true
+      source: representative (NM-FPAP slew between two neighbouring attitudes of the sequence and settling)
+      description: From the end of one hold to the start of the next
+    str_tm_rate:
+      value: 1.0
+      unit: Hz
+      source: seed 000 §12.2.1 (STR packet acquired once every 1 s)
+      description: STR Autonomous Acquisition / Tracking packet rate
+    cam_tm_rate:
+      value: 0.1
+      unit: Hz
+      source: seed 000 §12.2.1 (CAM measurement once every 10 s)
+      description: CAM Point Target Tracking packet rate
+    str_samples:
+      value: 100
+      unit: "1"
+      source: seed 000 §12.2.4.2.1
+      description: STR samples averaged per hold
+    cam_samples:
+      value: 10
+      unit: "1"
+      source: seed 000 §12.2.4.2.1
+      description: CAM samples averaged per hold
+    cam_fov:
+      value: 4.9
+      unit: deg
+      source: seed 000 §12.2.2 (5 x 5 deg reduced to 4.9 deg for margins)
+      description: CAM field used for the star selection
+    catalogue_mag_max:
+      value: 11.0
+      unit: "1"
+      source: seed 000 §12.2.1 (the CAM magnitude sensitivity)
+      description: Faintest star of the ground catalogue
+    max_plausible_misalignment:
+      value: 0.5
+      unit: deg
+      representative: true
+      source: representative (a few times the seed's typical 0.2 deg, §12.3.1; beyond, a sensor mounting or a quaternion is in question)
+      description: Largest component of an estimated misalignment accepted without a warning

@@ -938,3 +938,185 @@ commands:
         min: 0.0
         max: 500.0
         range_source: representative (positive by definition)
+  # --- STR / CAM misalignments in-flight calibration (seed 000 §12, FCP-AC0220), issue 11 ---
+  GRD_GUID.set_calibration_attitudes:
+    id: ZAG00220
+    representative: true
+    description: MTL of the calibration attitude sequence (NM/FPAP inertial holds) with their start dates
+    source: representative (seed 000 §12.2.1 needs the sequence of ref_cmd_qua; its profile is in ref. [7])
+    parameters:
+      - name: nb_attitudes
+        description: Number of inertial attitudes
+        type: integer
+        encoding: uint16
+        min: 1
+        max: 200
+        range_source: representative (the seed uses 100)
+      - name: hold_start
+        description: Start of each inertial hold (OBT, s)
+        type: integer
+        unit: s
+        encoding: uint32
+        shape: [null]
+      - name: ref_cmd_qua
+        description: Commanded S/C attitude wrt J2000 of each hold, scalar first
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [null, 4]
+        min: -1.0
+        max: 1.0
+        range_source: unit quaternion
+  CAM_A.set_star_windows:
+    id: ZAN00221
+    representative: true
+    description: MTL of the CAM A Point Target Tracking windows of every hold (predicted star coordinates and magnitudes)
+    source: representative (seed 000 §12.2.4.1, the stars commanded to the CAM, predicted on its CCD)
+    parameters:
+      - name: nb_attitudes
+        description: Number of inertial attitudes
+        type: integer
+        encoding: uint16
+        min: 1
+        max: 200
+        range_source: representative (the seed uses 100)
+      - name: window_date
+        description: Date from which each hold's windows apply (OBT, s)
+        type: integer
+        unit: s
+        encoding: uint32
+        shape: [null]
+      - name: nb_stars
+        description: Stars to track per hold
+        type: integer
+        encoding: uint8
+        shape: [null]
+        min: 3
+        max: 5
+        range_source: seed 000 §12.2.4.1.3 (at most 5 tracked stars); fcp requires 3
+      - name: star_x
+        description: Predicted X coordinate of each window (tangent of the angle on the CAM X axis; 0 when unused)
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [null, 5]
+        min: -0.0437
+        max: 0.0437
+        range_source: seed 000 §12.2.2 (tan(2.5 deg), the 5 deg field)
+      - name: star_y
+        description: Predicted Y coordinate of each window (0 when unused)
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [null, 5]
+        min: -0.0437
+        max: 0.0437
+        range_source: seed 000 §12.2.2 (tan(2.5 deg), the 5 deg field)
+      - name: magnitude
+        description: Visual magnitude of each star (0 when unused)
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [null, 5]
+        min: -2.0
+        max: 11.0
+        range_source: seed 000 §12.2.1 (CAM sensitivity magnitude 11)
+  CAM_B.set_star_windows:
+    id: ZAN00222
+    representative: true
+    description: MTL of the CAM B Point Target Tracking windows of every hold (predicted star coordinates and magnitudes)
+    source: representative (seed 000 §12.2.4.1, the stars commanded to the CAM, predicted on its CCD)
+    parameters:
+      - name: nb_attitudes
+        description: Number of inertial attitudes
+        type: integer
+        encoding: uint16
+        min: 1
+        max: 200
+        range_source: representative (the seed uses 100)
+      - name: window_date
+        description: Date from which each hold's windows apply (OBT, s)
+        type: integer
+        unit: s
+        encoding: uint32
+        shape: [null]
+      - name: nb_stars
+        description: Stars to track per hold
+        type: integer
+        encoding: uint8
+        shape: [null]
+        min: 3
+        max: 5
+        range_source: seed 000 §12.2.4.1.3 (at most 5 tracked stars); fcp requires 3
+      - name: star_x
+        description: Predicted X coordinate of each window (tangent of the angle on the CAM X axis; 0 when unused)
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [null, 5]
+        min: -0.0437
+        max: 0.0437
+        range_source: seed 000 §12.2.2 (tan(2.5 deg), the 5 deg field)
+      - name: star_y
+        description: Predicted Y coordinate of each window (0 when unused)
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [null, 5]
+        min: -0.0437
+        max: 0.0437
+        range_source: seed 000 §12.2.2 (tan(2.5 deg), the 5 deg field)
+      - name: magnitude
+        description: Visual magnitude of each star (0 when unused)
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [null, 5]
+        min: -2.0
+        max: 11.0
+        range_source: seed 000 §12.2.1 (CAM sensitivity magnitude 11)
+  AOCMS_COMMON.set_str_to_sat_qua_a:
+    id: ZAN00223
+    representative: true
+    description: Update str_to_sat_qua_A, the STR A frame orientation in the S/C frame
+    source: seed 000 §12.2.3 (the updated str_to_sat_qua_A; identifier and encoding representative)
+    parameters:
+      - name: str_to_sat_qua_a
+        description: STR A frame wrt the S/C frame, scalar first (fcp convention, the seed's Q_X/SC conjugated)
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [4]
+        min: -1.0
+        max: 1.0
+        range_source: unit quaternion
+  AOCMS_COMMON.set_str_to_sat_qua_b:
+    id: ZAN00224
+    representative: true
+    description: Update str_to_sat_qua_B, the STR B frame orientation in the S/C frame
+    source: seed 000 §12.2.3 (the updated str_to_sat_qua_B; identifier and encoding representative)
+    parameters:
+      - name: str_to_sat_qua_b
+        description: STR B frame wrt the S/C frame, scalar first (fcp convention, the seed's Q_X/SC conjugated)
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [4]
+        min: -1.0
+        max: 1.0
+        range_source: unit quaternion
+  AOCMS_COMMON.set_cam_to_sat_qua_b:
+    id: ZAN00225
+    representative: true
+    description: Update cam_to_sat_qua_B, the CAM B frame orientation in the S/C frame
+    source: seed 000 §12.2.3 (the updated cam_to_sat_qua_B; identifier and encoding representative)
+    parameters:
+      - name: cam_to_sat_qua_b
+        description: CAM B frame wrt the S/C frame, scalar first (fcp convention, the seed's Q_X/SC conjugated)
+        type: float
+        unit: "1"
+        encoding: mil1750a32
+        shape: [4]
+        min: -1.0
+        max: 1.0
+        range_source: unit quaternion

@@ -131,3 +131,776 @@ mnemonics:
     tc_history: accepted
     representative: true
     source: representative (PUS service 1 acceptance report; mnemonic chosen for fcp)
+  # --- STR / CAM misalignments in-flight calibration (seed 000 §12, FCP-AC0220), issue 11 ---
+  # STR A/B Autonomous Acquisition / Tracking packet (1 Hz, up to 9 stars) and CAM A/B Point Target
+  # Tracking packet (0.1 Hz, 5 windows), seed 000 §12.2.1; mnemonics chosen for fcp.
+  STRA_S1_UX:
+    description: STR A tracked star 1, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S1_UY:
+    description: STR A tracked star 1, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S1_UZ:
+    description: STR A tracked star 1, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S1_X:
+    description: STR A tracked star 1, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S1_Y:
+    description: STR A tracked star 1, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S2_UX:
+    description: STR A tracked star 2, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S2_UY:
+    description: STR A tracked star 2, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S2_UZ:
+    description: STR A tracked star 2, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S2_X:
+    description: STR A tracked star 2, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S2_Y:
+    description: STR A tracked star 2, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S3_UX:
+    description: STR A tracked star 3, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S3_UY:
+    description: STR A tracked star 3, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S3_UZ:
+    description: STR A tracked star 3, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S3_X:
+    description: STR A tracked star 3, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S3_Y:
+    description: STR A tracked star 3, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S4_UX:
+    description: STR A tracked star 4, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S4_UY:
+    description: STR A tracked star 4, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S4_UZ:
+    description: STR A tracked star 4, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S4_X:
+    description: STR A tracked star 4, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S4_Y:
+    description: STR A tracked star 4, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S5_UX:
+    description: STR A tracked star 5, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S5_UY:
+    description: STR A tracked star 5, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S5_UZ:
+    description: STR A tracked star 5, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S5_X:
+    description: STR A tracked star 5, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S5_Y:
+    description: STR A tracked star 5, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S6_UX:
+    description: STR A tracked star 6, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S6_UY:
+    description: STR A tracked star 6, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S6_UZ:
+    description: STR A tracked star 6, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S6_X:
+    description: STR A tracked star 6, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S6_Y:
+    description: STR A tracked star 6, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S7_UX:
+    description: STR A tracked star 7, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S7_UY:
+    description: STR A tracked star 7, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S7_UZ:
+    description: STR A tracked star 7, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S7_X:
+    description: STR A tracked star 7, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S7_Y:
+    description: STR A tracked star 7, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S8_UX:
+    description: STR A tracked star 8, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S8_UY:
+    description: STR A tracked star 8, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S8_UZ:
+    description: STR A tracked star 8, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S8_X:
+    description: STR A tracked star 8, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S8_Y:
+    description: STR A tracked star 8, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S9_UX:
+    description: STR A tracked star 9, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S9_UY:
+    description: STR A tracked star 9, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S9_UZ:
+    description: STR A tracked star 9, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S9_X:
+    description: STR A tracked star 9, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRA_S9_Y:
+    description: STR A tracked star 9, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S1_UX:
+    description: STR B tracked star 1, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S1_UY:
+    description: STR B tracked star 1, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S1_UZ:
+    description: STR B tracked star 1, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S1_X:
+    description: STR B tracked star 1, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S1_Y:
+    description: STR B tracked star 1, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S2_UX:
+    description: STR B tracked star 2, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S2_UY:
+    description: STR B tracked star 2, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S2_UZ:
+    description: STR B tracked star 2, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S2_X:
+    description: STR B tracked star 2, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S2_Y:
+    description: STR B tracked star 2, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S3_UX:
+    description: STR B tracked star 3, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S3_UY:
+    description: STR B tracked star 3, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S3_UZ:
+    description: STR B tracked star 3, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S3_X:
+    description: STR B tracked star 3, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S3_Y:
+    description: STR B tracked star 3, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S4_UX:
+    description: STR B tracked star 4, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S4_UY:
+    description: STR B tracked star 4, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S4_UZ:
+    description: STR B tracked star 4, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S4_X:
+    description: STR B tracked star 4, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S4_Y:
+    description: STR B tracked star 4, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S5_UX:
+    description: STR B tracked star 5, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S5_UY:
+    description: STR B tracked star 5, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S5_UZ:
+    description: STR B tracked star 5, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S5_X:
+    description: STR B tracked star 5, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S5_Y:
+    description: STR B tracked star 5, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S6_UX:
+    description: STR B tracked star 6, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S6_UY:
+    description: STR B tracked star 6, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S6_UZ:
+    description: STR B tracked star 6, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S6_X:
+    description: STR B tracked star 6, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S6_Y:
+    description: STR B tracked star 6, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S7_UX:
+    description: STR B tracked star 7, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S7_UY:
+    description: STR B tracked star 7, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S7_UZ:
+    description: STR B tracked star 7, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S7_X:
+    description: STR B tracked star 7, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S7_Y:
+    description: STR B tracked star 7, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S8_UX:
+    description: STR B tracked star 8, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S8_UY:
+    description: STR B tracked star 8, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S8_UZ:
+    description: STR B tracked star 8, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S8_X:
+    description: STR B tracked star 8, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S8_Y:
+    description: STR B tracked star 8, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S9_UX:
+    description: STR B tracked star 9, J2000 direction cosine X (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S9_UY:
+    description: STR B tracked star 9, J2000 direction cosine Y (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S9_UZ:
+    description: STR B tracked star 9, J2000 direction cosine Z (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S9_X:
+    description: STR B tracked star 9, measured coordinate on the X transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  STRB_S9_Y:
+    description: STR B tracked star 9, measured coordinate on the Y transverse axis (tangent) (0 when the slot is empty)
+    unit: "1"
+    type: float
+    rate_hz: 1.0
+    representative: true
+    source: representative (seed 000 §12.2.2 star_direction_cosine / star_coordinate; mnemonic chosen for fcp)
+  CAMA_W1_X:
+    description: CAM A star window 1, measured coordinate on the X transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMA_W1_Y:
+    description: CAM A star window 1, measured coordinate on the Y transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMA_W2_X:
+    description: CAM A star window 2, measured coordinate on the X transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMA_W2_Y:
+    description: CAM A star window 2, measured coordinate on the Y transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMA_W3_X:
+    description: CAM A star window 3, measured coordinate on the X transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMA_W3_Y:
+    description: CAM A star window 3, measured coordinate on the Y transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMA_W4_X:
+    description: CAM A star window 4, measured coordinate on the X transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMA_W4_Y:
+    description: CAM A star window 4, measured coordinate on the Y transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMA_W5_X:
+    description: CAM A star window 5, measured coordinate on the X transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMA_W5_Y:
+    description: CAM A star window 5, measured coordinate on the Y transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMB_W1_X:
+    description: CAM B star window 1, measured coordinate on the X transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMB_W1_Y:
+    description: CAM B star window 1, measured coordinate on the Y transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMB_W2_X:
+    description: CAM B star window 2, measured coordinate on the X transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMB_W2_Y:
+    description: CAM B star window 2, measured coordinate on the Y transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMB_W3_X:
+    description: CAM B star window 3, measured coordinate on the X transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMB_W3_Y:
+    description: CAM B star window 3, measured coordinate on the Y transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMB_W4_X:
+    description: CAM B star window 4, measured coordinate on the X transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMB_W4_Y:
+    description: CAM B star window 4, measured coordinate on the Y transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMB_W5_X:
+    description: CAM B star window 5, measured coordinate on the X transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
+  CAMB_W5_Y:
+    description: CAM B star window 5, measured coordinate on the Y transverse axis (tangent)
+    unit: "1"
+    type: float
+    rate_hz: 0.1
+    representative: true
+    source: representative (seed 000 §12.2.2 star_coordinate; mnemonic chosen for fcp)
