@@ -487,12 +487,21 @@ class MisalignmentEstimate:
 
 
 def estimate_misalignment(obs_a: SensorObservations, obs_b: SensorObservations, pair: str = "a/b",
-                          max_condition: float = 1e6) -> MisalignmentEstimate:
-    """Stacked least squares ``Delta delta = (H^T H)^-1 H^T Z`` over every star pair and attitude.
+                          max_condition: float = 1e6, method: str = "pairs") -> MisalignmentEstimate:
+    """Stacked least squares ``Delta delta = (H^T H)^-1 H^T Z`` over every attitude.
 
-    Star pairs are formed in order (k-th kept star of ``a`` with the k-th of ``b``, the grouping
-    having no influence, §12.2.4.2.2); per pair ``Z_i = a_a . dZ_a + a_b . dZ_b`` and
-    ``H_i = a_a . H_a`` with :func:`linear_dependence` (two rows when the pair is rank 2).
+    ``method="pairs"`` (seed 000 §12.2.4.2.2): star pairs are formed in order (k-th kept star of
+    ``a`` with the k-th of ``b``, the grouping having no influence); per pair ``Z_i = a_a . dZ_a +
+    a_b . dZ_b`` and ``H_i = a_a . H_a`` with :func:`linear_dependence` (two rows when the pair is
+    rank 2): one scalar per pair, 500 rows for 100 attitudes x 5 pairs.
+
+    ``method="attitude"`` (fcp): the attitude deviation, common to the ten stars of an attitude,
+    is eliminated once per attitude instead of once per pair: ``[dZ_a; dZ_b] = G theta' +
+    [H_a; 0] Delta delta`` with ``G = [H_a; H_b]`` and ``theta' = dtheta + delta_b``, projected on
+    the orthonormal complement of ``G`` (17 rows per attitude of 5 + 5 stars).  The seed's pair
+    combinations are particular vectors of that complement, so this uses all the information they
+    use and more: the roll about the CAM bore-sight, which only the CAM's off-axis stars see, gets
+    about half the seed's formal sigma (tests/test_star_calibration.py).
 
     Raises
     ------
@@ -503,9 +512,25 @@ def estimate_misalignment(obs_a: SensorObservations, obs_b: SensorObservations, 
     if obs_a.z.shape[0] != obs_b.z.shape[0]:
         raise AlgorithmInputError(f"{pair}: the two sensors have {obs_a.z.shape[0]} and {obs_b.z.shape[0]} attitudes; "
                                   "give both the same inertial attitudes")
+    if method not in ("pairs", "attitude"):
+        raise AlgorithmInputError(f"method: expected 'pairs' (seed 000 §12.2.4.2.2) or 'attitude', got {method!r}")
     n = obs_a.z.shape[0]
     zs, hs, owner = [], [], []
     for i in range(n):
+        if method == "attitude":
+            va, vb = obs_a.valid[i], obs_b.valid[i]
+            h_a, h_b = obs_a.h[i][va].reshape(-1, 3), obs_b.h[i][vb].reshape(-1, 3)
+            g = np.vstack([h_a, h_b])
+            basis, r = np.linalg.qr(g, mode="complete")
+            if abs(r[2, 2]) <= 1e-9 * abs(r[0, 0]):
+                raise AlgorithmInputError(f"{pair}: attitude {i + 1} of {n}: the observation matrices of its stars have "
+                                          "rank < 3 (all stars on one line through the bore-sight?): drop this attitude")
+            complement = basis[:, 3:]
+            z = complement.T @ np.concatenate([obs_a.z[i][va].reshape(-1), obs_b.z[i][vb].reshape(-1)])
+            zs.append(z)
+            hs.append(complement.T @ np.vstack([h_a, np.zeros_like(h_b)]))
+            owner.extend([i] * z.size)
+            continue
         for k in range(min(obs_a.z.shape[1], obs_b.z.shape[1])):
             if not (obs_a.valid[i, k] and obs_b.valid[i, k]):
                 continue
@@ -654,20 +679,21 @@ class PairCalibration:
 
 def calibrate_pair(q_cmd, hold_start, window_start: float, q_a, packet_a, rate_a: float, samples_a: int,
                    q_b, packet_b, rate_b: float, samples_b: int, u_b, valid_b, kind_a: str = "str",
-                   u_a=None, valid_a=None, pair: str = "STR A/CAM A") -> PairCalibration:
+                   u_a=None, valid_a=None, pair: str = "STR A/CAM A", method: str = "attitude") -> PairCalibration:
     """Misalignment of sensor a (STR, or CAM B) with respect to CAM b from the packet TM (§12.2.4.2-3).
 
     ``packet_a``: STR packet, 9 slots x (ux, uy, uz, x, y) per sample, or CAM packet, 5 windows x
     (x, y); ``packet_b``: CAM A packet.  ``u_b, valid_b`` (and ``u_a, valid_a`` for a CAM): the
     star windows of the preparation.  Samples of hold n: ``samples`` from ``hold_start[n]`` at
-    ``rate`` (Hz) in a TM window starting at ``window_start`` (OBT, s).
+    ``rate`` (Hz) in a TM window starting at ``window_start`` (OBT, s).  ``method``: see
+    :func:`estimate_misalignment` ("attitude" by default, "pairs" for the seed's exact processing).
     """
     names = pair.split("/")
     name_a, name_b = (names + ["sensor b"])[:2] if len(names) == 2 else ("sensor a", "sensor b")
     q = _attitudes(q_cmd)
     obs_a = _observations(kind_a, name_a, q, q_a, packet_a, hold_start, window_start, rate_a, int(samples_a), u_a, valid_a)
     obs_b = _observations("cam", name_b, q, q_b, packet_b, hold_start, window_start, rate_b, int(samples_b), u_b, valid_b)
-    est = estimate_misalignment(obs_a, obs_b, pair)
+    est = estimate_misalignment(obs_a, obs_b, pair, method=method)
     return PairCalibration(est.delta, est.sigma, correct_alignment(q_a, est.delta), float(np.max(np.abs(est.delta))),
                            float(np.sqrt(np.mean(est.residuals ** 2))), est.n_rows, est.condition, est.convergence,
                            est.convergence_attitudes.astype(float))

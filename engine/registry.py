@@ -1197,9 +1197,11 @@ ALGORITHMS.update({a.name: a for a in [
                 "kind_a": Port("1", (), "'str' or 'cam'", kind="string"),
                 "u_a": Port("1", (None, 5, 3), "CAM B star windows (kind_a 'cam')"),
                 "valid_a": Port("1", (None, 5), "CAM B windows: 1 where a star (kind_a 'cam')"),
-                "pair": Port("1", (), "name of the pair in messages, e.g. 'STR A/CAM A'", kind="string")},
+                "pair": Port("1", (), "name of the pair in messages, e.g. 'STR A/CAM A'", kind="string"),
+                "method": Port("1", (), "'attitude' (default: attitude deviation eliminated per attitude) or "
+                                       "'pairs' (the seed's per star pair)", kind="string")},
         outputs=_PAIR_OUTPUTS,
-        optional=("kind_a", "u_a", "valid_a", "pair"),
+        optional=("kind_a", "u_a", "valid_a", "pair", "method"),
     ),
     Algorithm(
         "star_calibration.correct_alignment", "star_calibration:correct_alignment",
@@ -1212,7 +1214,7 @@ ALGORITHMS.update({a.name: a for a in [
 
 def _star_tm_channels() -> dict[str, Port]:
     """The packet channels of star_simulator.calibration_tm (kept equal to its
-    calibration_channels() by tests/test_star_calibration.py, without importing it here)."""
+    calibration_channels() by tests/test_star_calibration_procedure.py, without importing it here)."""
     out = {}
     for sensor in ("str_a", "str_b"):
         for j in range(1, 10):

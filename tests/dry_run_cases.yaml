@@ -143,3 +143,4 @@ FCP-AC0640:
 # --- STR / CAM misalignments (seed 000 §12), issue 11 ---
 FCP-AC0220:
   six_attitudes: {t_start: "300000", n_attitudes: "6"}
+  seed_pairs: {t_start: "300000", n_attitudes: "6", estimator: pairs}

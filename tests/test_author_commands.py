@@ -28,6 +28,14 @@ SIMULATOR_ARGUMENTS.update({
     "leop_simulator.sam_tm": {"days": 0.1},
 })
 
+# STR / CAM misalignments (seed 000 §12), issue 11: one hold, no CAM star (empty windows)
+_Q1 = [1.0, 0.0, 0.0, 0.0]
+SIMULATOR_ARGUMENTS.update({
+    "star_simulator.calibration_tm": {"q_cmd": [_Q1], "hold_start": [0.0], "t_start": 0.0, "window_duration": 100.0,
+                                      "q_str_a": _Q1, "q_str_b": _Q1, "q_cam_a": _Q1, "q_cam_b": _Q1,
+                                      "cam_u_a": [[[0.0] * 3] * 5], "cam_valid_a": [[0.0] * 5],
+                                      "cam_u_b": [[[0.0] * 3] * 5], "cam_valid_b": [[0.0] * 5]},
+})
 
 @pytest.mark.parametrize("name", sorted(SIMULATORS))
 def test_declared_channels_are_the_channels_the_simulator_makes(name):

@@ -248,10 +248,11 @@ def test_round_trip_without_noise_is_exact_to_second_order(catalogue):
 def test_round_trip_seed_case_str_a(catalogue):
     """Seed 000 §12.3: (0, -0.1, +0.2) deg, 100 attitudes x 5 stars, 17 arcsec noise, +-17 arcsec bias.
 
-    X and Y within 0.005 deg.  Z is the roll about the CAM bore-sight (+Z): the CAM sees it only
-    through stars 2.4 deg off-axis, so with +-17 arcsec per-star biases its formal 1-sigma is
-    ~0.006 deg for the seed's star-pair elimination (test below shows that sigma is the true scatter):
-    it is held to 3 sigma, and the issue's 0.005 deg is out of reach on that axis.
+    The seed's per-pair elimination: X and Y within 0.005 deg.  Z is the roll about the CAM
+    bore-sight (+Z): the CAM sees it only through stars 2.4 deg off-axis, so with +-17 arcsec
+    per-star biases its formal 1-sigma is ~0.006 deg for this method (the test below shows that
+    sigma is the true scatter): it is held to 3 sigma; the issue's 0.005 deg on that axis needs the
+    per-attitude elimination (next test).
     """
     _, obs_a, obs_b = campaign(catalogue, Q_STR_A, SEED_MISALIGNMENT)
     estimate = sc.estimate_misalignment(obs_a, obs_b, "STR A/CAM A")
@@ -262,6 +263,29 @@ def test_round_trip_seed_case_str_a(catalogue):
     assert estimate.n_rows == 500
     np.testing.assert_allclose(estimate.convergence[-1], estimate.delta, atol=1e-12)
     assert estimate.convergence_attitudes[-1] == 100
+
+
+def test_round_trip_seed_case_per_attitude_elimination_within_0_005_deg_rms(catalogue):
+    """The seed's case with the attitude deviation eliminated per attitude (method="attitude"):
+    over ten independent campaigns the RMS error is below 0.005 deg on every axis, and the roll
+    about the CAM bore-sight has about half the formal sigma of the seed's per-pair elimination."""
+    errors, ratios = [], []
+    for seed in range(10):
+        _, obs_a, obs_b = campaign(catalogue, Q_STR_A, SEED_MISALIGNMENT, seed=seed)
+        estimate = sc.estimate_misalignment(obs_a, obs_b, "STR A/CAM A", method="attitude")
+        errors.append(estimate.delta - SEED_MISALIGNMENT)
+        ratios.append(estimate.sigma / sc.estimate_misalignment(obs_a, obs_b).sigma)
+        assert np.all(np.abs(errors[-1]) < 3 * estimate.sigma)
+        assert estimate.n_rows == 100 * 17
+    assert np.all(np.sqrt(np.mean(np.square(errors), axis=0)) < TARGET)
+    assert np.mean(ratios, axis=0)[2] < 0.65
+
+
+@pytest.mark.parametrize("method", ["pairs", "attitude"])
+def test_both_eliminations_are_exact_without_noise(catalogue, method):
+    _, obs_a, obs_b = campaign(catalogue, Q_STR_B, SEED_MISALIGNMENT, n_attitudes=15, noise=0.0, bias=0.0)
+    estimate = sc.estimate_misalignment(obs_a, obs_b, method=method)
+    np.testing.assert_allclose(estimate.delta, SEED_MISALIGNMENT, atol=0.0005 * DEG)
 
 
 def test_formal_sigma_is_the_scatter_of_the_estimates(catalogue):
@@ -299,6 +323,8 @@ def test_cam_b_against_cam_a_with_identical_orientations(catalogue):
     np.testing.assert_allclose(obs_a.h, obs_b.h)
     estimate = sc.estimate_misalignment(obs_b, obs_a, "CAM B/CAM A")
     assert estimate.n_rows == 2 * 5 * 30
+    per_attitude = sc.estimate_misalignment(obs_b, obs_a, "CAM B/CAM A", method="attitude")
+    np.testing.assert_allclose(per_attitude.delta, delta_b - delta_a, atol=0.0001 * DEG)
     # first-order model: |delta|^2 ~ 1e-6 rad of second-order error
     np.testing.assert_allclose(estimate.delta, delta_b - delta_a, atol=0.0001 * DEG)
 

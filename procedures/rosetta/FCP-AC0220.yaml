@@ -44,6 +44,14 @@ parameters:
     type: number
     default: 2014.0
     description: Epoch of the star positions (Julian year), the date of the calibration (representative default, before the comet phase)
+  estimator:
+    type: enum
+    values: [attitude, pairs]
+    default: attitude
+    description: >-
+      attitude: the attitude deviation is eliminated once per attitude from all its stars (fcp,
+      about twice as precise on the roll about the CAM bore-sight); pairs: once per star pair with
+      the §12.4 coefficients, the seed's processing (§12.2.4.2.2)
   catalogue_mag_max:
     type: number
     default_expr: sc.star_calibration.catalogue_mag_max
@@ -160,6 +168,7 @@ phases:
         u_b: steps.windows_a.u
         valid_b: steps.windows_a.valid
         pair: "'STR A/CAM A'"
+        method: params.estimator
     - id: str_b
       title: STR B / CAM A misalignment
       compute: star_calibration.calibrate_pair
@@ -178,6 +187,7 @@ phases:
         u_b: steps.windows_a.u
         valid_b: steps.windows_a.valid
         pair: "'STR B/CAM A'"
+        method: params.estimator
     - id: cam_b
       title: CAM B / CAM A misalignment
       compute: star_calibration.calibrate_pair
@@ -199,6 +209,7 @@ phases:
         u_b: steps.windows_a.u
         valid_b: steps.windows_a.valid
         pair: "'CAM B/CAM A'"
+        method: params.estimator
       remarks: >-
         Identical nominal orientations: the CAM innovations are subtracted (seed 000 §12.2.4.2.2),
         two rows per star pair.
