@@ -54,7 +54,7 @@ def test_packet_round_trip_str_a():
     truth = np.array([0.0, -0.1, 0.2]) * DEG
     assert np.all(np.abs(result.delta - truth) < 3 * result.sigma)
     assert np.all(np.abs(result.delta - truth)[:2] < 0.005 * DEG)
-    assert result.n_rows == 200
+    assert result.n_rows == 40 * 17  # method="attitude": 2 x (5 + 5) - 3 rows per attitude
     np.testing.assert_allclose(result.q_new, sc.correct_alignment(Q["str_to_sat_qua_a"], result.delta))
 
 
@@ -77,8 +77,9 @@ def test_dry_run_with_too_few_stars_names_the_attitude(tmp_path):
     result = run_fcp("dry-run", str(AC0220), "--param", "t_start=300000", "--param", "n_attitudes=6",
                      "--param", "catalogue_mag_max=3", cwd=tmp_path)
     assert result.returncode == 1
+    line = AC0220.read_text().splitlines().index("    - id: windows_a") + 1
     assert result.stderr.strip() == (
-        f"{AC0220}:85: step 'windows_a' (star_calibration.cam_star_windows): attitude 1 of 6: 0 star(s) of "
+        f"{AC0220}:{line}: step 'windows_a' (star_calibration.cam_star_windows): attitude 1 of 6: 0 star(s) of "
         "magnitude <= 3 in the 4.9 deg CAM A field (bore-sight RA 68.75 deg, Dec 56.44 deg), at least 3 needed: "
         "move this attitude to a denser star field (or raise the catalogue magnitude limit)")
     assert not list(tmp_path.glob("fcp-runs/*/tc_stack.json"))

@@ -681,7 +681,7 @@ def test_declared_simulator_channels_are_what_the_simulators_return():
     from .test_author_commands import SIMULATOR_ARGUMENTS
 
     made.update({name: SIMULATORS[name].function(**arguments) for name, arguments in SIMULATOR_ARGUMENTS.items()
-                 if name.startswith("leop_simulator.")})
+                 if name.startswith(("leop_simulator.", "star_simulator."))})  # star_simulator: issue 11
     assert set(made) == set(SIMULATORS) == set(SIMULATOR_CHANNELS)
     for name, tm in made.items():
         assert sorted(SIMULATOR_CHANNELS[name]) == sorted(k for k in tm if k != "obt"), name
