@@ -180,6 +180,21 @@ class Runner:
                     raise InvalidInput(Problem(self.p.display, None, None, f"tm.{name}: the window start is not a date ({start!r})"))
                 window = tm.window(mnemonics[0], start, duration, rate)
                 self.tm_provenance[name] = {"phase": phase, "kind": "window", **window.provenance()}
+                if len(mnemonics) > 1:  # a packet's fields, sampled together: (samples, mnemonics)
+                    windows = [window] + [tm.window(m, start, duration, rate) for m in mnemonics[1:]]
+                    lengths = {m: len(w.values) for m, w in zip(mnemonics, windows)}
+                    if len(set(lengths.values())) > 1:
+                        raise InvalidInput(Problem(self.p.display, None, None,
+                            f"tm.{name}: the window's mnemonics have different sample counts "
+                            f"({', '.join(f'{m}: {k}' for m, k in lengths.items())}): export them sampled together"))
+                    for m, w in zip(mnemonics[1:], windows[1:]):
+                        if not np.array_equal(w.times, window.times):  # same count, other dates: not one packet
+                            k = int(np.flatnonzero(w.times != window.times)[0])
+                            raise InvalidInput(Problem(self.p.display, None, None,
+                                f"tm.{name}: {m} is not sampled with {mnemonics[0]} (sample {k}: "
+                                f"{TimePoint(float(w.times[k]), w.base)} vs "
+                                f"{TimePoint(float(window.times[k]), window.base)}): export them sampled together"))
+                    return np.column_stack([np.asarray(w.values, dtype=float) for w in windows])
                 return np.array(window.values, dtype=float)
             snap = spec["snapshot"]
             note = None

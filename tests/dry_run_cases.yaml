@@ -153,3 +153,7 @@ FCP-MX0100:
   drift_23h: {t_slew_x: "200000", t_upload: "190000", t_frozen: "117200"}
 FCP-AC0512:
   esm_2h_peaks: {t_period_change: "100000", t_window: "110000", t_update: "140000"}
+# --- STR / CAM misalignments (seed 000 §12), issue 11 ---
+FCP-AC0220:
+  six_attitudes: {t_start: "300000", n_attitudes: "6"}
+  seed_pairs: {t_start: "300000", n_attitudes: "6", estimator: pairs}
