@@ -11,7 +11,7 @@ import click
 from .errors import EXIT_HOLD, EXIT_INVALID_INPUT, InvalidInput, Problem, UsageError
 from .resources import data_dir
 
-DATABASE_FILES = {"spacecraft.yaml", "tc.yaml", "tm.yaml"}
+DATABASE_FILES = {"spacecraft.yaml", "tc.yaml", "tm.yaml", "packets.yaml"}  # packets.yaml: TM packet layouts
 
 
 def find_procedures(paths) -> list[Path]:

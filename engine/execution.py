@@ -29,7 +29,8 @@ from .console import Console, utc_now
 from .errors import EXIT_HOLD, EXIT_OK, InvalidInput, Problem, TelemetryError, UsageError
 from .runner import RunOptions, RunResult, Runner, Stop
 from .timebase import TimePoint
-from .tm_source import RecordedTm, TmSource, live_source
+from .packets import LivePackets, is_packet_file
+from .tm_source import RecordedTm, TmSource, _Live, live_source
 from .verifiers import OnFail, Outcome, releases_in_tm, tm_head
 
 ANSWERS = ("go", "no-go", "skip", "hold", "abort", "comment")
@@ -647,7 +648,10 @@ def execute_command(o: ExecuteOptions) -> int:
             selected, recomputed = runner.prepare()
             sources = {phase: RecordedTm(tm, ", ".join(f.path for f in tm.files)) for phase, tm in runner.tm_by_phase.items()}
             labels = list(dict.fromkeys(s.label for s in sources.values()))
-            live = live_source(o.tm_live, proc.mission.tm, str(o.tm_live)) if o.tm_live else None
+            if o.tm_live and is_packet_file(o.tm_live):  # CCSDS packets (engine/packets.py)
+                live = _Live(LivePackets(o.tm_live, proc.mission, str(o.tm_live)), f"{o.tm_live} (live)")
+            else:
+                live = live_source(o.tm_live, proc.mission.tm, str(o.tm_live)) if o.tm_live else None
             started = recorded[0]["utc"] if recorded else utc_now()[:19] + "Z"
             if o.resume is None:
                 stamp = datetime.now(timezone.utc).strftime("%Y%m%dT%H%M%SZ")

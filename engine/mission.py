@@ -117,7 +117,7 @@ def load_mission(folder: Path) -> Mission:
 
 def _signature(folder: Path) -> tuple:
     stamps = []
-    for _, filename, _ in DATABASES:
+    for _, filename, _ in (*DATABASES, (None, "packets.yaml", None)):
         try:
             st = (folder / filename).stat()
             stamps.append((st.st_size, st.st_mtime_ns, st.st_ctime_ns, st.st_ino))
@@ -186,7 +186,9 @@ def _load_mission(folder: Path, signature: tuple) -> Mission:
         if d["type"] == "enum" and "values" not in d:
             problems.append(smap.problem(("mnemonics", mnemonic), f"{mnemonic}: an enum mnemonic needs its list of values"))
         tm[mnemonic] = TmDefinition(mnemonic, d["description"], d["unit"], d["type"], d.get("rate_hz"),
-                                    tuple(d["values"]) if "values" in d else None, bool(d.get("representative", False)))
+                                    tuple(d["values"]) if "values" in d else None, bool(d.get("representative", False)),
+                                    int(d.get("samples_per_packet", 1)), d.get("datation"))
+    _check_datation(data["mnemonics"], smap, problems)
     if not problems:  # verifiers name TM mnemonics and spacecraft entries: checked once both are read
         from types import SimpleNamespace
 
@@ -198,11 +200,48 @@ def _load_mission(folder: Path, signature: tuple) -> Mission:
             if cmd.get("verifiers"):
                 found = parse_verifiers(cmd["verifiers"], known, smap, ("commands", name, "verifiers"), f"{name}", problems)
                 commands[name] = replace(commands[name], verifiers=found)
+    if not problems and (folder / "packets.yaml").is_file():  # the TM packet layouts (engine/packets.py)
+        from .packets import load_layouts
+
+        try:
+            load_layouts(folder, tm)
+        except InvalidInput as exc:
+            problems.extend(exc.problems)
     if problems:
         raise InvalidInput(problems)
     sc_name = docs["sc"][0]["spacecraft"]
     return Mission(folder.name, folder, sc_name, sc_entries, groups, commands, tm,
                    {k: v[2] for k, v in docs.items()}, digests, roles["released"], roles["accepted"])
+
+
+def _check_datation(mnemonics: dict, smap, problems: list) -> None:
+    """TM fine datation (seed 000 §15): one TIME_DP coarse and one precision mnemonic, integers,
+    wherever a parameter has 8 samples per packet; those are stored at 8 Hz."""
+    roles: dict[str, list[str]] = {"time_dp_coarse": [], "time_dp_precision": []}
+    for m, d in mnemonics.items():
+        if "datation" in d:
+            roles[d["datation"]].append(m)
+            if d["type"] != "integer":
+                problems.append(smap.key_problem(("mnemonics", m), "type",
+                    f"{m}: a TIME_DP part (datation: {d['datation']}) is an integer (whole seconds or counts of 2^-16 s): give it type: integer"))
+    for role, found in roles.items():
+        for extra in found[1:]:
+            problems.append(smap.key_problem(("mnemonics", extra), "datation",
+                f"{extra}: only one 'datation: {role}' mnemonic per mission ({found[0]} is one already)"))
+    packed = [m for m, d in mnemonics.items() if d.get("samples_per_packet", 1) > 1]
+    for m in packed:
+        d = mnemonics[m]
+        if d.get("rate_hz") != 8:
+            problems.append(smap.key_problem(("mnemonics", m), "samples_per_packet",
+                f"{m}: 8 samples per 1 Hz packet is 8 Hz storage: give it rate_hz: 8 (found {d.get('rate_hz')})"))
+        if d["type"] not in ("float", "integer", "boolean"):
+            problems.append(smap.key_problem(("mnemonics", m), "samples_per_packet",
+                f"{m}: only numeric parameters can have several samples per packet (found type {d['type']})"))
+    if packed and not all(roles.values()):
+        missing = [r for r, found in roles.items() if not found]
+        problems.append(smap.key_problem(("mnemonics", packed[0]), "samples_per_packet",
+            f"{packed[0]}: its samples are dated from TIME_DP.CURRENT_FINE_OBT, but no mnemonic has "
+            f"{' nor '.join('datation: ' + r for r in missing)} (seed 000 §15: NAWD0500 and NAWD0501)"))
 
 
 def _unit(text: str, smap, path, problems) -> Unit:

@@ -207,12 +207,13 @@ class Runner:
         return values[0] if len(values) == 1 else values
 
     def load_tm(self, phases: list[str]) -> None:
-        defs = self.p.mission.tm
+        from .packets import read_tm_file  # a CSV or a CCSDS packet file (engine/packets.py)
+
         cache: dict[Path, TmFile] = {}
 
         def read(path: Path) -> TmFile:
             if path not in cache:
-                cache[path] = read_tm_csv(path, defs, str(path), max_bytes=self.o.max_tm_bytes)
+                cache[path] = read_tm_file(path, self.p.mission, str(path), max_bytes=self.o.max_tm_bytes)
                 self.tm_files[str(path)] = cache[path]
             return cache[path]
 

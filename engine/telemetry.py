@@ -67,6 +67,10 @@ class TmDefinition:
     rate_hz: float | None = None
     values: tuple[str, ...] | None = None
     representative: bool = False
+    samples_per_packet: int = 1
+    """8: stored at 8 Hz in a 1 Hz packet, each sample dated from TIME_DP (engine/datation.py)"""
+    datation: str | None = None
+    """time_dp_coarse (NAWD0500) | time_dp_precision (NAWD0501): the parts of TIME_DP.CURRENT_FINE_OBT"""
 
 
 @dataclass(frozen=True)
@@ -89,10 +93,41 @@ class TmFile:
     times: np.ndarray  # s, strictly increasing
     lines: np.ndarray  # file line number of each row (1-based, header is line 1)
     columns: dict[str, Column]
+    datation: dict | None = None
+    """packet-structured TM: what engine/datation.py dated per sample (seed 000 §15)"""
+    record: str = "line"
+    """what ``lines`` count: file lines of a CSV, packets (1-based) of a CCSDS packet file"""
+    sequence_gaps: tuple = ()
+    """CCSDS packet file: the sequence-count gaps, (packet, byte offset, APID, count before, count found)"""
+    offsets: np.ndarray | None = None
+    """CCSDS packet file: the byte offset of each row's packet"""
+
+    def problem(self, row: int, message: str, col: int | None = None) -> Problem:
+        """A problem at row ``row``: ``file:line[:col]: message`` for a CSV, ``file: packet N (byte
+        offset B): message`` for a packet file."""
+        if self.record == "packet":
+            return Problem(self.path, None, None, f"packet {int(self.lines[row])} (byte offset {int(self.offsets[row])}): {message}")
+        return Problem(self.path, int(self.lines[row]), col, message)
+
+    def gap_note(self, row: int) -> str:
+        """The sequence-count gaps just before the packet of row ``row`` (CCSDS files), as a note."""
+        packet = int(self.lines[row])
+        notes = [f"sequence count of APID {apid} jumps from {before} to {count} at packet {index} (byte offset {offset}): "
+                 f"{(count - before - 1) % 2**14} packet(s) lost"
+                 for index, offset, apid, before, count in self.sequence_gaps if index == packet]
+        return f" ({'; '.join(notes)})" if notes else ""
 
     def provenance(self) -> dict:
-        return {"path": self.path, "sha256": self.sha256, "time_base": self.base,
-                "rows": int(self.times.size)}
+        out = {"path": self.path, "sha256": self.sha256, "time_base": self.base,
+               "rows": int(self.times.size)}
+        if self.record != "line":
+            out["record"] = self.record
+        if self.datation:
+            out["fine_datation"] = self.datation
+        if self.sequence_gaps:
+            out["sequence_gaps"] = [{"packet": g[0], "byte_offset": g[1], "apid": g[2], "count_before": g[3],
+                                     "count": g[4]} for g in self.sequence_gaps]
+        return out
 
 
 @dataclass(frozen=True)
@@ -286,7 +321,10 @@ class _TmParser:
     """The state of one TM file being read: the header, then chunks of whole rows."""
 
     def __init__(self, definitions: dict[str, TmDefinition], name: str):
-        self.definitions = definitions
+        from .datation import expand_definitions
+
+        self.mission_tm = definitions
+        self.definitions = expand_definitions(definitions)  # NAME[k]: the samples of a packed parameter
         self.name = name
         self.header: list[str] | None = None
         self.base = OBT
@@ -356,7 +394,9 @@ class _TmParser:
         problems: list[Problem] = []
         seen: dict[str, int] = {}
         col_pos = 1 + len(header[0]) + 1
+        positions: dict[str, int] = {}
         for index, mnemonic in enumerate(header[1:], start=1):
+            positions.setdefault(mnemonic, col_pos)
             if mnemonic in seen:
                 problems.append(Problem(self.name, 1, col_pos, f"column '{mnemonic}' appears twice (columns {seen[mnemonic] + 1} and {index + 1})"))
             elif mnemonic not in self.definitions:
@@ -365,6 +405,9 @@ class _TmParser:
             col_pos += len(mnemonic) + 1
         if problems:
             raise TelemetryError(problems)
+        from .datation import check_header
+
+        check_header(header, self.mission_tm, base, self.name, lambda column: (1, positions.get(column)))
         self.header, self.base = header, base
         # the row type of :meth:`load_dense`: float for numbers, enough bytes for any enum value
         # plus one (a cell filling its field is suspect); none for free text of unknown length
@@ -652,7 +695,15 @@ class _TmParser:
                 empty = table.get("")  # the code of the empty cell, if the column has one
                 present = codes != empty if empty is not None else np.ones(codes.size, dtype=bool)
                 columns[mnemonic] = Column(values, present, codes, words)
-        return TmFile(self.name, sha256, self.base, times, lines, columns)
+        return self.dated(TmFile(self.name, sha256, self.base, times, lines, columns))
+
+    def dated(self, tm_file: TmFile) -> TmFile:
+        """Packet-structured TM (sample columns NAME[k]): each sample dated from TIME_DP (engine/datation.py)."""
+        if not any("[" in m for m in self.header[1:]):
+            return tm_file
+        from .datation import date_packet_samples
+
+        return date_packet_samples(tm_file, self.mission_tm)
 
 
 @dataclass(frozen=True)
@@ -920,7 +971,7 @@ class Telemetry:
         value = column.values[row]
         if isinstance(value, float):
             if math.isnan(value):
-                raise TelemetryError(Problem(tm_file.path, int(tm_file.lines[row]), None,
+                raise TelemetryError(tm_file.problem(row,
                     f"{mnemonic} is NaN at {row_time(tm_file.times[row], tm_file.base)}: the sample is invalid"))
         return value
 
@@ -979,7 +1030,7 @@ class Telemetry:
         # every step longer than 1.5 periods and must be reported as a wrong rate, not as a gap.
         median = float(np.median(steps))
         if abs(median - period) > 0.01 * period:
-            raise TelemetryError(Problem(tm_file.path, int(tm_file.lines[sel[0]]), None,
+            raise TelemetryError(tm_file.problem(int(sel[0]),
                 f"{where}: {mnemonic} is sampled every {median:.4f} s ({1 / median:.3f} Hz) but the procedure "
                 f"expects {rate_hz:g} Hz; fcp never resamples silently: export the TM at {rate_hz:g} Hz"))
         # gaps, including at the window edges: the samples just outside the window must follow
@@ -990,14 +1041,15 @@ class Telemetry:
         steps_around = np.diff(t_around)
         worst = int(np.argmax(steps_around))
         if steps_around[worst] > 1.5 * period:
-            raise TelemetryError(Problem(tm_file.path, int(tm_file.lines[around[worst + 1]]), None,
+            raise TelemetryError(tm_file.problem(int(around[worst + 1]),
                 f"{where}: gap of {steps_around[worst]:.3f} s after {row_time(t_around[worst], tm_file.base)} "
-                f"(expected a sample every {period:.3f} s at {rate_hz:g} Hz): the TM has missing samples"))
+                f"(expected a sample every {period:.3f} s at {rate_hz:g} Hz): the TM has missing samples"
+                + tm_file.gap_note(int(around[worst + 1]))))
         values = tm_file.columns[mnemonic].values[sel]
         if values.dtype.kind == "f":
             bad = np.flatnonzero(np.isnan(values))
             if bad.size:
-                raise TelemetryError(Problem(tm_file.path, int(tm_file.lines[sel[bad[0]]]), None,
+                raise TelemetryError(tm_file.problem(int(sel[bad[0]]),
                     f"{where}: {mnemonic} is NaN at {row_time(t[bad[0]], tm_file.base)} ({bad.size} NaN samples)"))
         return Window(mnemonic, t, values, tm_file.base, tm_file.path, int(tm_file.lines[sel[0]]), int(tm_file.lines[sel[-1]]))
 

@@ -504,7 +504,7 @@ def test_cli_validate_the_repository_procedures_exits_0(monkeypatch):
     assert result.exit_code == 0, result.output
     assert "Traceback" not in result.output
     assert "procedures/rosetta/FCP-AC0600.yaml: ok (FCP-AC0600 issue 1.0, " in result.output
-    databases = {"spacecraft.yaml", "tc.yaml", "tm.yaml"}
+    databases = {"spacecraft.yaml", "tc.yaml", "tm.yaml", "packets.yaml"}
     count = sum(1 for p in (REPO / "procedures").rglob("*.yaml") if p.name not in databases)
     assert result.output.splitlines()[-1] == f"{count} of {count} procedures valid"
 

@@ -8,18 +8,21 @@ mnemonics:
     unit: rad/s
     type: float
     rate_hz: 8
+    samples_per_packet: 8  # stored at 8 Hz in packet YAC00001 (seed 000 §15.1: the measured rate belongs to it)
     source: seed 000 §14.3.1
   NACW0P01:
     description: S/C angular rate about Y measured by the IMP ORB
     unit: rad/s
     type: float
     rate_hz: 8
+    samples_per_packet: 8  # stored at 8 Hz in packet YAC00001 (seed 000 §15.1: the measured rate belongs to it)
     source: seed 000 §14.3.1
   NACW0P02:
     description: S/C angular rate about Z measured by the IMP ORB
     unit: rad/s
     type: float
     rate_hz: 8
+    samples_per_packet: 8  # stored at 8 Hz in packet YAC00001 (seed 000 §15.1: the measured rate belongs to it)
     source: seed 000 §14.3.1
   NACW0G06:
     description: Estimated angular momentum of RWA A, wheel frame
@@ -131,3 +134,22 @@ mnemonics:
     tc_history: accepted
     representative: true
     source: representative (PUS service 1 acceptance report; mnemonic chosen for fcp)
+  # -- TM fine datation (seed 000 §15, issue 11) ------------------------------------------------
+  NAWD0500:
+    description: >-
+      TIME_DP.CURRENT_FINE_OBT.COARSE_OBT, integer part of the CDMU date read at the first 64 Hz
+      cycle of the 1 Hz cycle of the packet's values (4 bytes, LSB 1 s), in packet YAC00001
+    unit: s
+    type: integer
+    rate_hz: 1
+    datation: time_dp_coarse
+    source: seed 000 §15.1
+  NAWD0501:
+    description: >-
+      TIME_DP.CURRENT_FINE_OBT.PRECISION, decimal part of that date in counts of 2^-16 s
+      (2 bytes, 0..65535), in packet YAC00001
+    unit: "1"
+    type: integer
+    rate_hz: 1
+    datation: time_dp_precision
+    source: seed 000 §15.1

@@ -1,0 +1,385 @@
+"""TM as CCSDS space packets (CCSDS 133.0-B), read with ccsdspy against the mission's packet
+layouts (procedures/<mission>/packets.yaml).
+
+A file of ``.bin``, ``.dat``, ``.pkt``, ``.ccsds`` or ``.raw`` name is a packet file wherever a
+TM CSV is accepted (``--tm``, ``--tm-live``, ``fcp replay --out``).  It becomes the same
+:class:`~.telemetry.TmFile` as a CSV: one row per packet, dated by the packet time of its
+secondary header (OBT, CUC coarse + fine), its fields as mnemonics of tm.yaml (engineering value
+= raw * scale + offset, enum codes mapped to their words), and the eight samples of an 8 Hz
+parameter dated each from TIME_DP.CURRENT_FINE_OBT (seed 000 §15, engine/datation.py), not by
+the header.  Where a CSV says ``line N``, a packet file says ``packet N (byte offset B)``
+(N from 1, in file order).
+
+Before anything is decoded, every primary header is walked (no partial output): a truncated
+packet, a packet that is not version-0 TM, an APID with no layout or a length that is not its
+layout's are errors naming the packet and its byte offset.  A sequence-count jump within an APID
+is a TM gap, not an error: it is recorded (:attr:`~.telemetry.TmFile.sequence_gaps`, in the
+report's TM provenance) and named in the message of any window that reaches across it.
+
+Why ccsdspy: the field decoding (bit offsets, arrays, big-endian integers and IEEE floats) is
+the library's, vectorised over the packets of one APID, rather than hand-written bit fiddling.
+"""
+from __future__ import annotations
+
+import hashlib
+import logging
+import struct
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InvalidInput, Problem, TelemetryError
+from .telemetry import (MAX_TM_SIZE_ENV, Column, TmDefinition, TmFile, max_tm_bytes, open_regular_file, read_tm_csv,
+                        row_time)
+from .timebase import OBT
+
+#: file name endings read as CCSDS packet files (anything else is read as CSV)
+PACKET_SUFFIXES = (".bin", ".dat", ".pkt", ".ccsds", ".raw")
+PRIMARY_HEADER_BYTES = 6
+_SEQUENCE_MODULO = 2 ** 14
+_UNSEGMENTED = 0b11
+
+
+def is_packet_file(path: str | Path) -> bool:
+    return Path(path).suffix.lower() in PACKET_SUFFIXES
+
+
+@dataclass(frozen=True)
+class Field:
+    name: str  # mnemonic (user data) or header field name
+    type: str  # uint | int | float
+    bits: int
+    samples: int = 1
+    scale: float = 1.0
+    offset: float = 0.0
+    values: dict | None = None  # raw code -> enum word
+    role: str | None = None  # obt_coarse | obt_fine (secondary header)
+
+
+@dataclass(frozen=True)
+class Layout:
+    name: str
+    apid: int
+    header: tuple[Field, ...]
+    fields: tuple[Field, ...]
+
+    @property
+    def data_bits(self) -> int:
+        return sum(f.bits * f.samples for f in self.header + self.fields)
+
+    @property
+    def packet_bytes(self) -> int:
+        return PRIMARY_HEADER_BYTES + self.data_bits // 8
+
+
+def load_layouts(folder: Path, tm: dict[str, TmDefinition]) -> dict[int, Layout]:
+    """The packet layouts of a mission folder by APID, checked against its TM database."""
+    path = folder / "packets.yaml"
+    return _load_layouts(path, _stamp(path), tuple(sorted(tm.items())))
+
+
+def _stamp(path: Path):
+    try:
+        st = path.stat()
+    except OSError:
+        return None
+    return st.st_size, st.st_mtime_ns, st.st_ino
+
+
+@lru_cache(maxsize=8)
+def _load_layouts(path: Path, stamp, tm_items) -> dict[int, Layout]:
+    from .schema_check import schema_problems
+    from .yaml_source import load_yaml
+
+    if stamp is None:
+        raise InvalidInput(Problem(str(path), None, None,
+            f"no packet layouts for mission {path.parent.name}: a CCSDS packet file needs procedures/{path.parent.name}/packets.yaml "
+            "(APID, secondary header, fields), or give the TM as CSV"))
+    tm = dict(tm_items)
+    data, smap = load_yaml(path)
+    problems = schema_problems(data, smap, "packets")
+    if problems:
+        raise InvalidInput(problems)
+    layouts: dict[int, Layout] = {}
+    for name, packet in data["packets"].items():
+        where = ("packets", name)
+        if packet["apid"] in layouts:
+            problems.append(smap.key_problem(where, "apid", f"{name}: APID {packet['apid']} is also {layouts[packet['apid']].name}'s"))
+        header = []
+        for i, f in enumerate(packet["secondary_header"]):
+            header.append(Field(f["name"], f["type"], f["bits"], role=f.get("role")))
+            _check_bits(f, smap, where + ("secondary_header", i), problems)
+        roles = [f.role for f in header]
+        if roles.count("obt_coarse") != 1 or roles.count("obt_fine") > 1:
+            problems.append(smap.key_problem(where, "secondary_header",
+                f"{name}: the secondary header needs one field with role obt_coarse (the packet time's seconds) and at most one obt_fine"))
+        fields = []
+        for i, f in enumerate(packet["fields"]):
+            fpath = where + ("fields", i)
+            _check_bits(f, smap, fpath, problems)
+            mnemonic = f["mnemonic"]
+            definition = tm.get(mnemonic)
+            if definition is None:
+                problems.append(smap.problem(fpath + ("mnemonic",), f"{name}: {mnemonic} is not a mnemonic of tm.yaml"))
+                continue
+            samples = int(f.get("samples", 1))
+            if samples != definition.samples_per_packet:
+                problems.append(smap.problem(fpath, f"{name}: {mnemonic} has {samples} sample(s) here but samples_per_packet: "
+                                                    f"{definition.samples_per_packet} in tm.yaml"))
+            values = {int(k): v for k, v in f["values"].items()} if "values" in f else None
+            if definition.type == "enum":
+                if values is None:
+                    problems.append(smap.problem(fpath, f"{name}: {mnemonic} is an enum: give the words of its raw codes (values)"))
+                elif set(values.values()) - set(definition.values):
+                    problems.append(smap.problem(fpath + ("values",), f"{name}: {mnemonic} values "
+                        f"{', '.join(sorted(set(values.values()) - set(definition.values)))} are not in tm.yaml ({', '.join(definition.values)})"))
+            elif values is not None:
+                problems.append(smap.problem(fpath + ("values",), f"{name}: {mnemonic} is {definition.type}, not an enum: no values"))
+            if definition.type == "string":
+                problems.append(smap.problem(fpath, f"{name}: {mnemonic} is a string mnemonic, which a packet field cannot carry"))
+            fields.append(Field(mnemonic, f["type"], f["bits"], samples, float(f.get("scale", 1.0)), float(f.get("offset", 0.0)), values))
+        layout = Layout(name, packet["apid"], tuple(header), tuple(fields))
+        if layout.data_bits % 8:
+            problems.append(smap.key_problem(where, "fields", f"{name}: the fields add up to {layout.data_bits} bits, not whole bytes"))
+        layouts[layout.apid] = layout
+    if problems:
+        raise InvalidInput(problems)
+    return layouts
+
+
+def _check_bits(f: dict, smap, path, problems) -> None:
+    if f["type"] == "float" and f["bits"] not in (32, 64):
+        problems.append(smap.problem(path + ("bits",), f"an IEEE 754 float field has 32 or 64 bits, found {f['bits']}"))
+
+
+def read_tm_file(path: str | Path, mission, display: str | None = None, max_bytes: int | None = None) -> TmFile:
+    """A TM file of any kind fcp reads: CCSDS packets (:data:`PACKET_SUFFIXES`) or CSV."""
+    if is_packet_file(path):
+        return read_packets(path, mission, display, max_bytes)
+    return read_tm_csv(path, mission.tm, display, max_bytes)
+
+
+def read_packets(path: str | Path, mission, display: str | None = None, max_bytes: int | None = None) -> TmFile:
+    """Read and check a CCSDS packet file against the mission's layouts and TM database."""
+    name = display or str(path)
+    limit = max_tm_bytes() if max_bytes is None else int(max_bytes)
+    with open_regular_file(path, name, "TM packet file", limit, f"--max-tm-size (or {MAX_TM_SIZE_ENV})") as handle:
+        data = handle.read(limit + 1)
+    if len(data) > limit:
+        raise TelemetryError(Problem(name, None, None, f"the TM packet file grew beyond the {limit} bytes bound while read"))
+    layouts = load_layouts(mission.folder, mission.tm)
+    return decode_packets(data, layouts, mission.tm, name)
+
+
+@dataclass(frozen=True)
+class _Walk:
+    offsets: np.ndarray  # byte offset of each packet
+    apids: np.ndarray
+    counts: np.ndarray
+    gaps: tuple  # (packet, offset, apid, count before, count)
+
+
+def walk_packets(data: bytes, layouts: dict[int, Layout], name: str, final: bool = True) -> tuple[_Walk, int]:
+    """Check every primary header; the packets found and the bytes they take.  With
+    ``final=False`` (a live file) an incomplete last packet is left for later, not an error."""
+    offsets, apids, counts, gaps = [], [], [], []
+    last_count: dict[int, int] = {}
+    position, size, index = 0, len(data), 0
+    while position < size:
+        index += 1
+        where = f"packet {index} (byte offset {position})"
+        if size - position < PRIMARY_HEADER_BYTES:
+            if not final:
+                break
+            raise TelemetryError(Problem(name, None, None,
+                f"{where} is truncated: {size - position} byte(s) left, fewer than the 6 of a CCSDS primary header "
+                "(the file was cut: export it again)"))
+        word0, word1, length = struct.unpack_from(">HHH", data, position)
+        version, kind, secondary, apid = word0 >> 13, (word0 >> 12) & 1, (word0 >> 11) & 1, word0 & 0x7FF
+        flags, count = word1 >> 14, word1 & 0x3FFF
+        total = PRIMARY_HEADER_BYTES + length + 1
+        if version != 0:
+            raise TelemetryError(Problem(name, None, None,
+                f"{where}: CCSDS version {version}, expected 0: not a space packet, or the file is out of step "
+                "(a previous packet's length is wrong)"))
+        if kind != 0:
+            raise TelemetryError(Problem(name, None, None, f"{where}: APID {apid} is a telecommand packet (type 1), not TM"))
+        layout = layouts.get(apid)
+        if layout is None:
+            known = ", ".join(f"{a} ({lay.name})" for a, lay in sorted(layouts.items()))
+            raise TelemetryError(Problem(name, None, None,
+                f"{where}: APID {apid} has no layout in packets.yaml (known: {known}): wrong APID, or a packet "
+                "the mission database does not describe yet"))
+        if size - position < total:
+            if not final:
+                break
+            raise TelemetryError(Problem(name, None, None,
+                f"{where}, APID {apid} ({layout.name}) is truncated: its header says {total} bytes, the file ends "
+                f"after {size - position} (the file was cut: export it again)"))
+        if total != layout.packet_bytes:
+            raise TelemetryError(Problem(name, None, None,
+                f"{where}, APID {apid} ({layout.name}): bad length, the packet length field says {total} bytes, "
+                f"the layout is {layout.packet_bytes} bytes"))
+        if not secondary:
+            raise TelemetryError(Problem(name, None, None,
+                f"{where}, APID {apid} ({layout.name}): no secondary header (flag 0), so no packet time"))
+        if flags != _UNSEGMENTED:
+            raise TelemetryError(Problem(name, None, None,
+                f"{where}, APID {apid} ({layout.name}): sequence flags {flags:02b}, a segment of a larger packet "
+                "(only unsegmented packets, flags 11, are read)"))
+        before = last_count.get(apid)
+        if before is not None and count != (before + 1) % _SEQUENCE_MODULO:
+            gaps.append((index, position, apid, before, count))
+        last_count[apid] = count
+        offsets.append(position)
+        apids.append(apid)
+        counts.append(count)
+        position += total
+    walk = _Walk(np.array(offsets, dtype=np.int64), np.array(apids, dtype=np.int64), np.array(counts, dtype=np.int64), tuple(gaps))
+    return walk, position
+
+
+def _ccsdspy():
+    # ccsdspy logs an INFO line to stderr at import and logs its own warnings on decoding (its
+    # sequence and APID checks): fcp has checked the headers itself, with messages that name the
+    # packet and the byte offset, and an operator's terminal shows fcp's messages only
+    logging.getLogger("ccsdspy").disabled = True
+    import ccsdspy
+
+    return ccsdspy
+
+
+def _ccsdspy_field(ccsdspy, f: Field, name: str):
+    kind = {"uint": "uint", "int": "int", "float": "float"}[f.type]
+    if f.samples > 1:
+        return ccsdspy.PacketArray(name=name, data_type=kind, bit_length=f.bits, array_shape=f.samples, array_order="C")
+    return ccsdspy.PacketField(name=name, data_type=kind, bit_length=f.bits)
+
+
+def decode_packets(data: bytes, layouts: dict[int, Layout], tm: dict[str, TmDefinition], name: str,
+                   sha256: str | None = None, walk: _Walk | None = None) -> TmFile:
+    """The TmFile of the packets in ``data`` (every packet checked first, see :func:`walk_packets`)."""
+    if walk is None:
+        walk, _ = walk_packets(data, layouts, name)
+    n = walk.offsets.size
+    if n == 0:
+        raise TelemetryError(Problem(name, None, None, "the TM packet file holds no packet"))
+    ccsdspy = _ccsdspy()
+    buffer = np.frombuffer(data, dtype=np.uint8)
+    times = np.empty(n)
+    columns: dict[str, tuple[np.ndarray, np.ndarray, object]] = {}  # column -> values, present, enum words
+    for apid in np.unique(walk.apids).tolist():
+        layout = layouts[apid]
+        rows = np.flatnonzero(walk.apids == apid)
+        starts = walk.offsets[rows]
+        packet_bytes = buffer[starts[:, None] + np.arange(layout.packet_bytes)[None, :]].reshape(-1)
+        definition = ccsdspy.FixedLength([_ccsdspy_field(ccsdspy, f, f"h:{f.name}") for f in layout.header]
+                                         + [_ccsdspy_field(ccsdspy, f, f.name) for f in layout.fields])
+        import io
+
+        decoded = definition.load(io.BytesIO(packet_bytes.tobytes()))
+        coarse = next(f for f in layout.header if f.role == "obt_coarse")
+        t = decoded[f"h:{coarse.name}"].astype(np.float64)
+        fine = next((f for f in layout.header if f.role == "obt_fine"), None)
+        if fine is not None:
+            t = t + decoded[f"h:{fine.name}"].astype(np.float64) * 2.0 ** -fine.bits
+        times[rows] = t
+        for f in layout.fields:
+            raw = np.asarray(decoded[f.name])
+            names = [f.name] if f.samples == 1 else [f"{f.name}[{k}]" for k in range(1, f.samples + 1)]
+            for j, column in enumerate(names):
+                cells = raw if f.samples == 1 else raw[:, j]
+                if column not in columns:
+                    words = None
+                    if f.values is not None:
+                        words = np.full(n, "", dtype=object)
+                    columns[column] = (np.full(n, np.nan), np.zeros(n, dtype=bool), words)
+                values, present, words = columns[column]
+                present[rows] = True
+                if f.values is not None:
+                    mapped = np.array([f.values.get(int(c)) for c in cells], dtype=object)
+                    bad = np.flatnonzero(mapped == None)  # noqa: E711 - elementwise
+                    if bad.size:
+                        k = int(rows[bad[0]])
+                        raise TelemetryError(Problem(name, None, None,
+                            f"packet {k + 1} (byte offset {int(walk.offsets[k])}), {layout.name}: {f.name} raw code "
+                            f"{int(cells[bad[0]])} is not one of its codes in packets.yaml ({', '.join(map(str, sorted(f.values)))})"))
+                    words[rows] = mapped
+                else:
+                    values[rows] = cells.astype(np.float64) * f.scale + f.offset
+    steps = np.diff(times)
+    if steps.size and np.min(steps) <= 0:
+        k = int(np.argmax(steps <= 0)) + 1
+        what = "duplicated" if steps[k - 1] == 0 else "goes backwards"
+        raise TelemetryError(Problem(name, None, None,
+            f"packet {k + 1} (byte offset {int(walk.offsets[k])}): packet time {what}: {row_time(times[k], OBT)} after "
+            f"{row_time(times[k - 1], OBT)} at packet {k}; the packets of a TM file must be in time order"))
+    out: dict[str, Column] = {}
+    for column, (values, present, words) in columns.items():
+        if words is None:
+            out[column] = Column(values, present)
+        else:
+            distinct, codes = np.unique(words.astype(str), return_inverse=True)
+            table = np.empty(distinct.size, dtype=object)
+            table[:] = distinct.tolist()
+            out[column] = Column(table[codes], present, codes.astype(np.int32).reshape(-1), table)
+    digest = sha256 if sha256 is not None else hashlib.sha256(data).hexdigest()
+    tm_file = TmFile(name, digest, OBT, times, np.arange(1, n + 1, dtype=np.int64), out, record="packet",
+                     sequence_gaps=walk.gaps, offsets=walk.offsets)
+    from .datation import date_packet_samples
+
+    return date_packet_samples(tm_file, tm)
+
+
+class LivePackets:
+    """A CCSDS packet file followed as it grows (``--tm-live FILE.bin``): each poll reads the
+    bytes appended since the last one and returns the Telemetry of every complete packet so far
+    (None before the first), with the checks of :func:`read_packets`; an incomplete last packet
+    waits for the next poll.  A file that shrinks or is replaced is an error, and an error stays."""
+
+    def __init__(self, path: str | Path, mission, display: str | None = None, max_bytes: int | None = None):
+        self.path = Path(path)
+        self.mission = mission
+        self.name = display or str(path)
+        self.limit = max_tm_bytes() if max_bytes is None else int(max_bytes)
+        self._data = bytearray()
+        self._identity = None
+        self._telemetry = None
+        self._packets = 0
+        self._error: TelemetryError | None = None
+
+    def poll(self):
+        from .telemetry import Telemetry
+
+        if self._error is not None:
+            raise self._error
+        try:
+            if not self.path.exists():
+                return None
+            info = self.path.stat()
+            if self._identity is None:
+                self._identity = (info.st_dev, info.st_ino)
+            elif (info.st_dev, info.st_ino) != self._identity:
+                raise TelemetryError(Problem(self.name, None, None,
+                    "the TM packet file was replaced by another file while being followed: a live TM file must only grow"))
+            if info.st_size < len(self._data):
+                raise TelemetryError(Problem(self.name, None, None,
+                    f"the TM packet file was truncated while being followed: {info.st_size} bytes now, {len(self._data)} "
+                    "read before; a live TM file must only grow"))
+            if info.st_size > self.limit:
+                raise TelemetryError(Problem(self.name, None, None, f"the TM packet file is larger than the {self.limit} bytes bound"))
+            with open_regular_file(self.path, self.name, "TM packet file", self.limit, f"--max-tm-size (or {MAX_TM_SIZE_ENV})") as handle:
+                handle.seek(len(self._data))
+                self._data += handle.read(self.limit - len(self._data) + 1)
+            layouts = load_layouts(self.mission.folder, self.mission.tm)
+            data = bytes(self._data)
+            walk, used = walk_packets(data, layouts, self.name, final=False)
+            if walk.offsets.size and walk.offsets.size != self._packets:
+                self._packets = int(walk.offsets.size)
+                self._telemetry = Telemetry([decode_packets(data[:used], layouts, self.mission.tm, self.name, walk=walk)])
+        except TelemetryError as exc:
+            self._error = exc
+            raise
+        return self._telemetry
