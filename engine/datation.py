@@ -165,7 +165,8 @@ def date_packet_samples(tm_file: TmFile, definitions: dict[str, TmDefinition]) -
     np.minimum.at(lines, inverse, all_lines)
     offsets = None
     if tm_file.offsets is not None:
-        offsets = np.asarray(tm_file.offsets)[np.searchsorted(tm_file.lines, lines)]
+        by_line = np.argsort(tm_file.lines, kind="stable")
+        offsets = np.asarray(tm_file.offsets)[by_line][np.searchsorted(tm_file.lines[by_line], lines)]
     offset = tm_file.times.size
     at_header = inverse[:offset]
     columns: dict[str, Column] = {}

@@ -64,6 +64,7 @@ class Layout:
     apid: int
     header: tuple[Field, ...]
     fields: tuple[Field, ...]
+    generation: str = "periodic"  # periodic (1 Hz AOCMS packets) | on_event (one packet per event)
 
     @property
     def data_bits(self) -> int:
@@ -137,10 +138,17 @@ def _load_layouts(path: Path, stamp, tm_items) -> dict[int, Layout]:
                         f"{', '.join(sorted(set(values.values()) - set(definition.values)))} are not in tm.yaml ({', '.join(definition.values)})"))
             elif values is not None:
                 problems.append(smap.problem(fpath + ("values",), f"{name}: {mnemonic} is {definition.type}, not an enum: no values"))
-            if definition.type == "string":
-                problems.append(smap.problem(fpath, f"{name}: {mnemonic} is a string mnemonic, which a packet field cannot carry"))
+            if (definition.type == "string") != (f["type"] == "str"):
+                problems.append(smap.problem(fpath + ("type",), f"{name}: {mnemonic} is a {definition.type} mnemonic: "
+                                             + ("carry it as type: str" if definition.type == "string" else "type: str is for string mnemonics")))
+            if f["type"] == "str" and f["bits"] % 8:
+                problems.append(smap.problem(fpath + ("bits",), f"{name}: a str field has whole bytes, found {f['bits']} bits"))
             fields.append(Field(mnemonic, f["type"], f["bits"], samples, float(f.get("scale", 1.0)), float(f.get("offset", 0.0)), values))
-        layout = Layout(name, packet["apid"], tuple(header), tuple(fields))
+        for f in fields:
+            other = next((lay.name for lay in layouts.values() if any(g.name == f.name for g in lay.fields)), None)
+            if other is not None:
+                problems.append(smap.key_problem(where, "fields", f"{name}: {f.name} is carried by {other} already: one packet per mnemonic"))
+        layout = Layout(name, packet["apid"], tuple(header), tuple(fields), packet.get("generation", "periodic"))
         if layout.data_bits % 8:
             problems.append(smap.key_problem(where, "fields", f"{name}: the fields add up to {layout.data_bits} bits, not whole bytes"))
         layouts[layout.apid] = layout
@@ -252,7 +260,7 @@ def _ccsdspy():
 
 
 def _ccsdspy_field(ccsdspy, f: Field, name: str):
-    kind = {"uint": "uint", "int": "int", "float": "float"}[f.type]
+    kind = f.type  # ccsdspy's data types: uint, int, float, str
     if f.samples > 1:
         return ccsdspy.PacketArray(name=name, data_type=kind, bit_length=f.bits, array_shape=f.samples, array_order="C")
     return ccsdspy.PacketField(name=name, data_type=kind, bit_length=f.bits)
@@ -293,12 +301,19 @@ def decode_packets(data: bytes, layouts: dict[int, Layout], tm: dict[str, TmDefi
                 cells = raw if f.samples == 1 else raw[:, j]
                 if column not in columns:
                     words = None
-                    if f.values is not None:
+                    if f.values is not None or f.type == "str":
                         words = np.full(n, "", dtype=object)
                     columns[column] = (np.full(n, np.nan), np.zeros(n, dtype=bool), words)
                 values, present, words = columns[column]
                 present[rows] = True
-                if f.values is not None:
+                if f.type == "str":  # NUL-padded ASCII
+                    try:
+                        words[rows] = [bytes(c).rstrip(b"\x00").decode("ascii") for c in cells]
+                    except UnicodeDecodeError:
+                        k = int(rows[0])
+                        raise TelemetryError(Problem(name, None, None,
+                            f"packet {k + 1} (byte offset {int(walk.offsets[k])}), {layout.name}: {f.name} is not ASCII text")) from None
+                elif f.values is not None:
                     mapped = np.array([f.values.get(int(c)) for c in cells], dtype=object)
                     bad = np.flatnonzero(mapped == None)  # noqa: E711 - elementwise
                     if bad.size:
@@ -309,13 +324,42 @@ def decode_packets(data: bytes, layouts: dict[int, Layout], tm: dict[str, TmDefi
                     words[rows] = mapped
                 else:
                     values[rows] = cells.astype(np.float64) * f.scale + f.offset
-    steps = np.diff(times)
-    if steps.size and np.min(steps) <= 0:
-        k = int(np.argmax(steps <= 0)) + 1
-        what = "duplicated" if steps[k - 1] == 0 else "goes backwards"
-        raise TelemetryError(Problem(name, None, None,
-            f"packet {k + 1} (byte offset {int(walk.offsets[k])}): packet time {what}: {row_time(times[k], OBT)} after "
-            f"{row_time(times[k - 1], OBT)} at packet {k}; the packets of a TM file must be in time order"))
+    for apid in np.unique(walk.apids).tolist():  # each APID's packets in time order
+        rows = np.flatnonzero(walk.apids == apid)
+        steps = np.diff(times[rows])
+        if steps.size and np.min(steps) <= 0:
+            j = int(np.argmax(steps <= 0))
+            k, before = int(rows[j + 1]), int(rows[j])
+            what = "duplicated" if steps[j] == 0 else "goes backwards"
+            raise TelemetryError(Problem(name, None, None,
+                f"packet {k + 1} (byte offset {int(walk.offsets[k])}), {layouts[apid].name}: packet time {what}: "
+                f"{row_time(times[k], OBT)} after {row_time(times[before], OBT)} at packet {before + 1}; the packets of "
+                "one APID must be in time order"))
+    lines = np.arange(1, n + 1, dtype=np.int64)
+    offsets = walk.offsets
+    if n > 1 and np.min(np.diff(times)) <= 0:
+        # packets of several APIDs interleaved out of time order, or at one date: one row per date
+        # (their fields are disjoint), keeping the first packet's number and offset
+        order = np.argsort(times, kind="stable")
+        unique, first = np.unique(times[order], return_index=True)
+        inverse = np.empty(n, dtype=np.int64)
+        inverse[order] = np.cumsum(np.r_[True, np.diff(times[order]) > 0]) - 1
+        merged = {}
+        for column, (values, present, words) in columns.items():
+            m_values = np.full(unique.size, np.nan) if words is None else None
+            m_words = None if words is None else np.full(unique.size, "", dtype=object)
+            m_present = np.zeros(unique.size, dtype=bool)
+            at = inverse[present]
+            m_present[at] = True
+            if words is None:
+                m_values[at] = values[present]
+            else:
+                m_words[at] = words[present]
+            merged[column] = (m_values, m_present, m_words)
+        columns = merged
+        lines = lines[order][first]
+        offsets = offsets[order][first]
+        times = unique
     out: dict[str, Column] = {}
     for column, (values, present, words) in columns.items():
         if words is None:
@@ -326,8 +370,7 @@ def decode_packets(data: bytes, layouts: dict[int, Layout], tm: dict[str, TmDefi
             table[:] = distinct.tolist()
             out[column] = Column(table[codes], present, codes.astype(np.int32).reshape(-1), table)
     digest = sha256 if sha256 is not None else hashlib.sha256(data).hexdigest()
-    tm_file = TmFile(name, digest, OBT, times, np.arange(1, n + 1, dtype=np.int64), out, record="packet",
-                     sequence_gaps=walk.gaps, offsets=walk.offsets)
+    tm_file = TmFile(name, digest, OBT, times, lines, out, record="packet", sequence_gaps=walk.gaps, offsets=offsets)
     from .datation import date_packet_samples
 
     return date_packet_samples(tm_file, tm)
@@ -383,3 +426,121 @@ class LivePackets:
             self._error = exc
             raise
         return self._telemetry
+
+
+# -- writing packets (fcp replay --out FILE.bin) ------------------------------------------------------
+def _raw(f: Field, value) -> int:
+    """The raw bits of one field value (engineering value -> raw = (value - offset) / scale)."""
+    mask = (1 << f.bits) - 1
+    if f.type == "str":
+        text = str(value).encode("ascii")
+        if len(text) > f.bits // 8:
+            raise ValueError(f"{f.name} = {value!r} is longer than its {f.bits // 8} bytes")
+        return int.from_bytes(text.ljust(f.bits // 8, b"\x00"), "big")
+    if f.values is not None:
+        return int({word: code for code, word in f.values.items()}[value])
+    if f.type == "float":
+        return int.from_bytes(struct.pack(">d" if f.bits == 64 else ">f", float(value)), "big")
+    raw = int(round((float(value) - f.offset) / f.scale))
+    low, high = (-(1 << (f.bits - 1)), (1 << (f.bits - 1)) - 1) if f.type == "int" else (0, mask)
+    if not low <= raw <= high:
+        raise ValueError(f"{f.name} = {value!r} is raw {raw}, outside the {f.bits}-bit {f.type} range {low}..{high}")
+    return raw & mask
+
+
+def encode_packet(layout: Layout, count: int, header_values: dict, values: dict) -> bytes:
+    """One space packet of ``layout`` (CCSDS 133.0-B primary header, unsegmented TM with a
+    secondary header): ``header_values`` by secondary-header field name (0 when absent),
+    ``values`` by mnemonic (a list of ``samples`` values for a packed field)."""
+    bits, word = 0, 0
+    for f in layout.header:
+        word = (word << f.bits) | _raw(f, header_values.get(f.name, 0))
+        bits += f.bits
+    for f in layout.fields:
+        for value in (values[f.name] if f.samples > 1 else [values[f.name]]):
+            word = (word << f.bits) | _raw(f, value)
+            bits += f.bits
+    body = word.to_bytes(bits // 8, "big")
+    head = struct.pack(">HHH", (1 << 11) | layout.apid, (_UNSEGMENTED << 14) | (count % _SEQUENCE_MODULO), len(body) - 1)
+    return head + body
+
+
+def encode_tm_file(tm_file: TmFile, layouts: dict[int, Layout], tm: dict[str, TmDefinition]):
+    """Packets of a TM file at 8 Hz (a dry run's simulated TM), as the AOCMS builds them (seed 000
+    §15.1): 1 Hz cycle n starts at TIME_DP^n = t_first + n (on the 2^-16 s grid); a packed field
+    takes the samples at TIME_DP + (k-1) * 0.125 s, any other field its last sample at or before
+    TIME_DP + 0.875 s (the recopy at the end of the 8th cycle); the header is dated
+    TIME_DP^(n+1).COARSE + 0.125 s (built in the 2nd 8 Hz cycle, as in the seed's table; no
+    jitter).  A cycle lacking a sample is not sent (its sequence count is skipped: a TM gap).
+
+    Returns (packets, their header times, notes) in time order."""
+    from fcp.algorithms import datation
+
+    notes = []
+    carried = {f.name for lay in layouts.values() for f in lay.fields}
+    left = sorted(m for m in tm_file.columns if m.split("[")[0] not in carried and tm_file.columns[m].present.any())
+    if left:
+        notes.append(f"not in any packet layout, not replayed: {', '.join(left)}")
+    out: list[tuple[float, bytes]] = []
+    t_first, t_last = float(tm_file.times[0]), float(tm_file.times[-1])
+    eps = datation.PRECISION_LSB_S / 2
+    for layout in layouts.values():
+        missing = [f.name for f in layout.fields if f.name not in tm_file.columns and tm.get(f.name) is not None
+                   and tm[f.name].datation is None]
+        if missing:
+            notes.append(f"{layout.name} (APID {layout.apid}) not replayed: the TM has no {', '.join(missing)}")
+            continue
+        coarse = next(f for f in layout.header if f.role == "obt_coarse")
+        fine = next((f for f in layout.header if f.role == "obt_fine"), None)
+
+        def header_values(t: float) -> dict:
+            out = {coarse.name: int(np.floor(t))}
+            if fine is not None:
+                out[fine.name] = int(round((t - np.floor(t)) * 2**fine.bits))
+            return out
+
+        if layout.generation == "on_event":  # one packet per row holding every field
+            rows = np.flatnonzero(np.logical_and.reduce([tm_file.columns[f.name].present for f in layout.fields]))
+            for count, row in enumerate(rows.tolist()):
+                t = float(tm_file.times[row])
+                values = {f.name: tm_file.columns[f.name].values[row] for f in layout.fields}
+                out.append((t, encode_packet(layout, count, header_values(t), values)))
+            continue
+        roles = {d.datation: m for m, d in tm.items() if d.datation}
+        count = 0
+        n_cycles = int(np.floor(t_last - t_first - 7 * datation.CYCLE_S + eps)) + 1
+        for n in range(max(n_cycles, 0)):
+            count += 1
+            time_dp = round((t_first + n) / datation.PRECISION_LSB_S) * datation.PRECISION_LSB_S
+            values = {}
+            complete = True
+            for f in layout.fields:
+                if f.name in (roles.get("time_dp_coarse"), roles.get("time_dp_precision")):
+                    c, p = datation.split_fine_obt(time_dp)
+                    values[f.name] = c if tm[f.name].datation == "time_dp_coarse" else p
+                    continue
+                column = tm_file.columns[f.name]
+                times = tm_file.times
+                if f.samples > 1:
+                    wanted = datation.sample_times(time_dp, f.samples)[0]
+                    at = np.searchsorted(times, wanted - eps)
+                    ok = (at < times.size) & (np.abs(times[np.minimum(at, times.size - 1)] - wanted) <= eps)
+                    if not ok.all() or not column.present[at].all():
+                        complete = False
+                        break
+                    values[f.name] = column.values[at].tolist()
+                else:
+                    rows = np.flatnonzero(column.present[:np.searchsorted(times, time_dp + 7 * datation.CYCLE_S + eps, side="right")])
+                    if rows.size == 0:
+                        complete = False
+                        break
+                    values[f.name] = column.values[rows[-1]]
+            if not complete:
+                continue
+            header = np.floor(time_dp + 1.0) + datation.CYCLE_S
+            try:
+                out.append((float(header), encode_packet(layout, count - 1, header_values(header), values)))
+            except ValueError as exc:
+                raise InvalidInput(Problem(tm_file.path, None, None, f"{layout.name} packet at OBT {header:.3f} s: {exc}")) from None
+    out.sort(key=lambda item: item[0])  # stable: an event at a packet's date comes after it
+    return [p for _, p in out], np.array([t for t, _ in out]), notes

@@ -142,6 +142,23 @@ def _join(parts, notes: list[str]) -> ReplayTm:
                     np.concatenate(times) if times else np.empty(0), parts[0][2].base, [s for s, _, _ in parts], notes)
 
 
+def _as_packets(procedure: str, tm: ReplayTm) -> ReplayTm:
+    """The replay's rows as the mission's TM packets, each due at its header date."""
+    from .commands import resolve_procedure
+    from .packets import encode_tm_file, load_layouts
+    from .procedure import load_procedure
+    from .telemetry import parse_tm_csv
+
+    mission = load_procedure(resolve_procedure(procedure)).mission
+    tm_file = parse_tm_csv((tm.header + tm.body).decode("utf-8"), mission.tm, "simulated TM")
+    packets, times, notes = encode_tm_file(tm_file, load_layouts(mission.folder, mission.tm), mission.tm)
+    if not packets:
+        raise InvalidInput(Problem(procedure, None, None, "the simulated TM fills no packet of the mission's layouts: "
+                                   "replay it as CSV (--out FILE.csv)"))
+    offsets = np.concatenate([[0], np.cumsum([len(p) for p in packets])]).astype(np.int64)
+    return ReplayTm(b"", b"".join(packets), offsets, times, tm.base, tm.phases, tm.notes + notes)
+
+
 def _write_all(fd: int, data: bytes) -> None:
     view = memoryview(data)
     while view:
@@ -203,6 +220,10 @@ def run_replay(procedure: str, params, params_file, phases, out: Path, speed: fl
     if out.exists():
         raise InvalidInput(Problem(str(out), None, None, "exists already: a replay writes a new file; remove it or give another --out"))
     tm = simulated_tm(procedure, params, params_file, phases, waive, reasons)
+    from .packets import is_packet_file
+
+    if is_packet_file(out):  # CCSDS space packets of the mission's layouts (engine/packets.py)
+        tm = _as_packets(procedure, tm)
     for note in tm.notes:
         click.echo(f"note: {note}", err=True)
     n = tm.times.size
@@ -210,7 +231,8 @@ def run_replay(procedure: str, params, params_file, phases, out: Path, speed: fl
     first = TimePoint(float(tm.times[0]), tm.base) if n else None
     last = TimePoint(float(tm.times[-1]), tm.base) if n else None
     pace = "real time" if speed == 1 else f"{speed:g}x real time"
-    click.echo(f"replaying {n} rows of simulated TM ({', '.join(tm.phases)}: {first} to {last}, {span:g} s) into {out} "
+    rows = "packets" if tm.header == b"" else "rows"
+    click.echo(f"replaying {n} {rows} of simulated TM ({', '.join(tm.phases)}: {first} to {last}, {span:g} s) into {out} "
                f"at {pace}: {span / speed:.1f} s" + (f" after a {start_delay:g} s delay" if start_delay else ""), err=True)
     terminal = sys.stderr.isatty()
 
@@ -220,7 +242,7 @@ def run_replay(procedure: str, params, params_file, phases, out: Path, speed: fl
         at = TimePoint(float(tm.times[written - 1]), tm.base) if written else "(none yet)"
         fraction = written / n if n else 1.0
         bar = "#" * int(30 * fraction) + "." * (30 - int(30 * fraction))
-        line = f"  replay [{bar}] {100 * fraction:5.1f} %  {written}/{n} rows  up to {at}  {max(elapsed, 0):.1f} s"
+        line = f"  replay [{bar}] {100 * fraction:5.1f} %  {written}/{n} {rows}  up to {at}  {max(elapsed, 0):.1f} s"
         if terminal:
             sys.stderr.write("\r" + line + ("\n" if done else ""))
         elif done:
@@ -245,5 +267,5 @@ def run_replay(procedure: str, params, params_file, phases, out: Path, speed: fl
         name = signal.Signals(received["signal"]).name
         click.echo(f"fcp replay: interrupted by {name}: {out} holds the first {written} of {n} rows, complete lines only", err=True)
         return EXIT_SIGNAL_BASE + received["signal"]
-    click.echo(f"replay complete: {written} rows in {out}", err=True)
+    click.echo(f"replay complete: {written} {rows} in {out}", err=True)
     return 0

@@ -239,11 +239,11 @@ def test_truncated_packet(tmp_path, channels):
 
 def test_wrong_apid_and_bad_length(tmp_path, channels):
     data, _ = packets_of(channels)
-    stray = yac00001(7, 1200.135, 1199.0, [[0.0] * 8] * 3, "GSEP", "ON", (0, 0, 0), apid=962)
+    stray = yac00001(7, 1200.135, 1199.0, [[0.0] * 8] * 3, "GSEP", "ON", (0, 0, 0), apid=1000)
     with pytest.raises(TelemetryError) as info:
         _read(tmp_path, data[:2 * PACKET_BYTES] + stray + data[2 * PACKET_BYTES:])
-    assert str(info.value) == (f"pass.bin: packet 3 (byte offset {2 * PACKET_BYTES}): APID 962 has no layout in packets.yaml "
-                               "(known: 961 (YAC00001)): wrong APID, or a packet the mission database does not describe yet")
+    assert str(info.value) == (f"pass.bin: packet 3 (byte offset {2 * PACKET_BYTES}): APID 1000 has no layout in packets.yaml "
+                               "(known: 961 (YAC00001), 962 (TC_ACCEPTANCE), 2000 (TC_HISTORY)): wrong APID, or a packet the mission database does not describe yet")
     short = ccsds_packet(APID, 2, b"\x00" * 40)
     with pytest.raises(TelemetryError) as info:
         _read(tmp_path, data[:PACKET_BYTES] + short + data[PACKET_BYTES:])
@@ -260,7 +260,7 @@ def test_a_bad_packet_file_leaves_no_run_folder(tmp_path, channels):
     data, _ = packets_of(channels)
     (tmp_path / "pass.bin").write_bytes(data[:-10])
     tc_history_csv(tmp_path / "tch.csv", channels)
-    done = subprocess.run([FCP, "run", "--allow-unapproved", str(AC0600), "--param", "mode=out_of_plane",
+    done = subprocess.run([FCP, "dry-run", str(AC0600), "--param", "mode=out_of_plane",
                            "--tm", "pass.bin", "--tm", "tch.csv", "--out", "run"], cwd=tmp_path,
                           env={"FCP_ARCHIVE": str(tmp_path / "a.sqlite"), "PATH": "/usr/bin:/bin"},
                           capture_output=True, text=True, timeout=300)
@@ -381,3 +381,40 @@ def test_tm_database_datation_declarations_are_checked(tmp_path):
     assert [p.message for p in info.value.problems] == [
         "NACW0P00: its samples are dated from TIME_DP.CURRENT_FINE_OBT, but no mnemonic has datation: time_dp_precision "
         "(seed 000 §15: NAWD0500 and NAWD0501)"]
+
+
+def test_replay_writes_packets_that_execute_follows_live(tmp_path):
+    """fcp replay --out live.bin writes the dry run's simulated TM as YAC00001 packets, each when
+    its header date has come; fcp execute --tm-live live.bin follows the growing packet file and
+    judges every verifier on it (the TC history and the acceptance reports travel as packets of
+    their own, TC_HISTORY and TC_ACCEPTANCE)."""
+    import yaml
+
+    from .test_execute import FAST, GO_EVERYWHERE, events
+
+    live = tmp_path / "live.bin"
+    replay = subprocess.Popen([FCP, "replay", str(AC0600), "--param", "mode=out_of_plane", "--phase", "execution",
+                               "--speed", "200", "--out", str(live)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        (tmp_path / "answers.yaml").write_text(yaml.safe_dump([a for a in GO_EVERYWHERE if "ZAC2018" != a.get("confirm")],
+                                                              sort_keys=False), encoding="utf-8")
+        result = subprocess.run([FCP, "execute", "--allow-unapproved", str(AC0600), "--param", "mode=out_of_plane",
+                                 "--tm-live", str(live), *FAST, "--answers", str(tmp_path / "answers.yaml"),
+                                 "--operator", "J. Doe", "--out", str(tmp_path / "run"),
+                                 "--archive", str(tmp_path / "a.sqlite")],
+                                capture_output=True, text=True, timeout=300)
+    finally:
+        _, replay_err = replay.communicate(timeout=120)
+    assert replay.returncode == 0, replay_err
+    assert "not replayed" not in replay_err  # the TC history and acceptance reports are packets too
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert re.search(r"RELEASED ZAC20035 at OBT 1190\.000 s \(TC history TCH_RELEASED, \S*live\.bin:\d+\)", result.stdout)
+    log = events(tmp_path / "a.sqlite", 1)
+    assert [e["data"]["outcome"] for e in log if e["kind"] == "verifier"] == ["passed"] * 5
+    assert next(e for e in log if e["kind"] == "verify" and e["step"] == "wol_entered")["data"]["status"] == "passed"
+    # what was written is whole packets, read back with each rate sample at its acquisition date
+    tm_file = read_tm_file(live, ROSETTA, "live.bin")
+    rate = tm_file.columns["NACW0P00"]
+    assert np.allclose(np.diff(tm_file.times[rate.present]), 0.125, atol=1e-9, rtol=0)
+    assert tm_file.sequence_gaps == ()

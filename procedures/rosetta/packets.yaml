@@ -34,3 +34,36 @@ packets:
       - {mnemonic: NACW0G06, type: int, bits: 16, scale: 0.001}
       - {mnemonic: NACW0G0I, type: int, bits: 16, scale: 0.001}
       - {mnemonic: NACW0G0U, type: int, bits: 16, scale: 0.001}
+  TC_ACCEPTANCE:
+    description: >-
+      TC verification report, acceptance success (PUS service 1, subtype 1), one packet per
+      accepted TC
+    apid: 962
+    generation: on_event
+    representative: true
+    source: >-
+      representative: a PUS (1,1) report identifies the TC by its packet ID and sequence control;
+      here it carries the TC identifier (8 ASCII characters) that tm.yaml's TC_ACCEPTED samples
+    secondary_header:
+      - {name: pus_version, type: uint, bits: 8}
+      - {name: service_type, type: uint, bits: 8}
+      - {name: service_subtype, type: uint, bits: 8}
+      - {name: destination_id, type: uint, bits: 8}
+      - {name: obt_coarse, type: uint, bits: 32, role: obt_coarse}
+      - {name: obt_fine, type: uint, bits: 16, role: obt_fine}
+    fields:
+      - {mnemonic: TC_ACCEPTED, type: str, bits: 64}
+  TC_HISTORY:
+    description: >-
+      The ground segment's TC history as a ground-generated packet, one per TC released on the
+      uplink system (not from the spacecraft: control systems archive their own ground packets
+      beside the TM), so that a packet file replays a whole pass
+    apid: 2000
+    generation: on_event
+    representative: true
+    source: representative (ground-generated packet of the mission control system; APID chosen for fcp)
+    secondary_header:
+      - {name: obt_coarse, type: uint, bits: 32, role: obt_coarse}
+      - {name: obt_fine, type: uint, bits: 16, role: obt_fine}
+    fields:
+      - {mnemonic: TCH_RELEASED, type: str, bits: 64}
