@@ -84,7 +84,7 @@ def _run_options(function):
     options = [
         click.option("--param", "params", multiple=True, metavar="NAME=VALUE", help="A procedure parameter (repeatable)."),
         click.option("--params", "params_file", type=click.Path(dir_okay=False, path_type=Path), help="YAML file of parameters."),
-        click.option("--tm", "tm", multiple=True, type=_TmOption(), help="TM CSV file, for every phase or PHASE=FILE (repeatable)."),
+        click.option("--tm", "tm", multiple=True, type=_TmOption(), help="TM file, for every phase or PHASE=FILE (repeatable): CSV, or CCSDS space packets (.bin .dat .pkt .ccsds .raw) of procedures/<mission>/packets.yaml."),
         click.option("--phase", "phases", multiple=True, metavar="NAME", help="Run only this phase (repeatable); earlier results it needs are recomputed."),
         click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path), help="Run folder to create (must not exist)."),
         click.option("--waive", "waive", multiple=True, metavar="CHECK_ID", help="Waive a named check or verify step (needs --reason; repeatable, once per check). TC parameter range checks cannot be waived; a waiver of a check that passes is recorded as unused."),
@@ -209,7 +209,7 @@ def dry_run(procedure, **options):
 @click.option("--param", "params", multiple=True, metavar="NAME=VALUE", help="A procedure parameter (repeatable).")
 @click.option("--params", "params_file", type=click.Path(dir_okay=False, path_type=Path), help="YAML file of parameters.")
 @click.option("--phase", "phases", multiple=True, metavar="NAME", help="Replay the TM of this phase only (repeatable; default every phase).")
-@click.option("--out", "out", required=True, type=click.Path(dir_okay=False, path_type=Path), help="TM CSV file to write (must not exist).")
+@click.option("--out", "out", required=True, type=click.Path(dir_okay=False, path_type=Path), help="TM file to write (must not exist): CSV, or CCSDS packets of the mission's layouts for a .bin (.dat .pkt .ccsds .raw) name.")
 @click.option("--speed", "speed", type=float, metavar="X", help="Acceleration: X seconds of TM per second (default 1, real time).")
 @click.option("--realtime", is_flag=True, help="Real time: one second of TM per second (the default).")
 @click.option("--start-delay", "start_delay", type=float, default=0.0, show_default=True, metavar="S",
@@ -233,7 +233,7 @@ def replay(procedure, params, params_file, phases, out, speed, realtime, start_d
 @click.argument("procedure")
 @_run_options
 @click.option("--tm-live", "tm_live", type=click.Path(dir_okay=False, path_type=Path),
-              help="TM CSV file that grows during the pass (a TM export or fcp replay): the TC verifiers and the steps wait for it.")
+              help="TM file that grows during the pass (a TM export or fcp replay; CSV or CCSDS packets): the TC verifiers and the steps wait for it.")
 @click.option("--answers", "answers", type=click.Path(dir_okay=False, path_type=Path),
               help="Non-interactive: the operator's answers from a YAML list (rehearsals, CI).")
 @click.option("--allow-unapproved", "allow_unapproved", is_flag=True,

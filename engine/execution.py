@@ -27,9 +27,9 @@ from typing import Any
 from . import interrupts
 from .console import Console, utc_now
 from .errors import EXIT_HOLD, EXIT_OK, InvalidInput, Problem, TelemetryError, UsageError
+from .packets import LivePackets, is_packet_file
 from .runner import RunOptions, RunResult, Runner, Stop
 from .timebase import TimePoint
-from .packets import LivePackets, is_packet_file
 from .tm_source import RecordedTm, TmSource, _Live, live_source
 from .verifiers import OnFail, Outcome, releases_in_tm, tm_head
 

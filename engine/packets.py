@@ -22,6 +22,7 @@ the library's, vectorised over the packets of one APID, rather than hand-written
 from __future__ import annotations
 
 import hashlib
+import io
 import logging
 import struct
 from dataclasses import dataclass
@@ -64,7 +65,7 @@ class Layout:
     apid: int
     header: tuple[Field, ...]
     fields: tuple[Field, ...]
-    generation: str = "periodic"  # periodic (1 Hz AOCMS packets) | on_event (one packet per event)
+    generation: str = "periodic"  # periodic (Rosetta AOCMS, 1 Hz) | per_sample (one packet at each date its fields are sampled)
 
     @property
     def data_bits(self) -> int:
@@ -126,6 +127,9 @@ def _load_layouts(path: Path, stamp, tm_items) -> dict[int, Layout]:
                 problems.append(smap.problem(fpath + ("mnemonic",), f"{name}: {mnemonic} is not a mnemonic of tm.yaml"))
                 continue
             samples = int(f.get("samples", 1))
+            if samples > 1 and packet.get("generation", "periodic") != "periodic":
+                problems.append(smap.problem(fpath, f"{name}: {mnemonic} has {samples} samples per packet: only a periodic "
+                                                    "(1 Hz AOCMS) packet carries several samples, dated from TIME_DP"))
             if samples != definition.samples_per_packet:
                 problems.append(smap.problem(fpath, f"{name}: {mnemonic} has {samples} sample(s) here but samples_per_packet: "
                                                     f"{definition.samples_per_packet} in tm.yaml"))
@@ -285,8 +289,6 @@ def decode_packets(data: bytes, layouts: dict[int, Layout], tm: dict[str, TmDefi
         packet_bytes = buffer[starts[:, None] + np.arange(layout.packet_bytes)[None, :]].reshape(-1)
         definition = ccsdspy.FixedLength([_ccsdspy_field(ccsdspy, f, f"h:{f.name}") for f in layout.header]
                                          + [_ccsdspy_field(ccsdspy, f, f.name) for f in layout.fields])
-        import io
-
         decoded = definition.load(io.BytesIO(packet_bytes.tobytes()))
         coarse = next(f for f in layout.header if f.role == "obt_coarse")
         t = decoded[f"h:{coarse.name}"].astype(np.float64)
@@ -307,12 +309,13 @@ def decode_packets(data: bytes, layouts: dict[int, Layout], tm: dict[str, TmDefi
                 values, present, words = columns[column]
                 present[rows] = True
                 if f.type == "str":  # NUL-padded ASCII
-                    try:
-                        words[rows] = [bytes(c).rstrip(b"\x00").decode("ascii") for c in cells]
-                    except UnicodeDecodeError:
-                        k = int(rows[0])
-                        raise TelemetryError(Problem(name, None, None,
-                            f"packet {k + 1} (byte offset {int(walk.offsets[k])}), {layout.name}: {f.name} is not ASCII text")) from None
+                    for j, cell in enumerate(cells):
+                        try:
+                            words[rows[j]] = bytes(cell).rstrip(b"\x00").decode("ascii")
+                        except UnicodeDecodeError:
+                            k = int(rows[j])
+                            raise TelemetryError(Problem(name, None, None,
+                                f"packet {k + 1} (byte offset {int(walk.offsets[k])}), {layout.name}: {f.name} is not ASCII text")) from None
                 elif f.values is not None:
                     mapped = np.array([f.values.get(int(c)) for c in cells], dtype=object)
                     bad = np.flatnonzero(mapped == None)  # noqa: E711 - elementwise
@@ -499,7 +502,7 @@ def encode_tm_file(tm_file: TmFile, layouts: dict[int, Layout], tm: dict[str, Tm
                 out[fine.name] = int(round((t - np.floor(t)) * 2**fine.bits))
             return out
 
-        if layout.generation == "on_event":  # one packet per row holding every field
+        if layout.generation == "per_sample":  # one packet per row holding every field
             rows = np.flatnonzero(np.logical_and.reduce([tm_file.columns[f.name].present for f in layout.fields]))
             for count, row in enumerate(rows.tolist()):
                 t = float(tm_file.times[row])

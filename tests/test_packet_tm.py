@@ -418,3 +418,77 @@ def test_replay_writes_packets_that_execute_follows_live(tmp_path):
     rate = tm_file.columns["NACW0P00"]
     assert np.allclose(np.diff(tm_file.times[rate.present]), 0.125, atol=1e-9, rtol=0)
     assert tm_file.sequence_gaps == ()
+
+
+def test_packet_structured_csv_reads_the_same_with_and_without_pyarrow_and_in_any_chunks(tmp_path, monkeypatch, channels):
+    """The reader's rules hold for the sample columns: pyarrow's fast path takes the chunks and
+    gives the table the numpy paths give; chunks cut anywhere read as one; empty cells are not
+    samples."""
+    pytest.importorskip("pyarrow")
+    import fcp.engine.telemetry as telemetry
+
+    from .test_telemetry import _table, _through
+
+    monkeypatch.chdir(tmp_path)
+    _, truth = packets_of(channels)
+    rows = ["obt,NAWD0500,NAWD0501," + ",".join(f"NACW0P00[{k}]" for k in range(1, 9)) + ",AOCMS_PHASE,NACW0G06"]
+    for p in range(len(truth["header"])):
+        c, f = _cuc(truth["time_dp"][p])
+        samples = [repr(float(v)) for v in truth["rates"][p][:, 0]]
+        if p == 7:
+            samples[3] = ""  # one sample not in the packet: not sampled, never a NaN
+        rows.append(",".join([repr(float(truth["header"][p])), str(c), str(f), *samples, truth["phase"][p],
+                              "" if p % 2 else repr(float(truth["h_rw"][p][0]))]))
+    text = "\n".join(rows) + "\n"
+    with_arrow, taken = _through(monkeypatch, "tm.csv", text, arrow=True)
+    without, _ = _through(monkeypatch, "tm.csv", text, arrow=False)
+    assert taken and with_arrow == without
+    tm_file = read_tm_csv(Path("tm.csv"), ROSETTA.tm)
+    rate = tm_file.columns["NACW0P00"]
+    assert rate.present.sum() == 8 * len(truth["header"]) - 1
+    assert tm_file.times[rate.present][7 * 8 + 2] == truth["sample_t"][7][2] and tm_file.times[rate.present][7 * 8 + 3] == truth["sample_t"][7][4]
+    with pytest.raises(TelemetryError) as info:  # a window over the missing sample names its packet's line
+        Telemetry([tm_file]).window("NACW0P00", TimePoint(truth["time_dp"][5], OBT), 5.0, 8.0)
+    assert str(info.value).startswith("tm.csv:9: NACW0P00 window OBT ")
+    assert "gap of 0.250 s" in str(info.value)
+    monkeypatch.setattr(telemetry, "_CHUNK_BYTES", 97)
+    assert _table(read_tm_csv(Path("tm.csv"), ROSETTA.tm)) == _table(tm_file)
+
+
+def test_galileo_packets_replay_the_simulated_tm_exactly():
+    """Galileo's layouts (per-sample housekeeping packets, no fine datation): the dry run's
+    simulated TM written as packets by fcp replay's encoder and read back is the same table."""
+    from fcp.engine.packets import decode_packets, load_layouts
+    from fcp.engine.replay import _as_packets, simulated_tm
+    from fcp.engine.telemetry import parse_tm_csv
+
+    galileo = load_mission((REPO / "procedures" / "galileo-foc").resolve())
+    tm = simulated_tm("FCP-GA0201", ["t_start=1000", "simulated_scenario=one_wing_stowed"])
+    as_csv = parse_tm_csv((tm.header + tm.body).decode(), galileo.tm, "simulated")
+    packets = _as_packets("FCP-GA0201", tm)
+    assert "TC_HISTORY (APID 2000) not replayed: the TM has no TCH_RELEASED" in packets.notes
+    back = decode_packets(packets.body, load_layouts(galileo.folder, galileo.tm), galileo.tm, "g.bin")
+    assert np.array_equal(back.times, as_csv.times) and back.record == "packet"
+    for m, column in as_csv.columns.items():
+        assert np.array_equal(back.columns[m].values, column.values) and np.array_equal(back.columns[m].present, column.present), m
+
+
+def test_field_encodings_round_trip_and_out_of_range_raw_values_are_refused():
+    """Signed counts with scale and offset, enum codes and ASCII, through fcp's encoder and
+    ccsdspy's decoder; a value that does not fit its field is an error naming it."""
+    from fcp.engine.packets import Field, Layout, decode_packets, encode_packet
+
+    header = (Field("obt_coarse", "uint", 32, role="obt_coarse"), Field("obt_fine", "uint", 16, role="obt_fine"))
+    layout = Layout("TEST", 961, header, (Field("NACW0G06", "int", 12, scale=0.002, offset=1.0),
+                                          Field("AOCMS_PHASE", "uint", 4, values={0: "GSEP", 9: "WOLP"}),
+                                          Field("TC_ACCEPTED", "str", 64)), "per_sample")
+    values = [(-3.094, "WOLP", "ZAC20188"), (5.094, "GSEP", "ZAC1")]
+    data = b"".join(encode_packet(layout, k, {"obt_coarse": 100 + k, "obt_fine": 32768}, dict(zip(("NACW0G06", "AOCMS_PHASE", "TC_ACCEPTED"), v)))
+                    for k, v in enumerate(values))
+    tm_file = decode_packets(data, {961: layout}, ROSETTA.tm, "t.bin")
+    assert tm_file.times.tolist() == [100.5, 101.5]
+    assert tm_file.columns["NACW0G06"].values.tolist() == pytest.approx([-3.094, 5.094], abs=1e-12)
+    assert tm_file.columns["AOCMS_PHASE"].values.tolist() == ["WOLP", "GSEP"]
+    assert tm_file.columns["TC_ACCEPTED"].values.tolist() == ["ZAC20188", "ZAC1"]
+    with pytest.raises(ValueError, match=re.escape("NACW0G06 = 6.0 is raw 2500, outside the 12-bit int range -2048..2047")):
+        encode_packet(layout, 0, {}, {"NACW0G06": 6.0, "AOCMS_PHASE": "GSEP", "TC_ACCEPTED": "X"})

@@ -39,7 +39,7 @@ packets:
       TC verification report, acceptance success (PUS service 1, subtype 1), one packet per
       accepted TC
     apid: 962
-    generation: on_event
+    generation: per_sample
     representative: true
     source: >-
       representative: a PUS (1,1) report identifies the TC by its packet ID and sequence control;
@@ -59,7 +59,7 @@ packets:
       uplink system (not from the spacecraft: control systems archive their own ground packets
       beside the TM), so that a packet file replays a whole pass
     apid: 2000
-    generation: on_event
+    generation: per_sample
     representative: true
     source: representative (ground-generated packet of the mission control system; APID chosen for fcp)
     secondary_header:
