@@ -27,10 +27,10 @@ from typing import Any
 from . import interrupts
 from .console import Console, utc_now
 from .errors import EXIT_HOLD, EXIT_OK, InvalidInput, Problem, TelemetryError, UsageError
-from .packets import LivePackets, is_packet_file
+from .packets import is_packet_file
 from .runner import RunOptions, RunResult, Runner, Stop
 from .timebase import TimePoint
-from .tm_source import RecordedTm, TmSource, _Live, live_source
+from .tm_source import RecordedTm, TmSource, live_packet_source, live_source
 from .verifiers import OnFail, Outcome, releases_in_tm, tm_head
 
 ANSWERS = ("go", "no-go", "skip", "hold", "abort", "comment")
@@ -649,7 +649,7 @@ def execute_command(o: ExecuteOptions) -> int:
             sources = {phase: RecordedTm(tm, ", ".join(f.path for f in tm.files)) for phase, tm in runner.tm_by_phase.items()}
             labels = list(dict.fromkeys(s.label for s in sources.values()))
             if o.tm_live and is_packet_file(o.tm_live):  # CCSDS packets (engine/packets.py)
-                live = _Live(LivePackets(o.tm_live, proc.mission, str(o.tm_live)), f"{o.tm_live} (live)")
+                live = live_packet_source(o.tm_live, proc.mission, str(o.tm_live))
             else:
                 live = live_source(o.tm_live, proc.mission.tm, str(o.tm_live)) if o.tm_live else None
             started = recorded[0]["utc"] if recorded else utc_now()[:19] + "Z"

@@ -1,9 +1,11 @@
 """Where ``fcp execute`` reads its TM from: a small source abstraction, ``poll() -> Telemetry``.
 
-A recorded file is a source whose poll always returns the same Telemetry (``final``: it will not
-grow, so a verification window it does not reach is *unverified*, not *pending*). A live source
+A recorded file (CSV or CCSDS packets) is a source whose poll always returns the same Telemetry
+(``final``: it will not grow, so a verification window it does not reach is *unverified*, not
+*pending*). A live source
 follows a CSV file as a TM export or ``fcp replay`` writes it and returns, at each poll, the
-Telemetry of every complete row so far, with the same rules as recorded files.
+Telemetry of every complete row so far, with the same rules as recorded files; a live packet
+file (``FILE.bin``) the Telemetry of every complete packet so far.
 """
 from __future__ import annotations
 
@@ -67,3 +69,11 @@ def live_source(path: Path, definitions: dict, display: str | None = None,
     from .live_tm import LiveTm
 
     return _Live(LiveTm(path, definitions, display), f"{display or path} (live)", first_row_timeout_s)
+
+
+def live_packet_source(path: Path, mission, display: str | None = None, first_row_timeout_s: float = 60.0) -> TmSource:
+    """``--tm-live FILE.bin``: CCSDS packets of the mission's layouts appended while fcp executes
+    (engine/packets.py, :class:`~.packets.LivePackets`), polled as a CSV is."""
+    from .packets import LivePackets
+
+    return _Live(LivePackets(path, mission, display), f"{display or path} (live)", first_row_timeout_s)

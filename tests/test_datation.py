@@ -89,6 +89,16 @@ def test_acquisition_time_is_sequenceur_dp():
     assert acquisition_time(5.16494082, 8) - 5.16494082 == pytest.approx(0.875, abs=NS)
 
 
+def test_cycle_zero_is_the_last_cycle_of_the_one_hz_cycle_before():
+    """Seed slip (§15.1): k = 0 is the 8th cycle of cycle n-1, not a "9th" one (which would be
+    cycle 1 of cycle n)."""
+    board = OnBoard(5.16494082)
+    assert acquisition_time(board.time_dp(1, 1), 0) == pytest.approx(board.cdmu(0, 8), abs=NS)
+    seed_reading = board.time_dp(0, 1) + (9 - 1) * CYCLE_S  # a "9th" cycle of cycle n-1 ...
+    assert seed_reading == pytest.approx(board.cdmu(1, 1), abs=NS)  # ... is cycle 1 of cycle n
+    assert abs(seed_reading - acquisition_time(board.time_dp(1, 1), 0)) == pytest.approx(CYCLE_S, abs=NS)
+
+
 def test_the_seed_worked_example_k8():
     """Packet of cycle n built after the start of the 2nd 8 Hz cycle of n+1 (header 6.125 + Δt):
     sample k = 8 was acquired -0.08505918 s - Δt from the header date."""
