@@ -135,7 +135,7 @@ def date_packet_samples(tm_file: TmFile, definitions: dict[str, TmDefinition]) -
     header_columns = {m: col for m, col in tm_file.columns.items() if not any(m in s.values() for s in groups.values())}
     sources_t = [tm_file.times]
     sources_line = [tm_file.lines]
-    packed: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}  # name -> times, values, present
+    packed: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # name -> sample times, values
     for name, samples in groups.items():
         n = definitions[name].samples_per_packet
         times = datation.sample_times(time_dp, n)  # (packets, n)
@@ -152,7 +152,7 @@ def date_packet_samples(tm_file: TmFile, definitions: dict[str, TmDefinition]) -
             raise fail(row, f"{name}: the samples of the packet at {row_time(tm_file.times[row], tm_file.base)} "
                             f"(TIME_DP {time_dp[after]:.6f} s) are not after those of {before_where} "
                             f"(TIME_DP {time_dp[before]:.6f} s): TIME_DP.CURRENT_FINE_OBT must advance by about 1 s per packet")
-        packed[name] = (flat_t[kept], values.ravel()[kept], np.repeat(rows, n)[kept])
+        packed[name] = (flat_t[kept], values.ravel()[kept])
         sources_t.append(flat_t[kept])
         sources_line.append(tm_file.lines[np.repeat(rows, n)[kept]])
     all_t = np.concatenate(sources_t)
@@ -172,7 +172,7 @@ def date_packet_samples(tm_file: TmFile, definitions: dict[str, TmDefinition]) -
     columns: dict[str, Column] = {}
     for mnemonic, column in header_columns.items():
         columns[mnemonic] = _spread(column, at_header, times.size)
-    for name, (t, values, _) in packed.items():
+    for name, (t, values) in packed.items():
         at = inverse[offset:offset + t.size]
         offset += t.size
         full = np.full(times.size, np.nan)
