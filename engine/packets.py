@@ -441,7 +441,10 @@ def _raw(f: Field, value) -> int:
             raise ValueError(f"{f.name} = {value!r} is longer than its {f.bits // 8} bytes")
         return int.from_bytes(text.ljust(f.bits // 8, b"\x00"), "big")
     if f.values is not None:
-        return int({word: code for code, word in f.values.items()}[value])
+        codes = {word: code for code, word in f.values.items()}
+        if value not in codes:
+            raise ValueError(f"{f.name} = {value!r} has no code in packets.yaml ({', '.join(codes)})")
+        return int(codes[value])
     if f.type == "float":
         return int.from_bytes(struct.pack(">d" if f.bits == 64 else ">f", float(value)), "big")
     raw = int(round((float(value) - f.offset) / f.scale))
