@@ -147,7 +147,10 @@ def mission_to_xtce(mission: str, tc_data: dict, tm_data: dict, windows: dict | 
     parameters = {}
     for mnemonic, d in tm_data["mnemonics"].items():
         parameters[mnemonic] = _parameter(pymdb, root, mnemonic, d)
-        extra = {k: d[k] for k in ("source", "representative", "rate_hz", "tc_history") if k in d}
+        # fcp-only facts of a mnemonic: its rate, the §15 fine datation (samples per packet, the
+        # TIME_DP words), its TC-history role
+        extra = {k: d[k] for k in ("source", "representative", "rate_hz", "samples_per_packet", "datation",
+                                   "tc_history") if k in d}
         side["mnemonics"][mnemonic] = extra
     base = _pus_base(pymdb, root) if any("service" in c for c in tc_data["commands"].values()) else None
     subsystems: dict[str, object] = {}

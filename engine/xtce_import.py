@@ -260,7 +260,7 @@ def _read_parameters(reader: _Reader, side: dict, origin: str, notes: list) -> d
                 continue
             d["values"] = [label for _, label in sorted(entries)]
         extra = side.get(name, {})
-        for k in ("rate_hz",):
+        for k in ("rate_hz", "samples_per_packet", "datation"):
             if k in extra:
                 d[k] = extra[k]
         d["source"] = extra.get("source", origin)
@@ -469,6 +469,13 @@ def _read_commands(reader: _Reader, side: dict, tm: dict, origin: str, notes: li
         params = [_argument(reader, system, a, name, count_args) for a in args]
         # the count arguments fcp added for its free dimensions go; a mission's own stay parameters
         added = set(extra.get("count_arguments", ()))
+        # without a side file, fcp's own count arguments are still known by the description the
+        # export gives them (engine/xtce_export.py), when they count the array argument they name
+        names = {p["name"] for p in params if p is not None}
+        added |= {p["name"] for p in params if p is not None and p["name"].endswith("_count")
+                  and p["name"][: -len("_count")] in names
+                  and p.get("description") == f"Number of elements of {p['name'][: -len('_count')]} "
+                                               "(added by fcp: XTCE arrays need a length)"}
         side_params = extra.get("parameters", {})
         c["parameters"] = []
         for p in params:
