@@ -47,6 +47,8 @@ class TcParameter:
     values: dict[str, int] | None
     range_source: str | None
     shape: tuple = ()  # () scalar; (None,) one value per segment; (None, 8) ... (None: any length)
+    repeat_counter: bool = False
+    """Counts the rows of the command's free-dimension arrays (the PUS repeat counter N)."""
 
 
 @dataclass(frozen=True)
@@ -62,6 +64,8 @@ class TcCommand:
     """Why the command is critical (hazardous), from tc.yaml ``critical: {reason: ...}``; None if it is not."""
     verifiers: dict = field(default_factory=dict, hash=False, compare=False)
     """stage -> :class:`~.verifiers.Verifier` from tc.yaml ``verifiers:`` (engine/verifiers.py)"""
+    apid: int | None = None
+    """CCSDS APID of the command's PUS packet: its own ``apid:``, else the mission's (tc.yaml)."""
 
     @property
     def critical(self) -> bool:
@@ -160,14 +164,15 @@ def _load_mission(folder: Path, signature: tuple) -> Mission:
             unit = _unit(p.get("unit", "1"), smap, ("commands", name, "parameters", i, "unit"), problems)
             params.append(TcParameter(p["name"], p["description"], p["type"], unit, p.get("encoding"),
                                       p.get("min"), p.get("max"), p.get("values"), p.get("range_source"),
-                                      tuple(p.get("shape", ()))))
+                                      tuple(p.get("shape", ())), bool(p.get("repeat_counter", False))))
         service = tuple(cmd["service"]) if "service" in cmd else None
         if "critical" in cmd and not cmd["critical"]["reason"].strip():
             problems.append(smap.problem(("commands", name, "critical", "reason"),
                 f"{name}: a critical command needs a written reason (found an empty one): say why releasing it is hazardous"))
         commands[name] = TcCommand(name, cmd["id"], cmd["description"], cmd["source"], service, tuple(params),
                                    bool(cmd.get("representative", False)),
-                                   cmd["critical"]["reason"].strip() if "critical" in cmd else None)
+                                   cmd["critical"]["reason"].strip() if "critical" in cmd else None,
+                                   apid=cmd.get("apid", data.get("apid")))
     tm = {}
     data, smap, _ = docs["tm"]
     roles = {}

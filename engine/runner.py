@@ -538,6 +538,7 @@ class Runner:
         entry = {"order": len(self.stack) + 1, "step": step.id, "phase": step.phase, "command": command.name,
                  "id": command.id, "description": command.description,
                  "service": {"type": command.service[0], "subtype": command.service[1]} if command.service else None,
+                 "apid": command.apid,
                  "release": release, "parameters": parameters, "go_no_go": step.spec.get("go_no_go")}
         if command.critical:  # only on critical commands, so that the stacks of the others keep their hash
             entry["critical"] = {"reason": command.critical_reason}

@@ -3,9 +3,15 @@
 # every TC name, id, encoding and range here is representative (`representative: true`).
 # Floats are IEEE 754 single precision (the Galileo platform is not a MIL-STD-1750A machine).
 mission: galileo-foc
+# PUS packets (fcp export-stack --format pus): the APID of every command (a command may
+# override it with its own apid:) and, per command, service: [type, subtype] with its source.
+apid: 640
+apid_source: representative (0x280; seed 004 gives no APID)
 commands:
   OBOC.set_sc_orbit:
     id: GAOC0001
+    service: [200, 1]
+    service_source: representative (a mission-specific PUS service and subtype chosen for fcp; seed 004 gives none)
     representative: true
     description: On-board orbit calculator parameters of the S/C orbit (seed 004 §4)
     source: seed 004 §4 (content); name, id, encoding and ranges representative
@@ -115,6 +121,8 @@ commands:
         range_source: representative
   OBOC.set_sun_orbit:
     id: GAOC0002
+    service: [200, 2]
+    service_source: representative (a mission-specific PUS service and subtype chosen for fcp; seed 004 gives none)
     representative: true
     description: On-board orbit calculator parameters of the Sun (geocentric) orbit (seed 004 §4)
     source: seed 004 §4 (content); name, id, encoding and ranges representative
@@ -224,6 +232,8 @@ commands:
         range_source: representative
   OBOC.set_moon_orbit:
     id: GAOC0003
+    service: [200, 3]
+    service_source: representative (a mission-specific PUS service and subtype chosen for fcp; seed 004 gives none)
     representative: true
     description: On-board orbit calculator parameters of the Moon (geocentric) orbit (seed 004 §4)
     source: seed 004 §4 (content); name, id, encoding and ranges representative
@@ -333,6 +343,8 @@ commands:
         range_source: representative
   OCM.execute:
     id: GAOC0101
+    service: [200, 4]
+    service_source: representative (a mission-specific PUS service and subtype chosen for fcp; seed 004 gives none)
     representative: true
     description: Execute an orbit control manoeuvre of the commanded duration (seed 004 §7)
     source: seed 004 §7 (duration from the calibrated thruster model); name, id, encoding and ranges representative
@@ -354,12 +366,16 @@ commands:
         range_source: seed 004 §7.2
   AOCS.three_axis_wheels:
     id: GAAC0201
+    service: [200, 5]
+    service_source: representative (a mission-specific PUS service and subtype chosen for fcp; seed 004 gives none)
     representative: true
     description: Leave SAM for 3-axis stabilisation on the reaction wheels (recovery, seed 004 §2.3)
     source: seed 004 §2.3 (content); name and id representative
     parameters: []
   AOCS.slew_x:
     id: GAAC0202
+    service: [200, 6]
+    service_source: representative (a mission-specific PUS service and subtype chosen for fcp; seed 004 gives none)
     representative: true
     description: Slews about S/C +X on the reaction wheels, in sequence (seed 004 §2.3)
     source: seed 004 §2.3 (content); name, id, encoding and ranges representative
@@ -375,6 +391,8 @@ commands:
         shape: [null]
   HRDM.arm_and_fire:
     id: GAAC0203
+    service: [200, 7]
+    service_source: representative (a mission-specific PUS service and subtype chosen for fcp; seed 004 gives none)
     representative: true
     description: Arm and fire the nominal and redundant HRDMs (thermal knives) of one solar array wing
     source: seed 004 §2.1, §2.3 (content); name, id and codes representative
@@ -386,6 +404,8 @@ commands:
         values: {plus_y: 1, minus_y: 2}
   AOCS.sam:
     id: GAAC0204
+    service: [200, 8]
+    service_source: representative (a mission-specific PUS service and subtype chosen for fcp; seed 004 gives none)
     representative: true
     description: Back to Sun Acquisition Mode (attitude control on thrusters)
     source: seed 004 §2.3; name and id representative

@@ -3,9 +3,15 @@
 # Service type/subtype are given where a seed gives them; `representative: true` marks values
 # chosen for fcp.
 mission: rosetta
+# PUS packets (fcp export-stack --format pus): the APID of every command (a command may
+# override it with its own apid:) and, per command, service: [type, subtype] with its source.
+apid: 769
+apid_source: representative (0x301; seed 000 gives no APID)
 commands:
   RWA_A.set_cmd_ang_mom:
     id: ZAC20035
+    service: [172, 1]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     description: Set the off-loading reference angular momentum of RWA A
     source: seed 000 §14.3.1
     verifiers:
@@ -27,6 +33,8 @@ commands:
         range_source: seed 000 §4.2.1 (H_Wmax warning limit 37.8 N.m.s)
   RWA_B.set_cmd_ang_mom:
     id: ZAC20038
+    service: [172, 2]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     description: Set the off-loading reference angular momentum of RWA B
     source: seed 000 §14.3.1
     verifiers:
@@ -48,6 +56,8 @@ commands:
         range_source: seed 000 §4.2.1 (H_Wmax warning limit 37.8 N.m.s)
   RWA_C.set_cmd_ang_mom:
     id: ZAC20041
+    service: [172, 3]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     description: Set the off-loading reference angular momentum of RWA C
     source: seed 000 §14.3.1
     verifiers:
@@ -69,6 +79,8 @@ commands:
         range_source: seed 000 §4.2.1 (H_Wmax warning limit 37.8 N.m.s)
   WOL_MGR.switch_on:
     id: ZAC20188
+    service: [172, 4]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     description: Trigger the reaction wheel off-loading phase (WOLP)
     source: seed 000 §14.3.1
     # Critical marking and reason are representative: seed 000 §14.3.1 says the off-loading is done
@@ -92,6 +104,8 @@ commands:
     parameters: []
   SADE.rotate_and_hold:
     id: ZAS00410
+    service: [172, 5]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Drive both SADMs off-line to an angle and hold them there (FCP-AC0410)
     source: representative (seed 000 §4.2.2.5 names the procedure, not the TC)
@@ -106,12 +120,16 @@ commands:
         range_source: representative (one turn)
   SADE.resume_tracking:
     id: ZAS00411
+    service: [172, 6]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Give the SADMs back to autonomous Sun tracking
     source: representative
     parameters: []
   APME.rotate_and_hold:
     id: ZAH00450
+    service: [172, 7]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Drive the HGA off-line to an azimuth and elevation and hold it there (FCP-AC0450)
     source: representative (seed 000 §4.2.2.5 names the procedure, not the TC)
@@ -134,6 +152,7 @@ commands:
         range_source: representative
   GRD_GUID.set_segments_initialisation:
     id: ZAG17200
+    service_source: seed 000 §5.2.3.2 (TC(172,100))
     service: [172, 100]
     representative: true
     description: Upload the ground guidance segments (NM/GSP, NM/FPAP)
@@ -143,6 +162,7 @@ commands:
         description: Number of segments
         type: integer
         encoding: uint16
+        repeat_counter: true
         min: 1
         max: 1000
         range_source: representative
@@ -217,6 +237,7 @@ commands:
         max: 1
   EPH_MGR.set_segments_initialisation:
     id: ZAE17297
+    service_source: seed 000 §5.2.3.1 (TC(172,97))
     service: [172, 97]
     representative: true
     description: Upload the on-board ephemerides segments (Earth-to-S/C and Sun-to-S/C positions)
@@ -226,6 +247,7 @@ commands:
         description: Number of segments
         type: integer
         encoding: uint16
+        repeat_counter: true
         min: 1
         max: 1000
         range_source: representative
@@ -300,6 +322,8 @@ commands:
   # ---- issue 9: guidance transitions, AFM, SHM, SpM (seed 000 §2, §3, §6, §8); identifiers representative ----
   GUID_MGR.set_guiding_options:
     id: ZAG00021
+    service: [172, 8]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Select the autonomous guiding options of NM/GSEP, GLEP or NSH (pointed body, Y plane, North/South)
     source: representative (seed 000 §3.1 names the options, not the TC)
@@ -320,6 +344,8 @@ commands:
         encoding: bool8
   GUID_MGR.set_commanded_attitude:
     id: ZAG00022
+    service: [172, 9]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Set the inertial commanded attitude quaternion (NM/WDP) before a guidance transition
     source: representative (seed 000 §3.1, §6.5.1 require it, no TC given)
@@ -335,6 +361,8 @@ commands:
         range_source: unit quaternion
   SHM_MGR.set_min_earth_distance:
     id: ZAS00061
+    service: [172, 10]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Update the minimum S/C-Earth distance above which SHM points the Earth
     source: representative (seed 000 §2.1 says it is updated by TC, not which)
@@ -349,6 +377,8 @@ commands:
         range_source: representative (up to 10 AU)
   AFM_GUID.set_rast_quaternion:
     id: ZAF00031
+    service: [172, 11]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Q_SC/Rast, the asteroid-pointing frame wrt the S/C frame (FCP-AC0030)
     source: seed 000 §6.1, §6.2 (parameter); identifier representative
@@ -364,6 +394,8 @@ commands:
         range_source: unit quaternion
   AFM_GUID.set_flyby_plane_quaternion:
     id: ZAF00032
+    service: [172, 12]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Q_Ri/J2000, the fly-by plane frame (FCP-AC0030)
     source: seed 000 §6.1, §6.3 (parameter); identifier representative
@@ -379,6 +411,8 @@ commands:
         range_source: unit quaternion
   AFM_GUID.set_flyby_parameters:
     id: ZAF00033
+    service: [172, 13]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Relative speed, minimum distance and closest approach time of the fly-by (FCP-AC0030)
     source: seed 000 §6.4.1 (AFM attitude guidance parameters and time of flight data); identifier representative
@@ -412,6 +446,8 @@ commands:
         max: 1
   SPM_MGR.set_spin_parameters:
     id: ZAP00026
+    service: [172, 14]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Spin direction and SpM entry attitude for the Deep Space Hibernation entry
     source: representative (seed 000 §8.1, ref. [7] §7.26)
@@ -437,6 +473,8 @@ commands:
   # --- thrusters and ΔV manoeuvres (issue 10: seed 000 chapters 9, 10, 11) --------------------
   OCM_MGR.set_thrust_direction:
     id: ZAO00032
+    service: [172, 15]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Thrust direction in S/C axes of the next OCM vectored-thrust manoeuvre (FCP-AC0032)
     source: representative (seed 000 §10.1 names FCP-AC0032, not its TCs)
@@ -452,6 +490,8 @@ commands:
         range_source: unit vector
   RCS_ORB.set_frc_thr_ratio:
     id: ZAR00310
+    service: [172, 16]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Thrust ratio vectors of the nominal and redundant configurations for a vectored thrust (FCP-AC0310, FCP-AC0640)
     source: representative (seed 000 §10.4.3 names nom/red_frc_thr_ratio, not the TC)
@@ -476,6 +516,8 @@ commands:
         range_source: seed 000 §10.4.4 (normalised to a maximum of 1)
   RCS_ORB.set_thr_config:
     id: ZAR00901
+    service: [172, 17]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Thruster configurations nom/red_used_thr and nom/red_numb_thr
     source: representative (seed 000 §9.2.3 names the RCS_ORB parameters, not the TCs)
@@ -512,6 +554,8 @@ commands:
         range_source: seed 000 §9.2.3
   RCS_ORB.set_conf_mat:
     id: ZAR00902
+    service: [172, 18]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Force and torque thruster participation matrices
     source: representative (seed 000 §9.2.3 names the RCS_ORB parameters, not the TCs)
@@ -554,6 +598,8 @@ commands:
         range_source: representative (lever arms below 5 m)
   RCS_ORB.set_act_tables:
     id: ZAR00903
+    service: [172, 19]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Actuation tables of the tilted thrusters and of the burns
     source: representative (seed 000 §9.2.3 names the RCS_ORB parameters, not the TCs)
@@ -614,6 +660,8 @@ commands:
         range_source: seed 000 §9.2.4.3 (normalised to a maximum of 1)
   RCS_ORB.set_optim:
     id: ZAR00904
+    service: [172, 20]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Steepest descent vectors of the on-times optimisation
     source: representative (seed 000 §9.2.3 names the RCS_ORB parameters, not the TCs)
@@ -656,6 +704,8 @@ commands:
         range_source: representative (projection of [1 1 1] on a null space, norm <= sqrt(3))
   RCS_ORB.set_torque_limits:
     id: ZAR00905
+    service: [172, 21]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Maximum torques and minimum torque impulses
     source: representative (seed 000 §9.2.3 names the RCS_ORB parameters, not the TCs)
@@ -734,6 +784,8 @@ commands:
         range_source: representative (positive by definition)
   OCM_MGR.set_bfp_deadband_factor:
     id: ZAO00903
+    service: [172, 22]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Z-axis torque dead-band factor for burns, Ocm_mgr.BFP_deadband_factor(3)
     source: representative (seed 000 §9.2.4.3 names the parameter, not the TC)
@@ -748,6 +800,8 @@ commands:
         range_source: representative (a ratio of torques, about 0.5)
   AOCMS.set_burn_disturbing_torque:
     id: ZAO00300
+    service: [172, 23]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Feed-forward disturbing torque of the -Z thrusters in a burn (FCP-AC0300)
     source: representative (seed 000 §10.2 names disturb_trq, not the TC)
@@ -763,6 +817,8 @@ commands:
         range_source: representative
   IMP_SWR.set_size_effect_a:
     id: ZAI00301
+    service: [172, 24]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Accelerometer size-effect matrices of IMP A (FCP-AC0300)
     source: representative (seed 000 §11.2.3 names the matrices, not the TC)
@@ -796,6 +852,8 @@ commands:
         range_source: representative (lever arms below 5 m)
   IMP_SWR.set_size_effect_b:
     id: ZAI00302
+    service: [172, 25]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Accelerometer size-effect matrices of IMP B (FCP-AC0300)
     source: representative (seed 000 §11.2.3 names the matrices, not the TC)
@@ -829,6 +887,8 @@ commands:
         range_source: representative (lever arms below 5 m)
   IMP_SWR.set_size_effect_c:
     id: ZAI00303
+    service: [172, 26]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: Accelerometer size-effect matrices of IMP C (FCP-AC0300)
     source: representative (seed 000 §11.2.3 names the matrices, not the TC)
@@ -862,6 +922,8 @@ commands:
         range_source: representative (lever arms below 5 m)
   RCS_ORB.set_burn_parameters:
     id: ZAR00906
+    service: [172, 27]
+    service_source: representative (AOCMS service 172 as in TC(172,97), TC(172,100) of seed 000 §5.2.3; subtype chosen for fcp)
     representative: true
     description: RCS_ORB parameters of the burns, updated for the predicted CoM (FCP-AC0300)
     source: representative (seed 000 §9.2.4.2 names the parameters, not the TC)
