@@ -358,6 +358,32 @@ def approvals_command(procedure, files, archive):
     return list_approvals(procedure, archive, files)
 
 
+# -- fcp export-stack (issue 14: telecommands out) ------------------------------------------------
+@cli.command("export-stack")
+@click.argument("run", metavar="RUN")
+@click.option("--format", "fmt", required=True, type=click.Choice(["pus", "ycs", "spell", "json", "txt"]),
+              help="pus: PUS-C TC packets (and FILE.manifest.json); ycs: Yamcs command stack; spell: SPELL "
+                   "procedure; json/txt: the stack as committed.")
+@click.option("--out", "out", required=True, type=click.Path(dir_okay=False, path_type=Path),
+              help="File to write (must not exist).")
+@click.option("--archive", type=click.Path(dir_okay=False, path_type=Path),
+              help="Run archive (SQLite) where RUN is looked up when it is a run number; it must exist.")
+@click.option("--seq-start", "seq_start", type=click.IntRange(0, 16383), default=0, show_default=True,
+              help="pus: source sequence count of the first packet of each APID.")
+@click.option("--source-id", "source_id", type=click.IntRange(0, 65535), default=0, show_default=True,
+              help="pus: PUS source ID of the packets.")
+@_handles_errors
+def export_stack(run, fmt, out, archive, seq_start, source_id):
+    """Export the committed TC stack of RUN (a run folder or an archived run number) for uplink.
+
+    The stack SHA-256 is carried in every format (the PUS packets' manifest, the Yamcs stack's
+    first text step and comments, the SPELL procedure's header). Nothing is written unless the
+    whole export succeeds."""
+    from .stack_export import export_command
+
+    return export_command(run, fmt, out, archive, seq_start, source_id)
+
+
 # Environment variables through which a user chooses the BLAS/OpenMP thread count himself.
 THREAD_SETTINGS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "BLIS_NUM_THREADS")
 
