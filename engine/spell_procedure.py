@@ -139,7 +139,7 @@ def _verify_lines(source, record: dict) -> list[str]:
                                    f"verify step '{record['id']}': condition '{check['expression']}' is not 'MNEMONIC OP VALUE'"))
     mnemonic, symbol, text = match.groups()
     condition = f"[{mnemonic!r}, {OPERATORS[_SYMBOLS[symbol]]}, {_literal(_value(source, mnemonic, text))}]"
-    counted = f" of the {check['counted_from']}" if check.get("counted_from") else ""
+    counted = f" counted from the {check['counted_from']}" if check.get("counted_from") else ""
     out = [f"# {record['id']}: {check['expression']} within {check.get('limit')} s{counted}"]
     if check.get("limit") is not None:
         out.append(f"WaitFor({condition}, Delay={_literal(float(check['limit']))}, OnFailure=ABORT|SKIP|REPEAT)")

@@ -49,8 +49,13 @@ class RunStack:
     def sha256(self) -> str:
         return self.stack["sha256"]
 
+    procedure: object = None  # engine.procedure.Procedure, when its file is the run's (same SHA-256)
+
     def steps(self) -> list[dict]:
-        """The report's step records in checklist order, sub-procedure steps inline."""
+        """The step records in checklist order, sub-procedure steps inline: the report's, and for
+        the steps of phases the run did not reach (``fcp run --phase preparation`` computes the
+        stack before the pass) what the procedure says of them — manual actions, verify conditions
+        with their static windows, waits — so that the exported stack keeps the pass's steps."""
         out = []
 
         def walk(records):
@@ -58,13 +63,69 @@ class RunStack:
                 out.append(r)
                 walk(r.get("substeps", []))
 
-        walk(self.report["steps"])
+        if self.procedure is None:
+            walk(self.report["steps"])
+            return out
+        records = {r["id"]: r for r in self.report["steps"]}
+        for step in self.procedure.steps:
+            if step.id in records:
+                walk([records[step.id]])
+            else:
+                synthesized = _unrun_step(self.procedure, step)
+                if synthesized is not None:
+                    out.append(synthesized)
         return out
 
     def verifier_stages(self) -> dict[int, list[str]]:
         """Stack order -> the stages of that TC's verifiers as run."""
         return {r["tc"]["order"]: [v["stage"] for v in r.get("verifiers", [])]
                 for r in self.steps() if r.get("kind") == "tc" and r.get("tc") and r.get("status") == "stacked"}
+
+
+def _unrun_step(procedure, step) -> dict | None:
+    """The record of a manual, wait or verify step of a phase the run did not reach."""
+    from .artefacts import _static_within
+
+    base = {"id": step.id, "kind": step.kind, "title": step.title, "number": step.number, "phase": step.phase,
+            "status": "not run"}
+    if step.kind == "manual":
+        return {**base, "action": step.spec["manual"], "expect": step.spec.get("expect")}
+    if step.kind == "wait":
+        wait = _static_within(procedure, step.spec["wait"])
+        return {**base, "wait_s": wait} if isinstance(wait, float) else None
+    if step.kind == "verify":
+        v = step.spec["verify"]
+        op = next(k for k in ("eq", "ne", "lt", "le", "gt", "ge") if k in v)
+        symbol = {"eq": "==", "ne": "!=", "lt": "<", "le": "<=", "gt": ">", "ge": ">="}[op]
+        within = _static_within(procedure, v.get("within"))
+        counted = f"date {v['after']}" if "after" in v else (f"release of step {step.follows_tc}" if step.follows_tc else None)
+        check = {"expression": f"{v['tm']} {symbol} {v[op]}", "limit": within if isinstance(within, float) else None,
+                 "location": step.location}
+        if counted:
+            check["counted_from"] = counted
+        return {**base, "check": check}
+    return None
+
+
+def _procedure_of(report: dict, near: Path | None):
+    """The procedure of the run, if its file is still the run's (same SHA-256); else None."""
+    from .commands import resolve_procedure
+    from .procedure import load_procedure
+
+    candidates = [near / report["procedure"]["file"]] if near is not None else []
+    try:
+        candidates.append(resolve_procedure(report["procedure"]["id"]))
+    except InvalidInput:
+        pass
+    for path in candidates:
+        if path.is_file():
+            try:
+                procedure = load_procedure(path)
+            except InvalidInput:
+                continue
+            if procedure.sha256 == report["procedure"]["sha256"]:
+                return procedure
+    return None
 
 
 def _fail(where, message: str, hint: str | None = None) -> InvalidInput:
@@ -135,7 +196,7 @@ def load_run(run: str, archive=None) -> RunStack:
         candidate = Path(location.rsplit(":", 1)[0]).parent
         near = candidate if candidate.is_dir() else None
     mission = load_mission(find_mission_folder(report["procedure"]["mission"], near))
-    return RunStack(folder, stack, report, mission, run_id)
+    return RunStack(folder, stack, report, mission, run_id, _procedure_of(report, near))
 
 
 def render(source: RunStack, fmt: str, seq_start: int = 0, source_id: int = 0) -> dict[str, bytes]:

@@ -132,6 +132,6 @@ def _verify_step(source, record: dict) -> dict:
                                              "value": _value(source, mnemonic, text)}]}
     if check.get("limit") is not None:
         step["timeout"] = _ms(check["limit"])
-    counted = f" of the {check['counted_from']}" if check.get("counted_from") else ""
+    counted = f" counted from the {check['counted_from']}" if check.get("counted_from") else ""
     step["comment"] = f"{record['id']}: {record['title']} ({check['expression']} within {check.get('limit')} s{counted})"
     return step

@@ -24,6 +24,11 @@ from fcp.engine.pus_tc import decode_packets
 from .conftest import AC0600, REPO, pass_tm
 
 DATA = Path(__file__).parent / "data"
+# the two the issue names, and two more for the encodings and layouts they add: Galileo's IEEE 754
+# floats, enum codes and a free-length array without a declared counter (FCP-GA0211), Rosetta's
+# matrices (FCP-AC0300)
+CASES = {"ac0600": ("FCP-AC0600", "out_of_plane"), "ac0040": ("FCP-AC0040", "gsp_60deg"),
+         "ga0211": ("FCP-GA0211", "sc262_minus_y"), "ac0300": ("FCP-AC0300", "nominal_bol")}
 FCP = [sys.executable, "-m", "fcp"]
 
 
@@ -46,7 +51,7 @@ def runs(tmp_path_factory) -> dict[str, Path]:
     """Run folders of dry runs, made by the real fcp."""
     root = tmp_path_factory.mktemp("runs")
     out = {}
-    for key, procedure, case in (("ac0600", "FCP-AC0600", "out_of_plane"), ("ac0040", "FCP-AC0040", "gsp_60deg")):
+    for key, (procedure, case) in CASES.items():
         result = fcp("dry-run", procedure, *case_params(procedure, case), "--out", root / key)
         assert result.returncode == 0, result.stderr
         out[key] = root / key
@@ -56,6 +61,10 @@ def runs(tmp_path_factory) -> dict[str, Path]:
 @pytest.fixture(scope="module")
 def rosetta():
     return load_mission(find_mission_folder("rosetta"))
+
+
+def _mission(key: str):
+    return load_mission(find_mission_folder("galileo-foc" if key.startswith("ga") else "rosetta"))
 
 
 def _stack(folder: Path) -> dict:
@@ -75,14 +84,14 @@ def crc16_ccitt_false(data: bytes) -> int:
     return crc
 
 
-@pytest.mark.parametrize("key", ["ac0600", "ac0040"])
-def test_pus_round_trip_gives_back_every_engineering_value(runs, rosetta, tmp_path, key):
+@pytest.mark.parametrize("key", list(CASES))
+def test_pus_round_trip_gives_back_every_engineering_value(runs, tmp_path, key):
     out = tmp_path / f"{key}.pus"
     result = fcp("export-stack", runs[key], "--format", "pus", "--out", out, "--seq-start", 16380, "--source-id", 7)
     assert result.returncode == 0, result.stderr
     stack = _stack(runs[key])
     data = out.read_bytes()
-    decoded = decode_packets(data, rosetta)
+    decoded = decode_packets(data, _mission(key))
     assert [d.command.id for d in decoded] == [c["id"] for c in stack["commands"]]
     for k, (tc, entry) in enumerate(zip(decoded, stack["commands"])):
         assert (tc.apid, tc.service, tc.subtype) == (entry["apid"], entry["service"]["type"], entry["service"]["subtype"])
@@ -97,6 +106,8 @@ def test_pus_round_trip_gives_back_every_engineering_value(runs, rosetta, tmp_pa
             for g, v in zip(flat(got), flat(value)):
                 if p["encoding"] == "mil1750a32":  # truncation on the 24-bit mantissa (seed 000 §5.2.4.9)
                     assert abs(g - v) <= 2.0**-22 * abs(v), p["name"]
+                elif p["encoding"] == "ieee754_32":  # rounding to single precision
+                    assert abs(g - v) <= 2.0**-24 * abs(v), p["name"]
                 else:
                     assert g == v, p["name"]
     # the packets as bytes: primary header fields and CRC checked by hand
@@ -189,7 +200,7 @@ def test_reference_ycs_fits_the_schema(ycs_schema):
             {"parameter": "/DEMO/X", "operator": "le", "value": 1}]}]}, ycs_schema)
 
 
-@pytest.mark.parametrize("key", ["ac0600", "ac0040"])
+@pytest.mark.parametrize("key", list(CASES))
 def test_ycs_stack_has_the_commands_manual_steps_and_verifications(runs, tmp_path, ycs_schema, key):
     out = tmp_path / f"{key}.ycs"
     result = fcp("export-stack", runs[key], "--format", "ycs", "--out", out)
@@ -205,7 +216,7 @@ def test_ycs_stack_has_the_commands_manual_steps_and_verifications(runs, tmp_pat
     commands = [s for s in steps if s["type"] == "command"]
     assert [c["name"] for c in commands] == [c["id"] for c in stack["commands"]]
     for c, entry in zip(commands, stack["commands"]):
-        assert c["namespace"] == "/rosetta" and stack["sha256"][:16] in c["comment"]
+        assert c["namespace"] == "/" + stack["procedure"]["mission"] and stack["sha256"][:16] in c["comment"]
         assert c.get("arguments", []) == [{"name": p["name"], "value": p["value"]} for p in entry["parameters"]]
     texts = "\n".join(s["text"] for s in steps if s["type"] == "text")
     for record in report["steps"]:
@@ -253,7 +264,7 @@ def spell_language():
     return yaml.safe_load((DATA / "spell" / "language.yaml").read_text(encoding="utf-8"))
 
 
-@pytest.mark.parametrize("key", ["ac0600", "ac0040"])
+@pytest.mark.parametrize("key", list(CASES))
 def test_spell_procedure_compiles_and_calls_only_spell(runs, tmp_path, spell_language, key):
     out = tmp_path / f"{key}.py"
     result = fcp("export-stack", runs[key], "--format", "spell", "--out", out)
@@ -301,13 +312,20 @@ def test_json_and_txt_are_the_committed_stack(runs, tmp_path, fmt, name):
 def test_archived_runs_by_number_and_a_run_without_stack(tmp_path, invoke, approve):
     approve(AC0600)
     tm = pass_tm(tmp_path / "pass.csv", "out_of_plane", (0.82, 0.0, -0.82))
-    assert invoke("run", AC0600, "--param", "mode=out_of_plane", "--tm", tm, "--out", tmp_path / "run1").exit_code == 0
+    # the preparation phase alone commits the stack (its TCs are all there): the pass is not needed
+    assert invoke("run", AC0600, "--param", "mode=out_of_plane", "--phase", "preparation", "--tm", tm,
+                  "--out", tmp_path / "run1").exit_code == 0
     assert invoke("run", AC0600, "--param", "mode=torsion", "--param", "delta_h_sc=0,3,0", "--tm", tm).exit_code == 3
     archive = tmp_path / "archive.sqlite"
     result = invoke("export-stack", "1", "--format", "ycs", "--out", tmp_path / "run1.ycs", "--archive", archive)
     assert result.exit_code == 0, result.output
     assert _stack(tmp_path / "run1")["sha256"] in (tmp_path / "run1.ycs").read_text(encoding="utf-8")
-    assert '"DRY RUN' not in (tmp_path / "run1.ycs").read_text(encoding="utf-8")
+    ycs = json.loads((tmp_path / "run1.ycs").read_text(encoding="utf-8"))
+    assert "DRY RUN" not in ycs["steps"][0]["text"]
+    # the stack was computed before the pass: the pass's steps come from the procedure (same SHA-256)
+    exited = [s for s in ycs["steps"] if s["type"] == "verify" and s["comment"].startswith("wol_exited")]
+    assert exited and exited[0]["condition"][0]["value"] == "GSEP" and exited[0]["timeout"] == 120000
+    assert any("Acquire the IMP ORB rate" in s["text"] for s in ycs["steps"] if s["type"] == "text")
     result = invoke("export-stack", "2", "--format", "pus", "--out", tmp_path / "run2.pus", "--archive", archive)
     assert result.exit_code == 1
     assert ("run 2: run 2 (FCP-AC0600 issue 1.0, status stopped) committed no TC stack: stopped by hold check "
@@ -352,7 +370,8 @@ def test_a_changed_tc_database_is_refused_for_pus(runs, tmp_path):
     tc = mission / "tc.yaml"
     tc.write_text(tc.read_text(encoding="utf-8").replace("apid: 769\n", "apid: 770\n"), encoding="utf-8")
     run = tmp_path / "run"
-    assert fcp("dry-run", mission / "FCP-AC0600.yaml", *case_params("FCP-AC0600", "out_of_plane"), "--out", run).returncode == 0
+    assert fcp("dry-run", mission / "FCP-AC0600.yaml", *case_params("FCP-AC0600", "out_of_plane"), "--phase", "preparation",
+               "--out", run).returncode == 0
     stack = _stack(run)
     assert stack["commands"][0]["apid"] == 770
     tc.write_text(tc.read_text(encoding="utf-8").replace("apid: 770\n", "apid: 771\n"), encoding="utf-8")
