@@ -165,6 +165,10 @@ def _load_mission(folder: Path, signature: tuple) -> Mission:
             params.append(TcParameter(p["name"], p["description"], p["type"], unit, p.get("encoding"),
                                       p.get("min"), p.get("max"), p.get("values"), p.get("range_source"),
                                       tuple(p.get("shape", ())), bool(p.get("repeat_counter", False))))
+        for i, p in enumerate(cmd["parameters"]):
+            if p.get("repeat_counter") and (p["type"] != "integer" or p.get("shape")):
+                problems.append(smap.problem(("commands", name, "parameters", i, "repeat_counter"),
+                    f"{name}.{p['name']}: a repeat counter counts rows: it must be a scalar of type integer"))
         service = tuple(cmd["service"]) if "service" in cmd else None
         if "critical" in cmd and not cmd["critical"]["reason"].strip():
             problems.append(smap.problem(("commands", name, "critical", "reason"),

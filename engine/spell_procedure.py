@@ -26,7 +26,7 @@ from __future__ import annotations
 import re
 
 from .errors import InvalidInput, Problem
-from .yamcs_stack import _CONDITION, _SYMBOLS, _value
+from .yamcs_stack import CONDITION, SYMBOLS, tm_value
 
 OPERATORS = {"eq": "eq", "ne": "neq", "lt": "lt", "le": "le", "gt": "gt", "ge": "ge"}
 ON_FAIL = {"abort": "OnFailure=ABORT", "ask": "OnFailure=ABORT|SKIP|REPEAT|CANCEL",
@@ -126,19 +126,19 @@ def _tc_lines(source, tc: dict, record: dict) -> list[str]:
         if start > 0:
             out.append(f"WaitFor({_literal(float(start))})")
         kind = "retry" if str(v["on_fail"]).startswith("retry") else v["on_fail"]
-        condition = f"[{v['tm']!r}, {OPERATORS[v['op']]}, {_literal(_value(source, v['tm'], v['value']))}]"
+        condition = f"[{v['tm']!r}, {OPERATORS[v['op']]}, {_literal(tm_value(source, v['tm'], v['value']))}]"
         out.append(f"WaitFor({condition}, Delay={_literal(float(stop - start))}, {ON_FAIL.get(kind, ON_FAIL['abort'])})")
     return out
 
 
 def _verify_lines(source, record: dict) -> list[str]:
     check = record["check"]
-    match = _CONDITION.match(check["expression"])
+    match = CONDITION.match(check["expression"])
     if match is None:
         raise InvalidInput(Problem(check.get("location", record["id"]), None, None,
                                    f"verify step '{record['id']}': condition '{check['expression']}' is not 'MNEMONIC OP VALUE'"))
     mnemonic, symbol, text = match.groups()
-    condition = f"[{mnemonic!r}, {OPERATORS[_SYMBOLS[symbol]]}, {_literal(_value(source, mnemonic, text))}]"
+    condition = f"[{mnemonic!r}, {OPERATORS[SYMBOLS[symbol]]}, {_literal(tm_value(source, mnemonic, text))}]"
     counted = f" counted from the {check['counted_from']}" if check.get("counted_from") else ""
     out = [f"# {record['id']}: {check['expression']} within {check.get('limit')} s{counted}"]
     if check.get("limit") is not None:

@@ -133,8 +133,8 @@ def _fail(where, message: str, hint: str | None = None) -> InvalidInput:
 
 
 def resolve_run(run: str, archive=None) -> tuple[Path, int | None, str | None]:
-    """The run folder of RUN (a folder, or an archive run number), its run number and the stack
-    SHA-256 the archive recorded."""
+    """The run folder of RUN (a folder, or an archive run number; an existing folder of that name
+    wins), its run number and the stack SHA-256 the archive recorded."""
     path = Path(run)
     if path.is_dir():
         return path, None, None
@@ -263,7 +263,7 @@ def write_files(out: Path, files: dict[str, bytes]) -> list[Path]:
         for temp, target in zip(temps, targets):
             rename_noreplace(temp, target)
             placed.append(target)
-        fsync_dir(targets[0].parent if str(targets[0].parent) else Path("."))
+        fsync_dir(targets[0].parent)
     except FileExistsError as exc:
         _undo(temps, placed)
         raise _fail(exc.filename or out, "appeared while exporting: choose another --out or remove it") from None

@@ -36,8 +36,8 @@ from .errors import InvalidInput, Problem
 
 YCS_SCHEMA = "https://yamcs.org/schema/stack.schema.json"
 OPERATORS = {"eq": "eq", "ne": "neq", "lt": "lt", "le": "lte", "gt": "gt", "ge": "gte"}
-_SYMBOLS = {"==": "eq", "!=": "ne", "<": "lt", "<=": "le", ">": "gt", ">=": "ge"}
-_CONDITION = re.compile(r"^(\S+) (==|!=|<=|>=|<|>) (.+)$")
+SYMBOLS = {"==": "eq", "!=": "ne", "<": "lt", "<=": "le", ">": "gt", ">=": "ge"}
+CONDITION = re.compile(r"^(\S+) (==|!=|<=|>=|<|>) (.+)$")
 ADVANCEMENT = {"acknowledgment": "Acknowledge_Released", "wait": 0}
 
 
@@ -45,7 +45,7 @@ def _ms(seconds: float) -> int:
     return int(round(float(seconds) * 1000))
 
 
-def _value(source, mnemonic: str, text):
+def tm_value(source, mnemonic: str, text):
     """A verify value typed as the TM database types the mnemonic."""
     definition = source.mission.tm.get(mnemonic)
     if definition is not None and definition.type in ("enum", "string"):
@@ -114,7 +114,7 @@ def _command_steps(source, tc: dict, record: dict, namespace: str) -> list[dict]
         start, stop = v["window_s"]
         out.append({"type": "verify",
                     "condition": [{"parameter": qualified(source, v["tm"]), "operator": OPERATORS[v["op"]],
-                                   "value": _value(source, v["tm"], v["value"])}],
+                                   "value": tm_value(source, v["tm"], v["value"])}],
                     "delay": _ms(start), "timeout": _ms(stop - start),
                     "comment": f"verifier {v['stage']} of {tc['id']}: {v['condition']} {v['window']}; on fail {v['on_fail']}"})
     return out
@@ -122,14 +122,14 @@ def _command_steps(source, tc: dict, record: dict, namespace: str) -> list[dict]
 
 def _verify_step(source, record: dict) -> dict:
     check = record["check"]
-    match = _CONDITION.match(check["expression"])
+    match = CONDITION.match(check["expression"])
     if match is None:
         raise InvalidInput(Problem(check.get("location", record["id"]), None, None,
                                    f"verify step '{record['id']}': condition '{check['expression']}' is not 'MNEMONIC OP VALUE'"))
     mnemonic, symbol, text = match.groups()
     step = {"type": "verify", "condition": [{"parameter": qualified(source, mnemonic),
-                                             "operator": OPERATORS[_SYMBOLS[symbol]],
-                                             "value": _value(source, mnemonic, text)}]}
+                                             "operator": OPERATORS[SYMBOLS[symbol]],
+                                             "value": tm_value(source, mnemonic, text)}]}
     if check.get("limit") is not None:
         step["timeout"] = _ms(check["limit"])
     counted = f" counted from the {check['counted_from']}" if check.get("counted_from") else ""

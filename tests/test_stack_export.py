@@ -42,8 +42,21 @@ def case_params(procedure: str, case: str) -> list[str]:
 
 
 def fcp(*args, cwd=None, env=None) -> subprocess.CompletedProcess:
+    """The real fcp in a process of its own (what an operator runs)."""
     return subprocess.run(FCP + [str(a) for a in args], capture_output=True, text=True, cwd=cwd,
                           env={**os.environ, **(env or {})}, timeout=300)
+
+
+def export(run, fmt, out, *extra):
+    """fcp export-stack through its click command in this process (the subprocess tests above and
+    below cover the process itself); returns the exit code and the output."""
+    from click.testing import CliRunner
+
+    from fcp.engine.cli import cli
+
+    result = CliRunner().invoke(cli, ["export-stack", str(run), "--format", fmt, "--out", str(out), *map(str, extra)],
+                                catch_exceptions=False)
+    return result.exit_code, result.output
 
 
 @pytest.fixture(scope="module")
@@ -87,8 +100,12 @@ def crc16_ccitt_false(data: bytes) -> int:
 @pytest.mark.parametrize("key", list(CASES))
 def test_pus_round_trip_gives_back_every_engineering_value(runs, tmp_path, key):
     out = tmp_path / f"{key}.pus"
-    result = fcp("export-stack", runs[key], "--format", "pus", "--out", out, "--seq-start", 16380, "--source-id", 7)
-    assert result.returncode == 0, result.stderr
+    if key == "ac0600":  # the real process once; in this process for the others
+        result = fcp("export-stack", runs[key], "--format", "pus", "--out", out, "--seq-start", 16380, "--source-id", 7)
+        assert result.returncode == 0, result.stderr
+    else:
+        code, output = export(runs[key], "pus", out, "--seq-start", 16380, "--source-id", 7)
+        assert code == 0, output
     stack = _stack(runs[key])
     data = out.read_bytes()
     decoded = decode_packets(data, _mission(key))
@@ -133,7 +150,7 @@ def test_pus_segments_are_one_repeated_group(runs, tmp_path):
     """TC(172,100): nb_segments then, per segment, tc_date, start, end, degree, the 4 x 8
     coefficients and the acceleration flag (seed 000 §5.2.3.2), read here byte by byte."""
     out = tmp_path / "ac0040.pus"
-    assert fcp("export-stack", runs["ac0040"], "--format", "pus", "--out", out).returncode == 0
+    assert export(runs["ac0040"], "pus", out)[0] == 0
     entry = _stack(runs["ac0040"])["commands"][0]
     params = {p["name"]: p for p in entry["parameters"]}
     data = out.read_bytes()
@@ -156,7 +173,7 @@ def test_pus_segments_are_one_repeated_group(runs, tmp_path):
 
 def test_pus_bad_files_give_one_clear_message(runs, rosetta, tmp_path):
     out = tmp_path / "ac0600.pus"
-    assert fcp("export-stack", runs["ac0600"], "--format", "pus", "--out", out).returncode == 0
+    assert export(runs["ac0600"], "pus", out)[0] == 0
     data = out.read_bytes()
     from fcp.engine.errors import InvalidInput
 
@@ -203,8 +220,8 @@ def test_reference_ycs_fits_the_schema(ycs_schema):
 @pytest.mark.parametrize("key", list(CASES))
 def test_ycs_stack_has_the_commands_manual_steps_and_verifications(runs, tmp_path, ycs_schema, key):
     out = tmp_path / f"{key}.ycs"
-    result = fcp("export-stack", runs[key], "--format", "ycs", "--out", out)
-    assert result.returncode == 0, result.stderr
+    code, output = export(runs[key], "ycs", out)
+    assert code == 0, output
     ycs = json.loads(out.read_text(encoding="utf-8"))
     jsonschema.validate(ycs, ycs_schema)
     reference = json.loads((DATA / "yamcs" / "reference.ycs").read_text(encoding="utf-8"))
@@ -267,8 +284,8 @@ def spell_language():
 @pytest.mark.parametrize("key", list(CASES))
 def test_spell_procedure_compiles_and_calls_only_spell(runs, tmp_path, spell_language, key):
     out = tmp_path / f"{key}.py"
-    result = fcp("export-stack", runs[key], "--format", "spell", "--out", out)
-    assert result.returncode == 0, result.stderr
+    code, output = export(runs[key], "spell", out)
+    assert code == 0, output
     text = out.read_text(encoding="utf-8")
     tree = ast.parse(text, filename=str(out))
     compile(tree, str(out), "exec")
@@ -305,7 +322,7 @@ def test_spell_procedure_compiles_and_calls_only_spell(runs, tmp_path, spell_lan
 @pytest.mark.parametrize("fmt,name", [("json", "tc_stack.json"), ("txt", "tc_stack.txt")])
 def test_json_and_txt_are_the_committed_stack(runs, tmp_path, fmt, name):
     out = tmp_path / f"stack.{fmt}"
-    assert fcp("export-stack", runs["ac0600"], "--format", fmt, "--out", out).returncode == 0
+    assert export(runs["ac0600"], fmt, out)[0] == 0
     assert out.read_bytes() == (runs["ac0600"] / name).read_bytes()
 
 
@@ -379,3 +396,28 @@ def test_a_changed_tc_database_is_refused_for_pus(runs, tmp_path):
     assert result.returncode == 1
     assert ("the stack routes it to APID 770 TC(172,1), the TC database now to APID 771 TC(172,1): the database "
             "changed since the run; run the procedure again") in result.stderr
+
+
+def test_acknowledgement_flags_follow_the_verifier_stages():
+    """ECSS-E-ST-70-41C §7.4.3.1: acceptance 0b0001, start 0b0010, progress 0b0100, completion 0b1000."""
+    from fcp.engine.pus_tc import ack_flags
+
+    assert ack_flags([]) == 0b0001  # acceptance is always requested
+    assert ack_flags(["acceptance", "execution"]) == 0b0001  # fcp's execution stage is TM, no PUS report
+    assert ack_flags(["start", "progress", "completion"]) == 0b1111
+
+
+def test_a_repeat_counter_must_be_an_integer_scalar(tmp_path):
+    mission = tmp_path / "rosetta"
+    shutil.copytree(REPO / "procedures" / "rosetta", mission)
+    tc = mission / "tc.yaml"
+    text = tc.read_text(encoding="utf-8")
+    marker = "      - name: tc_date\n        description: Sending date of the TC, per segment (OBT, s)\n"
+    assert marker in text
+    tc.write_text(text.replace(marker, marker + "        repeat_counter: true\n", 1), encoding="utf-8")
+    from fcp.engine.errors import InvalidInput
+
+    with pytest.raises(InvalidInput) as caught:
+        load_mission(mission)
+    assert (f"{tc}:" in str(caught.value) and "GRD_GUID.set_segments_initialisation.tc_date: a repeat counter counts "
+            "rows: it must be a scalar of type integer" in str(caught.value))
