@@ -272,6 +272,8 @@ class _Reader:
 
 
 def _read_parameter(reader: _Reader, p: TcParameter, shape: tuple):
+    if p.encoding not in WORD_FORMAT:
+        raise ValueError(f"parameter '{p.name}' has no encoding in the TC database (tc.yaml): its words cannot be read")
     count = 1
     for d in shape:
         count *= d

@@ -421,3 +421,15 @@ def test_a_repeat_counter_must_be_an_integer_scalar(tmp_path):
         load_mission(mission)
     assert (f"{tc}:" in str(caught.value) and "GRD_GUID.set_segments_initialisation.tc_date: a repeat counter counts "
             "rows: it must be a scalar of type integer" in str(caught.value))
+
+
+def test_decoding_a_parameter_without_encoding_is_a_message():
+    from spacepackets.ecss.tc import PusTc
+
+    from fcp.engine.errors import InvalidInput
+
+    galileo = load_mission(find_mission_folder("galileo-foc"))
+    raw = bytes(PusTc(service=200, message_subtype=1, apid=640, app_data=bytes(8)).pack())
+    with pytest.raises(InvalidInput, match=r"packets: packet 1 at byte 0: parameter 't0' has no encoding in the TC "
+                                           r"database \(tc.yaml\): its words cannot be read"):
+        decode_packets(raw, galileo)
