@@ -3,9 +3,15 @@
 # gyro bias per gyro axis), not their identifiers, encodings or ranges: every TC name, id,
 # encoding and range here is representative (`representative: true`).  Floats as IEEE 754 single.
 mission: mars-express
+# PUS packets (fcp export-stack --format pus): the APID of every command (a command may
+# override it with its own apid:) and, per command, service: [type, subtype] with its source.
+apid: 1100
+apid_source: representative (0x44C; seed 003 gives no APID)
 commands:
   GUID.set_polynomial_guidance:
     id: MAG10001
+    service: [200, 1]
+    service_source: representative (a private AOCS service; seed 003 gives none)
     representative: true
     description: Normal mode guidance by Chebyshev polynomials of the four attitude quaternion components
     source: seed 003 §3.1 (coefficients, start and end time; seventh order); name, id, encodings and ranges representative
@@ -75,6 +81,8 @@ commands:
         range_source: representative
   IMP.set_gyro_bias:
     id: MAI20001
+    service: [200, 2]
+    service_source: representative (a private AOCS service; seed 003 gives none)
     representative: true
     description: Set the gyro bias applied to the gyro measurements, per gyro axis (on-board rate = measured - bias)
     source: seed 003 §3.5 (the bias update requires values per gyro axis); name, id, encodings and ranges representative
