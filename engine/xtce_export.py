@@ -162,7 +162,7 @@ def mission_to_xtce(mission: str, tc_data: dict, tm_data: dict, windows: dict | 
             if system_name not in subsystems:
                 subsystems[system_name] = pymdb.Subsystem(root, system_name)
             system = subsystems[system_name]
-        cmd_side = {k: cmd[k] for k in ("source", "representative") if k in cmd}
+        cmd_side = {k: cmd[k] for k in ("source", "representative", "service_source", "apid_source") if k in cmd}
         arguments, synthesized, param_side = _arguments(pymdb, name, cmd["parameters"])
         if synthesized:
             cmd_side["count_arguments"] = synthesized
@@ -191,6 +191,8 @@ def mission_to_xtce(mission: str, tc_data: dict, tm_data: dict, windows: dict | 
         side["commands"][name] = cmd_side
     if mission_apid is not None:
         side["apid"] = mission_apid
+    if "apid_source" in tc_data:
+        side["apid_source"] = tc_data["apid_source"]
     xml = root.dumps(format="xtce-1.2", top_comment=f"\nTC and TM databases of the mission {mission}, exported by fcp export-mdb\n"
                      "(yamcs-pymdb). Side file: what XTCE cannot say (sources, rates, verifier policies).\n")
     return xml, side
@@ -263,13 +265,33 @@ def _unsupported(where: str, p: dict) -> InvalidInput:
                                 f"{p.get('encoding')} has no XTCE form in fcp export-mdb"))
 
 
+def added_count_arguments(params) -> dict[str, str]:
+    """The count arguments the export adds: ``{array parameter: its count argument}``.
+
+    XTCE arrays need a length: a free dimension is counted by the command's ``nb_segments`` when
+    it has one, else by an argument ``<name>_count`` added before the array.  ``params`` are the
+    TC database's parameters (dicts or fcp.engine.mission.TcParameter); engine/yamcs_stack.py
+    gives the added counts their values so that a Yamcs stack loads against the exported XTCE.
+    """
+    def get(p, key):
+        return p.get(key) if isinstance(p, dict) else getattr(p, key, None)
+
+    has_count = any(get(p, "name") == COUNT_ARGUMENT and get(p, "type") == "integer" and not get(p, "shape")
+                    for p in params)
+    if has_count:
+        return {}
+    return {get(p, "name"): f"{get(p, 'name')}_count" for p in params if None in tuple(get(p, "shape") or ())}
+
+
 def _arguments(pymdb, command: str, params: list) -> tuple[list, list, dict]:
     """(pymdb arguments, names of the count arguments fcp added, side data per parameter)."""
     names = {p["name"] for p in params}
     has_count = any(p["name"] == COUNT_ARGUMENT and p["type"] == "integer" and not p.get("shape") for p in params)
     arguments, synthesized, side = [], [], {}
     for p in params:
-        extra = {k: p[k] for k in ("range_source",) if k in p}
+        # fcp-only facts of an argument: where its range comes from, whether it counts the
+        # repeated groups of a PUS packet (engine/pus_tc.py)
+        extra = {k: p[k] for k in ("range_source", "repeat_counter") if k in p}
         if extra:
             side[p["name"]] = extra
         cls, kwargs = _scalar_type(pymdb, f"tc.yaml {command}", p)

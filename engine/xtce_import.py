@@ -206,6 +206,8 @@ def read_xtce(path: Path, mission: str, side: dict | None = None) -> tuple[dict,
     tm = _ordered(tm, side.get("mnemonics", {}))
     if apid is not None:
         tc_data["apid"] = apid
+        if "apid_source" in side:
+            tc_data["apid_source"] = side["apid_source"]
     tc_data["commands"] = tc
     return tc_data, {"mission": mission, "mnemonics": {n: d for n, (d, _) in tm.items()}}, notes
 
@@ -455,6 +457,8 @@ def _read_commands(reader: _Reader, side: dict, tm: dict, origin: str, notes: li
         pus_subtype = _int_assignment(reader, cmd, assignments, SUBTYPE_ARGUMENTS)
         if pus_type is not None and pus_subtype is not None:
             c["service"] = [pus_type, pus_subtype]
+            if "service_source" in extra:
+                c["service_source"] = extra["service_source"]
         apid = _int_assignment(reader, cmd, assignments, APID_ARGUMENTS)
         if apid is None and "apid" in extra:
             apid = extra["apid"]
@@ -481,8 +485,9 @@ def _read_commands(reader: _Reader, side: dict, tm: dict, origin: str, notes: li
         for p in params:
             if p is None or p["name"] in added:
                 continue
-            if "range_source" in side_params.get(p["name"], {}):
-                p["range_source"] = side_params[p["name"]]["range_source"]
+            for k in ("range_source", "repeat_counter"):
+                if k in side_params.get(p["name"], {}):
+                    p[k] = side_params[p["name"]][k]
             c["parameters"].append(p)
         verifiers = _read_verifiers(reader, system, cmd, tm, extra.get("verifiers", {}), notes, name)
         if verifiers:
@@ -499,7 +504,10 @@ def _read_commands(reader: _Reader, side: dict, tm: dict, origin: str, notes: li
     for name, (apid, own) in apids.items():
         if apid is not None and (own or apid != mission_apid):
             c = out[name]
-            out[name] = _insert_after(c, "source", "apid", apid)
+            c = _insert_after(c, "source", "apid", apid)
+            if "apid_source" in side_cmds.get(name, {}):
+                c = _insert_after(c, "apid", "apid_source", side_cmds[name]["apid_source"])
+            out[name] = c
     if mission_apid is not None:
         out[None] = mission_apid
     return out

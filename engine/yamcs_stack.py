@@ -15,8 +15,9 @@ What fcp writes, in checklist order:
 - a first text step naming the procedure, the stack SHA-256 and the procedure SHA-256 (and the
   DRY RUN banner); every command's comment repeats the stack hash and its place in the stack;
 - per TC of the stack: its Go/No-Go and its critical marking as text steps, the command (the TC
-  identifier in namespace ``/<mission>``, the engineering values by parameter name: Yamcs encodes
-  them from its mission database), then one verify step per TC verifier (window counted from the
+  identifier in the alias name space ``id`` of fcp export-mdb's XTCE, the engineering values by
+  parameter name: Yamcs encodes them from its mission database; the ``<name>_count`` arguments
+  export-mdb adds before free-length arrays are given their lengths), then one verify step per TC verifier (window counted from the
   release: delay = start, timeout = stop - start);
 - a manual step: a text step with the action and the expected TM;
 - a verify step of the procedure: a verify step (timeout = its ``within``), counted, as the stack
@@ -24,8 +25,8 @@ What fcp writes, in checklist order:
 - a wait step: a text step saying the wait (a Yamcs stack has no wait step).
 
 The stack advances on ``Acknowledge_Released``: fcp's verifier windows count from the release.
-Names: commands by TC identifier, TM parameters by mnemonic, both qualified by ``/<mission>``
-(the space system fcp export-mdb writes).
+Names: commands by TC identifier (alias name space ``id``), TM parameters by mnemonic qualified
+by ``/<mission>`` (the space system fcp export-mdb writes).
 """
 from __future__ import annotations
 
@@ -35,6 +36,9 @@ import re
 from .errors import InvalidInput, Problem
 
 YCS_SCHEMA = "https://yamcs.org/schema/stack.schema.json"
+#: The alias name space of the TC identifiers in the XTCE of fcp export-mdb (engine/xtce_export.py):
+#: a stack names each command by its identifier there, as operators know it.
+ID_ALIASES = "id"
 OPERATORS = {"eq": "eq", "ne": "neq", "lt": "lt", "le": "lte", "gt": "gt", "ge": "gte"}
 SYMBOLS = {"==": "eq", "!=": "ne", "<": "lt", "<=": "le", ">": "gt", ">=": "ge"}
 CONDITION = re.compile(r"^(\S+) (==|!=|<=|>=|<|>) (.+)$")
@@ -67,7 +71,6 @@ def yamcs_stack(source) -> str:
     """The Yamcs stack file (JSON text) of a committed stack (engine/stack_export.RunStack)."""
     stack, sha = source.stack, source.sha256
     proc = stack["procedure"]
-    namespace = f"/{source.mission.name}"
     banner = "**DRY RUN - NOT FOR UPLINK**\n\n" if stack["dry_run"] else ""
     steps = [{"type": "text", "text": (
         f"{banner}# {proc['id']} issue {proc['version']}: {proc['title']}\n\n"
@@ -81,7 +84,7 @@ def yamcs_stack(source) -> str:
         if kind == "tc" and record.get("status") == "stacked":
             tc = by_order[record["tc"]["order"]]
             exported.append(tc["order"])
-            steps.extend(_command_steps(source, tc, record, namespace))
+            steps.extend(_command_steps(source, tc, record))
         elif kind == "manual" and "action" in record:
             text = f"**Manual** ({record['id']}): {record['action']}"
             if record.get("expect"):
@@ -98,17 +101,24 @@ def yamcs_stack(source) -> str:
                       ensure_ascii=False) + "\n"
 
 
-def _command_steps(source, tc: dict, record: dict, namespace: str) -> list[dict]:
+def _command_steps(source, tc: dict, record: dict) -> list[dict]:
     out = []
     if tc.get("go_no_go"):
         out.append({"type": "text", "text": f"**GO / NO-GO** before {tc['id']} {tc['command']}: {tc['go_no_go']}"})
     if tc.get("critical"):
         out.append({"type": "text", "text": f"**CRITICAL COMMAND** {tc['id']} {tc['command']}: {tc['critical']['reason']}"})
-    command = {"type": "command", "name": tc["id"], "namespace": namespace,
+    command = {"type": "command", "name": tc["id"], "namespace": ID_ALIASES,
                "comment": f"fcp stack {source.sha256[:16]}... TC {tc['order']}/{len(source.stack['commands'])}: "
                           f"{tc['command']} - {tc['description']} (step {tc['step']})"}
     if tc["parameters"]:
-        command["arguments"] = [{"name": p["name"], "value": p["value"]} for p in tc["parameters"]]
+        from .xtce_export import added_count_arguments
+
+        counts = added_count_arguments(source.mission.commands[tc["command"]].parameters)
+        command["arguments"] = []
+        for p in tc["parameters"]:
+            if p["name"] in counts:  # the length XTCE needs before a free-length array
+                command["arguments"].append({"name": counts[p["name"]], "value": len(p["value"])})
+            command["arguments"].append({"name": p["name"], "value": p["value"]})
     out.append(command)
     for v in record.get("verifiers", []):
         start, stop = v["window_s"]

@@ -28,7 +28,8 @@ DATA = Path(__file__).parent / "data"
 # floats, enum codes and a free-length array without a declared counter (FCP-GA0211), Rosetta's
 # matrices (FCP-AC0300)
 CASES = {"ac0600": ("FCP-AC0600", "out_of_plane"), "ac0040": ("FCP-AC0040", "gsp_60deg"),
-         "ga0211": ("FCP-GA0211", "sc262_minus_y"), "ac0300": ("FCP-AC0300", "nominal_bol")}
+         "ga0211": ("FCP-GA0211", "sc262_minus_y"), "ac0300": ("FCP-AC0300", "nominal_bol"),
+         "ac0220": ("FCP-AC0220", "six_attitudes")}  # free-length arrays without nb_segments
 FCP = [sys.executable, "-m", "fcp"]
 
 
@@ -204,6 +205,42 @@ def test_pus_refuses_a_tc_the_database_cannot_encode(tmp_path):
 
 
 # -- Yamcs ------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("key", list(CASES))
+def test_ycs_stack_loads_against_the_xtce_of_export_mdb(runs, tmp_path, key):
+    """What Yamcs does with a stack: every command is found by its alias in the mission database
+    fcp export-mdb writes, with exactly that command's arguments (the count arguments the export
+    adds before free-length arrays carry the arrays' lengths), and every verified parameter exists."""
+    from lxml import etree
+
+    mission = _stack(runs[key])["procedure"]["mission"]
+    xtce_file = tmp_path / f"{mission}.xml"
+    done = fcp("export-mdb", mission, "--out", xtce_file)
+    assert done.returncode == 0, done.stderr
+    code, output = export(runs[key], "ycs", tmp_path / "stack.ycs")
+    assert code == 0, output
+    ycs = json.loads((tmp_path / "stack.ycs").read_text(encoding="utf-8"))
+    ns = {"x": "http://www.omg.org/spec/XTCE/20180204"}
+    root = etree.parse(str(xtce_file)).getroot()
+    by_alias = {}
+    for command in root.iterfind(".//x:MetaCommand", ns):
+        for alias in command.iterfind("x:AliasSet/x:Alias", ns):
+            by_alias[(alias.get("nameSpace"), alias.get("alias"))] = command
+    parameters = {f"/{mission}/{p.get('name')}" for p in root.iterfind(".//x:ParameterSet/x:Parameter", ns)}
+    commands = [s for s in ycs["steps"] if s["type"] == "command"]
+    assert commands
+    for step in commands:
+        command = by_alias[(step["namespace"], step["name"])]
+        declared = [a.get("name") for a in command.iterfind("x:ArgumentList/x:Argument", ns)]
+        given = {a["name"]: a["value"] for a in step.get("arguments", [])}
+        assert list(given) == declared, step["name"]
+        for name, value in given.items():
+            if name.endswith("_count") and name[: -len("_count")] in given:
+                assert value == len(given[name[: -len("_count")]])
+    for step in (s for s in ycs["steps"] if s["type"] == "verify"):
+        for condition in step["condition"]:
+            assert condition["parameter"] in parameters
+
+
 @pytest.fixture(scope="module")
 def ycs_schema():
     return json.loads((DATA / "yamcs" / "ycs_v2.schema.json").read_text(encoding="utf-8"))
@@ -233,8 +270,9 @@ def test_ycs_stack_has_the_commands_manual_steps_and_verifications(runs, tmp_pat
     commands = [s for s in steps if s["type"] == "command"]
     assert [c["name"] for c in commands] == [c["id"] for c in stack["commands"]]
     for c, entry in zip(commands, stack["commands"]):
-        assert c["namespace"] == "/" + stack["procedure"]["mission"] and stack["sha256"][:16] in c["comment"]
-        assert c.get("arguments", []) == [{"name": p["name"], "value": p["value"]} for p in entry["parameters"]]
+        assert c["namespace"] == "id" and stack["sha256"][:16] in c["comment"]
+        given = [a for a in c.get("arguments", []) if not a["name"].endswith("_count")]
+        assert given == [{"name": p["name"], "value": p["value"]} for p in entry["parameters"]]
     texts = "\n".join(s["text"] for s in steps if s["type"] == "text")
     for record in report["steps"]:
         if record["kind"] == "manual":
