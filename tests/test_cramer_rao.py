@@ -1,0 +1,93 @@
+"""The Cramér–Rao bound of a damped sinusoid (algorithms/cramer_rao.py): its undamped limit, its
+Jacobian, and a Monte Carlo of an efficient estimator reaching it."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from fcp.algorithms import cramer_rao
+from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.flexible_modes import fit_damped_modes
+
+
+def test_undamped_limit_is_kay_bound():
+    # Kay eq. 3.41: var(f) >= 12 f_s^2 / ((2 pi)^2 eta N (N^2 - 1)), eta = A^2 / (2 sigma^2),
+    # for A cos(2 pi f n / f_s + phi) with A, f, phi unknown (asymptotic in N)
+    f_s, n, a, sigma = 8.0, 800, 2e-5, 5e-6
+    eta = a**2 / (2 * sigma**2)
+    kay = math.sqrt(12 * f_s**2 / ((2 * math.pi) ** 2 * eta * n * (n**2 - 1)))
+    for frequency in (0.31, 0.5551, 1.7):
+        bound = cramer_rao.damped_sinusoid_crlb(frequency, 0.0, a, sigma, n, f_s, phase=0.4, offset=False)
+        assert bound.sigma_frequency == pytest.approx(kay, rel=0.01)
+        # the amplitude bound of a sinusoid with unknown phase: sigma sqrt(2 / N) (phase at the centre),
+        # larger here by the phase-frequency coupling at the first sample; never smaller
+        assert bound.sigma_amplitude >= sigma * math.sqrt(2 / n) * 0.99
+
+
+def test_jacobian_matches_finite_differences():
+    theta = np.array([0.5551, 0.0025, 5e-5, 0.7, 1e-6])  # fn, xi, A, phi, c
+    n, f_s = 200, 8.0
+
+    def mu(th):
+        t = np.arange(n) / f_s
+        omega = 2 * math.pi * th[0]
+        return th[2] * np.exp(-th[1] * omega * t) * np.sin(omega * math.sqrt(1 - th[1] ** 2) * t + th[3]) + th[4]
+
+    jac = cramer_rao.damped_sinusoid_jacobian(*theta[:4], n, f_s, offset=True)
+    steps = np.array([1e-7, 1e-7, 1e-10, 1e-7, 1e-10])
+    for k, h in enumerate(steps):
+        plus, minus = theta.copy(), theta.copy()
+        plus[k] += h
+        minus[k] -= h
+        numeric = (mu(plus) - mu(minus)) / (2 * h)
+        assert np.allclose(jac[:, k], numeric, rtol=1e-5, atol=1e-6 * np.max(np.abs(numeric)))
+
+
+def test_monte_carlo_of_the_least_squares_fit_reaches_the_bound():
+    # the FCP-AC0600 fit (matrix pencil + nonlinear least squares) is the maximum-likelihood
+    # estimator under white noise: its spread over many noise draws is the bound (within the
+    # sampling error of a standard deviation over 120 draws, 1/sqrt(2 x 119) = 6.5 %; 3 sigma)
+    f_s, n, fn, xi, a, sigma = 8.0, 800, 0.5551, 0.0025, 5e-5, 1e-5
+    t = np.arange(n) / f_s
+    omega = 2 * math.pi * fn
+    clean = a * np.exp(-xi * omega * t) * np.sin(omega * math.sqrt(1 - xi**2) * t + 0.3)
+    rng = np.random.default_rng(20261215)
+    f_hat, xi_hat = [], []
+    for _ in range(120):
+        mode = fit_damped_modes(clean + rng.normal(0, sigma, n), f_s)[0]
+        f_hat.append(mode.frequency_hz)
+        xi_hat.append(mode.damping_ratio)
+    bound = cramer_rao.damped_sinusoid_crlb(fn, xi, a, sigma, n, f_s, phase=0.3)
+    assert np.std(f_hat, ddof=1) / bound.sigma_frequency == pytest.approx(1.0, abs=0.2)
+    assert np.std(xi_hat, ddof=1) / bound.sigma_damping == pytest.approx(1.0, abs=0.2)
+    assert abs(np.mean(f_hat) - fn) < 3 * bound.sigma_frequency / math.sqrt(120) * 1.5
+
+
+def test_more_noise_or_fewer_samples_widen_the_bound():
+    base = cramer_rao.damped_sinusoid_crlb(0.55, 0.0025, 5e-5, 5e-6, 800, 8.0)
+    noisier = cramer_rao.damped_sinusoid_crlb(0.55, 0.0025, 5e-5, 1e-5, 800, 8.0)
+    shorter = cramer_rao.damped_sinusoid_crlb(0.55, 0.0025, 5e-5, 5e-6, 400, 8.0)
+    assert noisier.sigma_frequency == pytest.approx(2 * base.sigma_frequency, rel=1e-9)
+    assert shorter.sigma_frequency > 2 * base.sigma_frequency  # ~ N^-3/2
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"noise_std": 0.0}, "noise_std: expected a standard deviation > 0, got 0.0"),
+    ({"frequency": 4.5}, "frequency: expected 0 < fn < f_s / 2 = 4 Hz, got 4.5 Hz"),
+    ({"damping": 1.0}, "damping: expected 0 <= xi < 1, got 1.0"),
+    ({"amplitude": 0.0}, "amplitude: expected a non-zero amplitude (a zero signal carries no frequency)"),
+    ({"n_samples": 3}, "n_samples: expected an integer >= 5, got 3"),
+])
+def test_bad_input_messages(kwargs, message):
+    args = {"frequency": 0.55, "damping": 0.0025, "amplitude": 5e-5, "noise_std": 5e-6, "n_samples": 800, "f_s": 8.0}
+    args.update(kwargs)
+    with pytest.raises(AlgorithmInputError) as info:
+        cramer_rao.damped_sinusoid_crlb(**args)
+    assert str(info.value) == message
+
+
+def test_too_short_a_window_is_refused():
+    with pytest.raises(AlgorithmInputError, match="the Fisher information is singular"):
+        cramer_rao.damped_sinusoid_crlb(0.001, 0.0, 5e-5, 5e-6, 5, 8.0)
