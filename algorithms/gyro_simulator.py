@@ -46,7 +46,9 @@ class GyroModel:
         Angular random walk (deg/sqrt(h)); the angle increment over ``dt`` seconds has a standard
         deviation of ``arw_rad_sqrt_s * sqrt(dt)``.
     lsb_rad : float
-        Quantisation step of the accumulated angle (rad).
+        Quantisation step of the accumulated angle (rad); 0 for no quantisation (with no read-out
+        noise, the rate TM then carries exactly white Gaussian noise of ``arw_rad_sqrt_s *
+        sqrt(f_tm)`` rad/s: the model of the Cramér–Rao bound of algorithms/cramer_rao.py).
     """
 
     read_out_noise_rad: float = 0.3e-6
@@ -126,6 +128,18 @@ def _as_modes(modes: Iterable[FlexibleMode | Sequence[float]]) -> tuple[Flexible
                 f"amplitude and phase, got {mode}")
         out.append(mode)
     return tuple(out)
+
+
+def _gyro_model(read_out_noise, arw, lsb) -> GyroModel:
+    """REF13_GYRO with the given values (read-out noise rad, ARW rad/sqrt(s), lsb rad) replacing its own."""
+    values = {"gyro_read_out_noise": read_out_noise, "gyro_arw": arw, "gyro_lsb": lsb}
+    for name, value in values.items():
+        if value is not None and not (math.isfinite(float(value)) and float(value) >= 0):
+            raise AlgorithmInputError(f"{name}: expected a finite value >= 0, got {value!r}")
+    return GyroModel(
+        read_out_noise_rad=REF13_GYRO.read_out_noise_rad if read_out_noise is None else float(read_out_noise),
+        arw_deg_sqrt_h=REF13_GYRO.arw_deg_sqrt_h if arw is None else math.degrees(float(arw)) * 60.0,
+        lsb_rad=REF13_GYRO.lsb_rad if lsb is None else float(lsb))
 
 
 def _uniform_grid(t: np.ndarray) -> float:
@@ -210,6 +224,8 @@ def simulate_flexible_rate(t, modes, gyro: GyroModel = REF13_GYRO,
     angle += rng.uniform(0.0, gyro.lsb_rad)  # the counter's arbitrary origin within one lsb
     angle += np.cumsum(rng.normal(0.0, gyro.arw_rad_sqrt_s * math.sqrt(dt), t_ext.size))
     angle += rng.normal(0.0, gyro.read_out_noise_rad, t_ext.size)
+    if gyro.lsb_rad == 0:
+        return np.diff(angle) / dt
     counts = np.round(angle / gyro.lsb_rad).astype(np.int64)
     return np.diff(counts) * (gyro.lsb_rad / dt)
 
@@ -269,7 +285,9 @@ def simulate_pre_pass_tm(h_rw_init, t_end: float = 1190.0, duration: float = 60.
 def simulate_calibration_tm(mode: str, h_rw_init, delta_h_rw, t_wol: float = 1200.0,
                             t_before: float = 10.0, duration: float = 160.0, f_tm: float = 8.0,
                             modes=None, rcs_orb_on: bool = True,
-                            seed: int = 0) -> dict[str, np.ndarray]:
+                            seed: int = 0, gyro_read_out_noise: float | None = None,
+                            gyro_arw: float | None = None,
+                            gyro_lsb: float | None = None) -> dict[str, np.ndarray]:
     """TM of one FCP-AC0600 calibration run: a WOL creating a pure torque (seed 000 §14.3.1).
 
     Parameters
@@ -294,6 +312,10 @@ def simulate_calibration_tm(mode: str, h_rw_init, delta_h_rw, t_wol: float = 120
         thrusters fire 10 s later.
     seed : int
         Seed of the gyro noise (each axis gets its own child seed).
+    gyro_read_out_noise, gyro_arw, gyro_lsb : float, optional
+        Gyro noise model overriding :data:`REF13_GYRO`: read-out noise (rad), angular random walk
+        (rad/sqrt(s), not deg/sqrt(h)) and quantisation step (rad, 0: none); the sensitivity
+        campaigns vary them (campaigns/FCP-AC0600-crlb.yaml).
 
     Returns
     -------
@@ -313,6 +335,7 @@ def simulate_calibration_tm(mode: str, h_rw_init, delta_h_rw, t_wol: float = 120
     for name, v in (("f_tm", f_tm), ("duration", duration)):
         if not (math.isfinite(v) and v > 0):
             raise AlgorithmInputError(f"{name}: expected a positive finite value, got {v!r}")
+    gyro = _gyro_model(gyro_read_out_noise, gyro_arw, gyro_lsb)
     n = int(round((t_before + duration) * f_tm)) + 1
     obt = t_wol - t_before + np.arange(n) / f_tm
     t_fire = t_wol + _FIRING_DELAY_S + (0.0 if rcs_orb_on else _RCS_SWITCH_ON_S)
@@ -322,7 +345,7 @@ def simulate_calibration_tm(mode: str, h_rw_init, delta_h_rw, t_wol: float = 120
     axis_seeds = np.random.SeedSequence(seed).spawn(3)
     for axis, name in enumerate(("rate_x", "rate_y", "rate_z")):
         axis_modes = modes if axis == CALIBRATION_AXIS[mode] else ()
-        tm[name] = simulate_flexible_rate(obt, axis_modes, seed=axis_seeds[axis],
+        tm[name] = simulate_flexible_rate(obt, axis_modes, gyro=gyro, seed=axis_seeds[axis],
                                           t_excitation=t_fire)
 
     response = np.where(obt > t_fire, 1.0 - np.exp(-(obt - t_fire) / _WHEEL_TIME_CONSTANT_S), 0.0)

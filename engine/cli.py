@@ -358,6 +358,33 @@ def approvals_command(procedure, files, archive):
     return list_approvals(procedure, archive, files)
 
 
+@cli.command("campaign")
+@click.argument("spec", metavar="SPEC.yaml", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path),
+              help="Folder to write samples.csv, summary.csv and campaign.json into (must not exist; default "
+                   "fcp-campaigns/<campaign>-<UTC>).")
+@click.option("--scheduler", "scheduler", metavar="ADDRESS",
+              help="An existing Dask cluster (tcp://host:8786) instead of a local one; 'synchronous' runs the samples "
+                   "in this process.")
+@click.option("--workers", "workers", type=click.IntRange(1, 4096), metavar="N",
+              help="Worker processes of the local cluster (default: the available cores).")
+@click.option("--sample", "sample", type=click.IntRange(0, 10**9), metavar="K",
+              help="Rerun sample K alone, in this process, and print its record (JSON): the same numbers as in the campaign.")
+@_handles_errors
+def campaign_command(spec, out, scheduler, workers, sample):
+    """Run a sensitivity campaign: a procedure's dry run over a grid or Monte Carlo sample of
+    simulator settings, tabulating estimate - truth per grid cell.
+
+    SPEC.yaml (schemas/campaign.schema.json) names the procedure, the variables, what they set
+    (params.NAME, simulation.PHASE.INPUT), the seed and what to compare. The samples run on Dask:
+    local worker processes by default, or --scheduler ADDRESS. Each sample's seed is derived from
+    the campaign seed and recorded: --sample K reruns one alone. Exit code 1 when more samples
+    failed than the spec's max_failed (the tables are written either way)."""
+    from .campaign_dask import run_campaign_command
+
+    return run_campaign_command(spec, out, scheduler, workers, sample)
+
+
 # Environment variables through which a user chooses the BLAS/OpenMP thread count himself.
 THREAD_SETTINGS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "BLIS_NUM_THREADS")
 
