@@ -136,10 +136,12 @@ def _gyro_model(read_out_noise, arw, lsb) -> GyroModel:
     for name, value in values.items():
         if value is not None and not (math.isfinite(float(value)) and float(value) >= 0):
             raise AlgorithmInputError(f"{name}: expected a finite value >= 0, got {value!r}")
+    # "+ 0.0" turns a -0.0 (e.g. 0 * -2e-6 in a campaign's expression) into 0.0, which numpy's
+    # uniform(0, lsb) would refuse
     return GyroModel(
-        read_out_noise_rad=REF13_GYRO.read_out_noise_rad if read_out_noise is None else float(read_out_noise),
-        arw_deg_sqrt_h=REF13_GYRO.arw_deg_sqrt_h if arw is None else math.degrees(float(arw)) * 60.0,
-        lsb_rad=REF13_GYRO.lsb_rad if lsb is None else float(lsb))
+        read_out_noise_rad=REF13_GYRO.read_out_noise_rad if read_out_noise is None else float(read_out_noise) + 0.0,
+        arw_deg_sqrt_h=REF13_GYRO.arw_deg_sqrt_h if arw is None else math.degrees(float(arw)) * 60.0 + 0.0,
+        lsb_rad=REF13_GYRO.lsb_rad if lsb is None else float(lsb) + 0.0)
 
 
 def _uniform_grid(t: np.ndarray) -> float:
