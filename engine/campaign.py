@@ -56,6 +56,7 @@ class Campaign:
     bounds: dict[str, tuple[str, dict[str, Any]]]  # name -> (algorithm, input -> Compiled or literal)
     compare: dict[str, dict]  # name -> {estimate, truth, bound: Compiled | None, error, unit, goal}
     max_failed: int
+    waivers: dict[str, str] = field(default_factory=dict)  # check id -> reason, in every sample
     locations: dict[str, str] = field(default_factory=dict)  # "set.<target>" etc. -> file:line:col
 
     @property
@@ -227,10 +228,18 @@ def load_campaign(path: str | Path) -> Campaign:
         if entry["goal"] and entry["bound"] is None:
             problem(("compare", name, "goal"), f"compare.{name}: a goal on the spread over the bound needs a bound:")
         compare[name] = entry
+    if data.get("waive"):
+        from . import waivers
+
+        try:
+            waivers.refuse_inapplicable(procedure, data["waive"])
+        except InvalidInput as exc:
+            for p in exc.problems:
+                problems.append(smap.problem(("waive",), f"waive: {p.message}"))
     if problems:
         raise InvalidInput(sorted(set(problems), key=lambda p: (p.line or 0, p.col or 0, p.message)))
     campaign = Campaign(path, data, smap, procedure_path, grid, random, int(data.get("repeats", 1)), int(data["seed"]),
-                        params, sets, bounds, compare, int(data.get("max_failed", 0)))
+                        params, sets, bounds, compare, int(data.get("max_failed", 0)), dict(data.get("waive") or {}))
     for target in sets:
         campaign.locations[f"set.{target}"] = str(smap.problem(("set", target), "")).rstrip(": ")
     for name in bounds:
@@ -379,7 +388,7 @@ def _run(campaign: Campaign, procedure, sample: dict) -> dict:
         else:
             bindings.setdefault(parts[1], {})[parts[2]] = np.asarray(value) if isinstance(value, list) else value
     run_procedure = dataclasses.replace(procedure, simulation_bindings=bindings)
-    runner = Runner(run_procedure, RunOptions(params=params, dry_run=True))
+    runner = Runner(run_procedure, RunOptions(params=params, dry_run=True, waivers=campaign.waivers))
     try:
         result = runner.run()
     except BaseException:

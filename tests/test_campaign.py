@@ -244,3 +244,37 @@ def test_ctrl_c_cancels_the_local_cluster_cleanly(tmp_path):
     child.close()
     assert child.exitstatus == 130
     assert not out.exists() and not any(tmp_path.glob(".out.partial-*"))
+
+
+_HOLD_SPEC = """\
+campaign: hold
+procedure: FCP-AC0600
+params: {mode: torsion}
+seed: 1
+grid:
+  dh: [2.0, 9.0]
+set:
+  params.delta_h_sc: "[0, vary.dh, 0]"
+compare:
+  f:
+    estimate: steps.freq.frequencies[0]
+    truth: 0.55
+"""
+
+
+def test_a_sample_stopped_by_a_hold_check_is_a_failed_sample(tmp_path):
+    path = tmp_path / "hold.yaml"
+    path.write_text(_HOLD_SPEC, encoding="utf-8")
+    record = campaigns.run_sample(path, 1)
+    assert record["status"] == "failed"
+    assert record["message"] == ("stopped by hold check 'one_offloading_cycle' (Every |delta H_RW| within the one-cycle "
+                                 "limit): value 9.0, limit le 2.0")
+    assert campaigns.run_sample(path, 0)["status"] == "ok"
+
+
+def test_waivers_of_the_spec_are_checked_against_the_procedure(tmp_path):
+    message = _bad(tmp_path, _HOLD_SPEC + "waive: {one_offloading_cycl: sensitivity beyond the limit}\n")
+    assert message == ("bad.yaml:13:8: waive: no check 'one_offloading_cycl' in FCP-AC0600 (did you mean "
+                       "'one_offloading_cycle'?); checks that can be waived: one_offloading_cycle, h_ref_in_range, "
+                       "wol_entered, wol_exited, rcs_orb_on, f1_in_predicted_range, f2_in_predicted_range, "
+                       "damping_order_of_magnitude")
