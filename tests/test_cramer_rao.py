@@ -91,3 +91,16 @@ def test_bad_input_messages(kwargs, message):
 def test_too_short_a_window_is_refused():
     with pytest.raises(AlgorithmInputError, match="the Fisher information is singular"):
         cramer_rao.damped_sinusoid_crlb(0.001, 0.0, 5e-5, 5e-6, 5, 8.0)
+
+
+def test_the_simulators_white_noise_setting_is_the_bounds_model():
+    # no read-out noise, no quantisation: the rate TM noise is the ARW's, white, of arw sqrt(f_tm)
+    from fcp.algorithms.gyro_simulator import simulate_calibration_tm
+
+    sigma = 5e-6
+    tm = simulate_calibration_tm("torsion", [0, 0, 0], [0, 0, 0], duration=2000.0, seed=7, modes=[],
+                                 gyro_read_out_noise=0.0, gyro_lsb=0.0, gyro_arw=sigma / math.sqrt(8.0))
+    noise = tm["rate_x"]
+    assert np.std(noise) == pytest.approx(sigma, rel=0.03)  # 16,081 samples: 1/sqrt(2n) = 0.6 %
+    lag1 = np.corrcoef(noise[1:], noise[:-1])[0, 1]
+    assert abs(lag1) < 0.03  # white (read-out noise differenced would give -0.5)
