@@ -131,7 +131,7 @@ def _as_modes(modes: Iterable[FlexibleMode | Sequence[float]]) -> tuple[Flexible
 
 
 def _gyro_model(read_out_noise, arw, lsb) -> GyroModel:
-    """REF13_GYRO with the given values (read-out noise rad, ARW rad/sqrt(s), lsb rad) replacing its own."""
+    """REF13_GYRO with the given values (read-out noise rad, ARW deg/sqrt(h), lsb rad) replacing its own."""
     values = {"gyro_read_out_noise": read_out_noise, "gyro_arw": arw, "gyro_lsb": lsb}
     for name, value in values.items():
         if value is not None and not (math.isfinite(float(value)) and float(value) >= 0):
@@ -140,7 +140,7 @@ def _gyro_model(read_out_noise, arw, lsb) -> GyroModel:
     # uniform(0, lsb) would refuse
     return GyroModel(
         read_out_noise_rad=REF13_GYRO.read_out_noise_rad if read_out_noise is None else float(read_out_noise) + 0.0,
-        arw_deg_sqrt_h=REF13_GYRO.arw_deg_sqrt_h if arw is None else math.degrees(float(arw)) * 60.0 + 0.0,
+        arw_deg_sqrt_h=REF13_GYRO.arw_deg_sqrt_h if arw is None else float(arw) + 0.0,
         lsb_rad=REF13_GYRO.lsb_rad if lsb is None else float(lsb) + 0.0)
 
 
@@ -316,8 +316,8 @@ def simulate_calibration_tm(mode: str, h_rw_init, delta_h_rw, t_wol: float = 120
         Seed of the gyro noise (each axis gets its own child seed).
     gyro_read_out_noise, gyro_arw, gyro_lsb : float, optional
         Gyro noise model overriding :data:`REF13_GYRO`: read-out noise (rad), angular random walk
-        (rad/sqrt(s), not deg/sqrt(h)) and quantisation step (rad, 0: none); the sensitivity
-        campaigns vary them (campaigns/FCP-AC0600-crlb.yaml).
+        (deg/sqrt(h), as Table 14.5-3 and the inertia slew simulator give it) and quantisation
+        step (rad, 0: none); the sensitivity campaigns vary them (campaigns/FCP-AC0600-crlb.yaml).
 
     Returns
     -------

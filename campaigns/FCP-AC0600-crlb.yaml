@@ -20,10 +20,11 @@ random:
 set:
   simulation.execution.modes: "[[(55 + vary.offset_bins) / 100, 0.0025, vary.amplitude, vary.phase]]"
   # white Gaussian rate noise, the CRLB's model: no read-out noise, no quantisation, and an angular
-  # random walk of noise / sqrt(f_tm) rad/sqrt(s) (the rate is the angle increment over 1/f_tm)
+  # random walk of noise / sqrt(f_tm) rad/sqrt(s) (the rate is the angle increment over 1/f_tm),
+  # given in the simulator input's deg/sqrt(h): deg(), and 1/sqrt(s) = 60/sqrt(h)
   simulation.execution.gyro_read_out_noise: 0.0
   simulation.execution.gyro_lsb: 0.0
-  simulation.execution.gyro_arw: "vary.noise / sqrt(sc.imp.tm_rate)"
+  simulation.execution.gyro_arw: "deg(vary.noise / sqrt(sc.imp.tm_rate)) * 60"
 bounds:
   crlb:
     compute: cramer_rao.damped_sinusoid_crlb

@@ -434,9 +434,12 @@ def _run(campaign: Campaign, procedure, sample: dict) -> dict:
 
 
 def _sc_namespace(procedure) -> Namespace:
+    """``sc`` as the runner builds it (for set: expressions, evaluated before the runner exists)."""
+    from types import SimpleNamespace
+
     from .runner import Runner
 
-    return Runner._sc_namespace(type("_P", (), {"p": procedure})())
+    return Runner._sc_namespace(SimpleNamespace(p=procedure))
 
 
 def _evaluate(value, context: dict, campaign: Campaign, where: str):

@@ -44,7 +44,7 @@ def run_campaign_command(spec: Path, out: Path | None, scheduler: str | None, wo
         record = campaigns.run_sample(spec_path, sample)
         click.echo(json.dumps(record, indent=1, sort_keys=True, default=campaigns._json_default))
         return 0 if record["status"] == "ok" else EXIT_INVALID_INPUT
-    if workers is not None and scheduler not in (None,):
+    if workers is not None and scheduler is not None:
         raise UsageError("--workers sizes the local cluster: with --scheduler the cluster's own workers run the samples")
     out = Path(out) if out is not None else _default_out(campaign)
     if out.exists():
@@ -108,11 +108,10 @@ def _on_dask(spec_path: str, total: int, scheduler: str | None, workers: int, pr
         for future in as_completed(futures):
             if future.status == "error":
                 # run_sample records every failure of its own: this is the worker itself lost
-                index = futures.index(future)
-                seed = campaigns.sample_seed(campaigns.cached_campaign(spec_path)[0].seed, index)
-                records.append({**campaigns.describe_sample(campaigns.cached_campaign(spec_path)[0], index),
-                                "status": "failed", "compare": {}, "message": f"worker error: {future.exception()!r}",
-                                "seed": seed})
+                # (killed, out of memory) or the task not deliverable
+                record = campaigns.describe_sample(campaigns.cached_campaign(spec_path)[0], futures.index(future))
+                records.append({**record, "status": "failed", "compare": {},
+                                "message": f"worker error: {future.exception()!r}"})
             else:
                 records.append(future.result())
             if progress:
@@ -122,7 +121,7 @@ def _on_dask(spec_path: str, total: int, scheduler: str | None, workers: int, pr
         if futures:
             client.cancel(futures, force=True)
         if progress:
-            progress.close(interrupted=True)
+            progress.close()
         raise
     finally:
         client.close()
@@ -148,7 +147,7 @@ class _Progress:
         sys.stderr.write(f"\r  campaign [{'#' * filled}{'.' * (30 - filled)}] {self.done}/{self.total} samples{failed}")
         sys.stderr.flush()
 
-    def close(self, interrupted: bool = False) -> None:
+    def close(self) -> None:
         sys.stderr.write("\n")
         sys.stderr.flush()
 

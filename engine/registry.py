@@ -448,7 +448,7 @@ SIMULATORS: dict[str, Algorithm] = {a.name: a for a in [
                 "modes": Port("1", (None, 4), "true modes on the excited axis, rows [fn Hz, xi, A rad/s, phase rad] "
                               "(default: Table 14.2-3 frequencies)"),
                 "gyro_read_out_noise": Port("rad", (), "gyro read-out noise on the angle (default ref. [13])"),
-                "gyro_arw": Port("rad/s^0.5", (), "gyro angular random walk (default ref. [13])"),
+                "gyro_arw": Port("deg/h^0.5", (), "gyro angular random walk (default ref. [13])"),
                 "gyro_lsb": Port("rad", (), "gyro angle quantisation step, 0: none (default ref. [13])")},
         outputs={"tm": Port("1", (), "channels", kind="any")}, channels=_CALIBRATION_CHANNELS,
         optional=('rcs_orb_on', 'seed', 'modes', 'gyro_read_out_noise', 'gyro_arw', 'gyro_lsb'),
@@ -460,6 +460,26 @@ SIMULATORS: dict[str, Algorithm] = {a.name: a for a in [
 # simulators declare (tests run every simulator and compare what it makes with its declaration).
 SIMULATOR_CHANNELS: dict[str, tuple[str, ...]] = {
     name: tuple(c for c in simulator.channels if c != "obt") for name, simulator in SIMULATORS.items()}
+
+# --- Sensitivity campaigns (issue 11): the reference bounds a campaign compares spreads with ------
+ALGORITHMS.update({a.name: a for a in [
+    Algorithm(
+        "cramer_rao.damped_sinusoid_crlb", "cramer_rao:damped_sinusoid_crlb",
+        "Cramér–Rao lower bound of frequency and damping of a damped sinusoid in white Gaussian noise",
+        "Kay (1993) §3.7; model of seed 000 §14.3-14.4",
+        inputs={"frequency": Port("Hz", (), "natural frequency fn"),
+                "damping": Port("1", (), "damping ratio xi"),
+                "amplitude": Port("1", (), "amplitude at the first sample (unit of the signal)"),
+                "noise_std": Port("1", (), "standard deviation of the white noise (unit of the signal)"),
+                "n_samples": Port("1", (), "number of samples"),
+                "f_s": Port("Hz", (), "sampling frequency"),
+                "phase": Port("rad", (), "phase at the first sample"),
+                "offset": Port("1", (), "a constant offset is estimated too", kind="bool")},
+        outputs={"sigma_frequency": Port("Hz", (), "bound on the standard deviation of fn"),
+                 "sigma_damping": Port("1", (), "bound on the standard deviation of xi")},
+        optional=("phase", "offset"),
+    ),
+]})
 
 # --- Galileo FOC LEOP and recovery (seed 004), issue 13 ---------------------------------------
 _ELEMENT_PORTS = (("a", "km", "semi-major axis"), ("e", "1", "eccentricity"), ("i", "rad", "inclination"),
@@ -1136,22 +1156,3 @@ SIMULATORS.update({a.name: a for a in [
 ]})
 SIMULATOR_CHANNELS.update({"thrusters.rcs_orb_tm": ("ctrl_period",)})
 
-# --- Sensitivity campaigns (issue 11): the reference bounds a campaign compares spreads with ------
-ALGORITHMS.update({a.name: a for a in [
-    Algorithm(
-        "cramer_rao.damped_sinusoid_crlb", "cramer_rao:damped_sinusoid_crlb",
-        "Cramér–Rao lower bound of frequency and damping of a damped sinusoid in white Gaussian noise",
-        "Kay (1993) §3.7; model of seed 000 §14.3-14.4",
-        inputs={"frequency": Port("Hz", (), "natural frequency fn"),
-                "damping": Port("1", (), "damping ratio xi"),
-                "amplitude": Port("1", (), "amplitude at the first sample (unit of the signal)"),
-                "noise_std": Port("1", (), "standard deviation of the white noise (unit of the signal)"),
-                "n_samples": Port("1", (), "number of samples"),
-                "f_s": Port("Hz", (), "sampling frequency"),
-                "phase": Port("rad", (), "phase at the first sample"),
-                "offset": Port("1", (), "a constant offset is estimated too", kind="bool")},
-        outputs={"sigma_frequency": Port("Hz", (), "bound on the standard deviation of fn"),
-                 "sigma_damping": Port("1", (), "bound on the standard deviation of xi")},
-        optional=("phase", "offset"),
-    ),
-]})

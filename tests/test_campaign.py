@@ -43,7 +43,7 @@ def small_run(tmp_path_factory):
     from fcp.engine.campaign_dask import run_campaign_command
 
     folder = tmp_path_factory.mktemp("campaign")
-    spec = small_spec(folder)
+    spec = small_spec(folder, grid={"noise": [2.0e-6, 1.0e-5], "amplitude": [5.0e-5], "offset_bins": [0.0, 0.5]})
     out = folder / "out"
     assert run_campaign_command(spec, out, "synchronous", None, None) == 0
     return spec, out, json.loads((out / "campaign.json").read_text(encoding="utf-8"))
@@ -51,10 +51,10 @@ def small_run(tmp_path_factory):
 
 def test_small_fcp_ac0600_campaign_tabulates_errors_against_the_bound(small_run):
     spec, out, document = small_run
-    assert [r["index"] for r in document["samples"]] == list(range(6))
+    assert [r["index"] for r in document["samples"]] == list(range(12))
     assert all(r["status"] == "ok" for r in document["samples"])
     # each sample: the seed of SeedSequence(campaign seed).spawn(k + 1)[k], recorded
-    assert [r["seed"] for r in document["samples"]] == [campaigns.sample_seed(20261215, k) for k in range(6)]
+    assert [r["seed"] for r in document["samples"]] == [campaigns.sample_seed(20261215, k) for k in range(12)]
     for record in document["samples"]:
         truth = (55 + record["vary"]["offset_bins"]) / 100
         f = record["compare"]["frequency"]
@@ -64,9 +64,13 @@ def test_small_fcp_ac0600_campaign_tabulates_errors_against_the_bound(small_run)
         assert abs(f["error"]) < 5 * f["bound"]
         assert abs(record["compare"]["damping"]["error"]) < 5 * record["compare"]["damping"]["bound"]
     rows = document["summary"]
-    assert len(rows) == 2 * 4  # cells x compares
-    assert {(r["cell"], r["compare"]) for r in rows} == {(c, n) for c in (0, 1) for n in
-                                                          ("frequency", "damping", "frequency_seed_dft", "damping_seed_ratio")}
+    assert len(rows) == 4 * 4  # cells x compares
+    by = {(r["vary"]["noise"], r["vary"]["offset_bins"], r["compare"]): r for r in rows}
+    for offset in (0.0, 0.5):
+        for name in ("frequency", "damping"):
+            # the trend: five times the noise, a larger error (and a bound five times larger)
+            assert by[(1e-5, offset, name)]["rms"] > by[(2e-6, offset, name)]["rms"]
+            assert by[(1e-5, offset, name)]["bound"] == pytest.approx(5 * by[(2e-6, offset, name)]["bound"], rel=1e-9)
     with open(out / "summary.csv", encoding="utf-8") as handle:
         table = list(csv.DictReader(handle))
     assert list(table[0]) == ["cell", "noise", "amplitude", "offset_bins", "compare", "unit", "n", "failed", "bias", "std",

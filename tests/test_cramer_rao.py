@@ -99,7 +99,8 @@ def test_the_simulators_white_noise_setting_is_the_bounds_model():
 
     sigma = 5e-6
     tm = simulate_calibration_tm("torsion", [0, 0, 0], [0, 0, 0], duration=2000.0, seed=7, modes=[],
-                                 gyro_read_out_noise=0.0, gyro_lsb=0.0, gyro_arw=sigma / math.sqrt(8.0))
+                                 gyro_read_out_noise=0.0, gyro_lsb=0.0,
+                                 gyro_arw=math.degrees(sigma / math.sqrt(8.0)) * 60.0)  # deg/sqrt(h)
     noise = tm["rate_x"]
     assert np.std(noise) == pytest.approx(sigma, rel=0.03)  # 16,081 samples: 1/sqrt(2n) = 0.6 %
     lag1 = np.corrcoef(noise[1:], noise[:-1])[0, 1]
