@@ -9,7 +9,6 @@ import pytest
 
 from fcp.algorithms import cramer_rao
 from fcp.algorithms.errors import AlgorithmInputError
-from fcp.algorithms.flexible_modes import fit_damped_modes
 
 
 def test_undamped_limit_is_kay_bound():
@@ -46,23 +45,38 @@ def test_jacobian_matches_finite_differences():
 
 
 def test_monte_carlo_of_the_least_squares_fit_reaches_the_bound():
-    # the FCP-AC0600 fit (matrix pencil + nonlinear least squares) is the maximum-likelihood
-    # estimator under white noise: its spread over many noise draws is the bound (within the
-    # sampling error of a standard deviation over 120 draws, 1/sqrt(2 x 119) = 6.5 %; 3 sigma)
-    f_s, n, fn, xi, a, sigma = 8.0, 800, 0.5551, 0.0025, 5e-5, 1e-5
+    # the nonlinear least-squares fit is the maximum-likelihood estimator under white Gaussian
+    # noise, efficient at this SNR: its spread over many noise draws is the bound, within the
+    # sampling error of a standard deviation over 300 draws (1/sqrt(2 x 299) = 4.1 %; 4 sigma).
+    # (The FCP-AC0600 fit itself is compared with the bound by the campaign, tests/test_campaign.py.)
+    from scipy.optimize import least_squares
+
+    f_s, n, truth = 8.0, 800, np.array([0.5551, 0.0025, 5e-5, 0.3, 0.0])  # fn, xi, A, phi, c
+    sigma = 1e-5
     t = np.arange(n) / f_s
-    omega = 2 * math.pi * fn
-    clean = a * np.exp(-xi * omega * t) * np.sin(omega * math.sqrt(1 - xi**2) * t + 0.3)
+
+    def model(th):
+        omega = 2 * math.pi * th[0]
+        return th[2] * np.exp(-th[1] * omega * t) * np.sin(omega * math.sqrt(1 - th[1] ** 2) * t + th[3]) + th[4]
+
+    clean = model(truth)
+    scale = np.array([1e-3, 1e-3, 1e-5, 0.1, 1e-6])  # parameters of order 1 for the solver
     rng = np.random.default_rng(20261215)
-    f_hat, xi_hat = [], []
-    for _ in range(120):
-        mode = fit_damped_modes(clean + rng.normal(0, sigma, n), f_s)[0]
-        f_hat.append(mode.frequency_hz)
-        xi_hat.append(mode.damping_ratio)
-    bound = cramer_rao.damped_sinusoid_crlb(fn, xi, a, sigma, n, f_s, phase=0.3)
-    assert np.std(f_hat, ddof=1) / bound.sigma_frequency == pytest.approx(1.0, abs=0.2)
-    assert np.std(xi_hat, ddof=1) / bound.sigma_damping == pytest.approx(1.0, abs=0.2)
-    assert abs(np.mean(f_hat) - fn) < 3 * bound.sigma_frequency / math.sqrt(120) * 1.5
+    estimates = []
+    for _ in range(300):
+        y = clean + rng.normal(0, sigma, n)
+        fit = least_squares(lambda p: (model(p * scale) - y) / sigma, truth / scale,
+                            jac=lambda p: cramer_rao.damped_sinusoid_jacobian(*(p * scale)[:4], n, f_s) * scale / sigma,
+                            method="lm")
+        estimates.append(fit.x * scale)
+    estimates = np.array(estimates)
+    bound = cramer_rao.damped_sinusoid_crlb(*truth[:3], sigma, n, f_s, phase=truth[3])
+    assert np.std(estimates[:, 0], ddof=1) / bound.sigma_frequency == pytest.approx(1.0, abs=0.17)
+    assert np.std(estimates[:, 1], ddof=1) / bound.sigma_damping == pytest.approx(1.0, abs=0.17)
+    # and the bound is the full covariance: the frequency-damping correlation matches too
+    sample = np.corrcoef(estimates[:, 0], estimates[:, 1])[0, 1]
+    cov = bound.covariance
+    assert sample == pytest.approx(cov[0, 1] / math.sqrt(cov[0, 0] * cov[1, 1]), abs=0.25)
 
 
 def test_more_noise_or_fewer_samples_widen_the_bound():
