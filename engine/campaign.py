@@ -24,7 +24,7 @@ import math
 import shutil
 import warnings
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -63,14 +63,15 @@ class Campaign:
     def name(self) -> str:
         return self.raw["campaign"]
 
-    @property
+    @cached_property
     def cells(self) -> list[dict[str, Any]]:
         names = list(self.grid)
         return [dict(zip(names, values)) for values in itertools.product(*(self.grid[n] for n in names))]
 
     @property
     def size(self) -> int:
-        return len(self.cells) * self.repeats
+        # counted, not listed: the bound on the size is checked before any cell is built
+        return math.prod(len(v) for v in self.grid.values()) * self.repeats
 
 
 def sample_seed(campaign_seed: int, index: int) -> int:
@@ -273,8 +274,8 @@ def _references(tree) -> list[tuple]:
             return (node.name, *reversed(parts))
         return None
 
-    def visit(node, inside=False):
-        if isinstance(node, (nodes.Getattr, nodes.Getitem)) and not inside:
+    def visit(node):
+        if isinstance(node, (nodes.Getattr, nodes.Getitem)):
             ref = chain(node)
             if ref is not None:
                 found.append(ref)
@@ -287,7 +288,7 @@ def _references(tree) -> list[tuple]:
                         visit(inner.arg)
                     inner = inner.node
                 return
-        if isinstance(node, nodes.Name) and not inside:
+        if isinstance(node, nodes.Name):
             found.append((node.name,))
             return
         for child in node.iter_child_nodes():

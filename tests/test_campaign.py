@@ -282,3 +282,22 @@ def test_waivers_of_the_spec_are_checked_against_the_procedure(tmp_path):
                        "'one_offloading_cycle'?); checks that can be waived: one_offloading_cycle, h_ref_in_range, "
                        "wol_entered, wol_exited, rcs_orb_on, f1_in_predicted_range, f2_in_predicted_range, "
                        "damping_order_of_magnitude")
+
+
+def test_a_campaign_too_large_is_refused_before_anything_is_built(tmp_path):
+    values = "[" + ", ".join(str(k) for k in range(1000)) + "]"
+    message = _bad(tmp_path, f"""\
+campaign: huge
+procedure: FCP-AC0600
+params: {{mode: torsion}}
+seed: 1
+repeats: 2
+grid:
+  a: {values}
+  b: {values}
+compare:
+  f:
+    estimate: steps.freq.frequencies[0]
+    truth: 0.55
+""")
+    assert message == "bad.yaml:5:10: the campaign has 2000000 samples: at most 1,000,000 (fewer grid values or repeats)"
