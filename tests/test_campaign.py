@@ -301,3 +301,36 @@ compare:
     truth: 0.55
 """)
     assert message == "bad.yaml:5:10: the campaign has 2000000 samples: at most 1,000,000 (fewer grid values or repeats)"
+
+
+# -- seed 000 Table 13.4-2 with FCP-AC0044 (issue 11) -----------------------------------------------
+INERTIA_SPEC = REPO / "campaigns" / "FCP-AC0044-table-13.4-2.yaml"
+
+
+def test_table_13_4_2_campaign_reproduces_the_seeds_trends(tmp_path):
+    """The shipped inertia campaign, 4 samples per run instead of 20: the direction of each trend of
+    Table 13.4-2 that the slew simulator models (errors of the FCP-AC0044 estimate against the
+    simulated truth)."""
+    from fcp.engine.campaign_dask import run_campaign_command
+
+    spec = yaml.safe_load(INERTIA_SPEC.read_text(encoding="utf-8"))
+    spec["repeats"] = 4
+    spec["procedure"] = str(REPO / "procedures" / "rosetta" / "FCP-AC0044.yaml")
+    path = tmp_path / "inertia.yaml"
+    path.write_text(yaml.safe_dump(spec, sort_keys=False), encoding="utf-8")
+    assert run_campaign_command(path, tmp_path / "out", "synchronous", None, None) == 0
+    document = json.loads((tmp_path / "out" / "campaign.json").read_text(encoding="utf-8"))
+    assert all(r["status"] == "ok" for r in document["samples"])
+    by = {(r["vary"]["run"], r["compare"]): r for r in document["summary"]}
+    j22 = {run: by[(run, "j22")]["rms"] for run in (1, 3, 4, 5, 6)}
+    # run 3 (SADE off) better on J22, run 4 (SADE unlimited: level 4/5 oscillations about Y) much worse
+    assert j22[3] < j22[1] < j22[4] and j22[4] > 1.0 > j22[1]
+    # run 6: a lower slew rate about Y, a larger J22 error
+    assert j22[6] > j22[1]
+    # run 5: the worst-case gyro configuration (x4 on sigma) widens the spread of the estimate
+    # (J22's is set by the arrays' motion about Y, the same in both runs)
+    terms = ("j11", "j33", "j12", "j13", "j23")
+    assert sum(by[(5, t)]["std"] / by[(1, t)]["std"] for t in terms) / len(terms) > 1.5
+    # every run keeps the diagonal within the 3 % requirement except where the seed exceeds it
+    for run in (1, 3, 5, 6):
+        assert max(by[(run, t)]["max_abs"] for t in ("j11", "j22", "j33")) < 3.0
