@@ -182,11 +182,12 @@ class Runner:
                 self.tm_provenance[name] = {"phase": phase, "kind": "window", **window.provenance()}
                 if len(mnemonics) > 1:  # a packet's fields, sampled together: (samples, mnemonics)
                     windows = [window] + [tm.window(m, start, duration, rate) for m in mnemonics[1:]]
-                    lengths = {m: len(w.values) for m, w in zip(mnemonics, windows)}
-                    if len(set(lengths.values())) > 1:
+                    odd = [(m, len(w.values)) for m, w in zip(mnemonics[1:], windows[1:]) if len(w.values) != len(window.values)]
+                    if odd:
+                        listed = ", ".join(f"{m} has {k}" for m, k in odd[:3]) + (f" (and {len(odd) - 3} more)" if len(odd) > 3 else "")
                         raise InvalidInput(Problem(self.p.display, None, None,
-                            f"tm.{name}: the window's mnemonics have different sample counts "
-                            f"({', '.join(f'{m}: {k}' for m, k in lengths.items())}): export them sampled together"))
+                            f"tm.{name}: the window's mnemonics must be sampled together: {mnemonics[0]} has "
+                            f"{len(window.values)} samples in the window, {listed}: export them sampled together"))
                     for m, w in zip(mnemonics[1:], windows[1:]):
                         if not np.array_equal(w.times, window.times):  # same count, other dates: not one packet
                             k = int(np.flatnonzero(w.times != window.times)[0])

@@ -104,3 +104,23 @@ def test_run_on_recorded_tm_warns_on_an_implausible_misalignment(tmp_path):
     stack = json.loads((out / "tc_stack.json").read_text())
     assert [c["command"] for c in stack["commands"]][-3:] == [
         "AOCMS_COMMON.set_str_to_sat_qua_a", "AOCMS_COMMON.set_str_to_sat_qua_b", "AOCMS_COMMON.set_cam_to_sat_qua_b"]
+
+
+def test_a_window_of_mnemonics_not_sampled_together_is_refused(tmp_path):
+    """A TM window of several mnemonics (a packet's fields) is one matrix: a field that comes from
+    another TM file at other dates is refused with the fields named, and nothing is written."""
+    mapping = yaml.safe_load(AC0220.read_text())["simulation"]["tm"]
+    *_, tm = packet_tm(6, seed=3)
+    columns = {m: tm[c] for m, c in mapping.items()}
+    moved = {"STRA_S1_X": columns.pop("STRA_S1_X")}
+    write_tm_csv(tmp_path / "pass.csv", "obt", tm["obt"], columns)
+    write_tm_csv(tmp_path / "late.csv", "obt", tm["obt"] + 0.01, moved)
+    out = tmp_path / "run"
+    result = run_fcp("run", str(AC0220), "--param", "t_start=300000", "--param", "n_attitudes=6",
+                     "--tm", str(tmp_path / "pass.csv"), "--tm", str(tmp_path / "late.csv"),
+                     "--allow-unapproved", "--out", str(out), cwd=tmp_path)
+    assert result.returncode == 1
+    assert result.stderr.strip() == (
+        f"{AC0220}: tm.str_a_packet: the window's mnemonics must be sampled together: STRA_S1_UX has 1601 "
+        "samples in the window, STRA_S1_X has 1600: export them sampled together")
+    assert not out.exists()
