@@ -526,17 +526,10 @@ def _refine(y, f_tm, modes):
     t = np.arange(y.size) / f_tm
 
     def basis(p):
-        cols = [np.ones_like(t)]
-        for fn, xi in p.reshape(-1, 2):
-            wn = 2.0 * math.pi * fn
-            env = np.exp(-xi * wn * t)
-            wd = wn * math.sqrt(max(1.0 - xi * xi, 0.0))
-            cols += [env * np.cos(wd * t), env * np.sin(wd * t)]
-        return np.column_stack(cols)
+        return _damped_basis(p, t)
 
     def residual(p):
-        b = basis(p)
-        return b @ np.linalg.lstsq(b, y, rcond=None)[0] - y
+        return _projection_residual(p, t, y)
 
     p0 = np.array([[m.frequency_hz, min(max(m.damping_ratio, -0.2), 0.5)] for m in modes]).ravel()
     lo = np.tile([1e-6, -0.3], len(modes))
@@ -552,6 +545,23 @@ def _refine(y, f_tm, modes):
         out.append(DampedMode(float(fn), float(xi), float(math.hypot(a_cos, a_sin)),
                               float(math.atan2(a_cos, a_sin)), float(np.sqrt(np.mean(part**2)))))
     return out
+
+
+def _damped_basis(p, t):
+    """Columns [1, e^(-xi wn t) cos(wd t), e^(-xi wn t) sin(wd t), ...] for p = (fn, xi, fn, xi, ...)."""
+    cols = [np.ones_like(t)]
+    for fn, xi in np.reshape(p, (-1, 2)):
+        wn = 2.0 * math.pi * fn
+        env = np.exp(-xi * wn * t)
+        wd = wn * math.sqrt(max(1.0 - xi * xi, 0.0))
+        cols += [env * np.cos(wd * t), env * np.sin(wd * t)]
+    return np.column_stack(cols)
+
+
+def _projection_residual(p, t, y):
+    """Variable projection: the residual of y after the best linear fit on the basis of p."""
+    b = _damped_basis(p, t)
+    return b @ np.linalg.lstsq(b, y, rcond=None)[0] - y
 
 
 def _bounded_least_squares(residual, p0, lo, hi, scale, max_iterations=200):

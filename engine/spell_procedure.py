@@ -26,7 +26,7 @@ from __future__ import annotations
 import re
 
 from .errors import InvalidInput, Problem
-from .yamcs_stack import CONDITION, SYMBOLS, tm_value
+from .yamcs_stack import tm_value, verify_condition
 
 OPERATORS = {"eq": "eq", "ne": "neq", "lt": "lt", "le": "le", "gt": "gt", "ge": "ge"}
 ON_FAIL = {"abort": "OnFailure=ABORT", "ask": "OnFailure=ABORT|SKIP|REPEAT|CANCEL",
@@ -133,12 +133,8 @@ def _tc_lines(source, tc: dict, record: dict) -> list[str]:
 
 def _verify_lines(source, record: dict) -> list[str]:
     check = record["check"]
-    match = CONDITION.match(check["expression"])
-    if match is None:
-        raise InvalidInput(Problem(check.get("location", record["id"]), None, None,
-                                   f"verify step '{record['id']}': condition '{check['expression']}' is not 'MNEMONIC OP VALUE'"))
-    mnemonic, symbol, text = match.groups()
-    condition = f"[{mnemonic!r}, {OPERATORS[SYMBOLS[symbol]]}, {_literal(tm_value(source, mnemonic, text))}]"
+    mnemonic, op, text = verify_condition(record)
+    condition = f"[{mnemonic!r}, {OPERATORS[op]}, {_literal(tm_value(source, mnemonic, text))}]"
     counted = f" counted from the {check['counted_from']}" if check.get("counted_from") else ""
     out = [f"# {record['id']}: {check['expression']} within {check.get('limit')} s{counted}"]
     if check.get("limit") is not None:

@@ -130,15 +130,24 @@ def _command_steps(source, tc: dict, record: dict) -> list[dict]:
     return out
 
 
-def _verify_step(source, record: dict) -> dict:
+def verify_condition(record: dict) -> tuple[str, str, str]:
+    """``(mnemonic, operator, value text)`` of a verify step's condition ``MNEMONIC OP VALUE``;
+    the operator as the TC database names it (eq ne lt le gt ge).  Shared by the Yamcs and SPELL
+    exports."""
     check = record["check"]
     match = CONDITION.match(check["expression"])
     if match is None:
         raise InvalidInput(Problem(check.get("location", record["id"]), None, None,
                                    f"verify step '{record['id']}': condition '{check['expression']}' is not 'MNEMONIC OP VALUE'"))
     mnemonic, symbol, text = match.groups()
+    return mnemonic, SYMBOLS[symbol], text
+
+
+def _verify_step(source, record: dict) -> dict:
+    check = record["check"]
+    mnemonic, op, text = verify_condition(record)
     step = {"type": "verify", "condition": [{"parameter": qualified(source, mnemonic),
-                                             "operator": OPERATORS[SYMBOLS[symbol]],
+                                             "operator": OPERATORS[op],
                                              "value": tm_value(source, mnemonic, text)}]}
     if check.get("limit") is not None:
         step["timeout"] = _ms(check["limit"])

@@ -558,14 +558,7 @@ def test_bounded_least_squares_reaches_scipys_optimum(mode, seed):
     t = np.arange(y.size) / F_TM
 
     def residual(p):
-        cols = [np.ones_like(t)]
-        for fn, xi in p.reshape(-1, 2):
-            wn = 2.0 * math.pi * fn
-            env = np.exp(-xi * wn * t)
-            wd = wn * math.sqrt(max(1.0 - xi * xi, 0.0))
-            cols += [env * np.cos(wd * t), env * np.sin(wd * t)]
-        b = np.column_stack(cols)
-        return b @ np.linalg.lstsq(b, y, rcond=None)[0] - y
+        return fm._projection_residual(p, t, y)
 
     p0 = np.array([[m.frequency_hz, min(max(m.damping_ratio, -0.2), 0.5)] for m in start]).ravel()
     lo, hi = np.tile([1e-6, -0.3], len(start)), np.tile([F_TM / 2.0, 0.9], len(start))
