@@ -32,7 +32,7 @@ def available_cores() -> int:
 
 
 def run_campaign_command(spec: Path, out: Path | None, scheduler: str | None, workers: int | None,
-                         sample: int | None) -> int:
+                         sample: int | None, connect_timeout: float = 10.0) -> int:
     from . import interrupts
 
     campaign = campaigns.load_campaign(spec)
@@ -59,7 +59,8 @@ def run_campaign_command(spec: Path, out: Path | None, scheduler: str | None, wo
                 if progress:
                     progress.update(records[-1])
         else:
-            records = _on_dask(spec_path, total, scheduler, workers or min(total, available_cores()), progress)
+            records = _on_dask(spec_path, total, scheduler, workers or min(total, available_cores()), progress,
+                               connect_timeout)
         records.sort(key=lambda r: r["index"])
         rows = campaigns.summarise(campaign, records)
         campaigns.write_outputs(campaign, records, rows, out, _versions())
@@ -82,7 +83,8 @@ def run_campaign_command(spec: Path, out: Path | None, scheduler: str | None, wo
     return 0
 
 
-def _on_dask(spec_path: str, total: int, scheduler: str | None, workers: int, progress) -> list[dict]:
+def _on_dask(spec_path: str, total: int, scheduler: str | None, workers: int, progress,
+             connect_timeout: float = 10.0) -> list[dict]:
     import logging
 
     from distributed import Client, LocalCluster, as_completed
@@ -96,7 +98,7 @@ def _on_dask(spec_path: str, total: int, scheduler: str | None, workers: int, pr
         client = Client(cluster)
     else:
         try:
-            client = Client(scheduler, timeout="10s")
+            client = Client(scheduler, timeout=f"{connect_timeout}s")
         except (OSError, TimeoutError, ValueError) as exc:
             raise InvalidInput(Problem("--scheduler", None, None,
                                        f"cannot reach the Dask scheduler at {scheduler}: {exc}")) from None

@@ -435,8 +435,10 @@ def export_stack(run, fmt, out, archive, seq_start, source_id):
               help="Worker processes of the local cluster (default: the available cores).")
 @click.option("--sample", "sample", type=click.IntRange(0, 10**9), metavar="K",
               help="Rerun sample K alone, in this process, and print its record (JSON): the same numbers as in the campaign.")
+@click.option("--connect-timeout", "connect_timeout", type=click.FloatRange(0.1, 3600), default=10.0, show_default=True,
+              metavar="SECONDS", help="How long to try to reach the --scheduler ADDRESS before giving up.")
 @_handles_errors
-def campaign_command(spec, out, scheduler, workers, sample):
+def campaign_command(spec, out, scheduler, workers, sample, connect_timeout):
     """Run a sensitivity campaign: a procedure's dry run over a grid or Monte Carlo sample of
     simulator settings, tabulating estimate - truth per grid cell.
 
@@ -447,7 +449,7 @@ def campaign_command(spec, out, scheduler, workers, sample):
     failed than the spec's max_failed (the tables are written either way)."""
     from .campaign_dask import run_campaign_command
 
-    return run_campaign_command(spec, out, scheduler, workers, sample)
+    return run_campaign_command(spec, out, scheduler, workers, sample, connect_timeout)
 
 
 # Environment variables through which a user chooses the BLAS/OpenMP thread count himself.

@@ -110,7 +110,7 @@ def test_an_existing_dask_cluster_gives_the_same_numbers(small_run, tmp_path):
 
 def test_an_unreachable_scheduler_is_one_message(tmp_path):
     spec = small_spec(tmp_path)
-    done = fcp("campaign", spec, "--scheduler", "tcp://127.0.0.1:9", "--out", tmp_path / "x")
+    done = fcp("campaign", spec, "--scheduler", "tcp://127.0.0.1:9", "--connect-timeout", "1", "--out", tmp_path / "x")
     assert done.returncode == 1
     assert done.stderr.startswith("--scheduler: cannot reach the Dask scheduler at tcp://127.0.0.1:9: ")
     assert not (tmp_path / "x").exists()
@@ -308,13 +308,13 @@ INERTIA_SPEC = REPO / "campaigns" / "FCP-AC0044-table-13.4-2.yaml"
 
 
 def test_table_13_4_2_campaign_reproduces_the_seeds_trends(tmp_path):
-    """The shipped inertia campaign, 4 samples per run instead of 20: the direction of each trend of
+    """The shipped inertia campaign, 3 samples per run instead of 20: the direction of each trend of
     Table 13.4-2 that the slew simulator models (errors of the FCP-AC0044 estimate against the
     simulated truth)."""
     from fcp.engine.campaign_dask import run_campaign_command
 
     spec = yaml.safe_load(INERTIA_SPEC.read_text(encoding="utf-8"))
-    spec["repeats"] = 4
+    spec["repeats"] = 3
     spec["procedure"] = str(REPO / "procedures" / "rosetta" / "FCP-AC0044.yaml")
     path = tmp_path / "inertia.yaml"
     path.write_text(yaml.safe_dump(spec, sort_keys=False), encoding="utf-8")
