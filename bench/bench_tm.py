@@ -55,10 +55,25 @@ def write_tm(path: Path, hours: float) -> Path:
     for channel in COLUMNS.values():
         values = channels[channel]
         columns.append([repr(float(v)) for v in values] if values.dtype.kind == "f" else [str(v) for v in values])
+    # the ground's TC history, as a pass records it (and as a dry run simulates it): FCP-AC0600's
+    # TCs released one per second from the first sample, in stack order, each accepted 0.25 s
+    # later; its verify steps count from the release of WOL_MGR.switch_on
+    released, accepted = [""] * len(columns[0]), [""] * len(columns[0])
+    for k, tc_id in enumerate(_stacked_tc_ids()):
+        released[int(k * F_TM_HZ)], accepted[int((k + 0.25) * F_TM_HZ)] = tc_id, tc_id
+    columns += [released, accepted]
     with open(path, "w", encoding="utf-8", newline="") as handle:
-        handle.write(",".join(["obt", *COLUMNS]) + "\n")
+        handle.write(",".join(["obt", *COLUMNS, "TCH_RELEASED", "TC_ACCEPTED"]) + "\n")
         handle.writelines(",".join(row) + "\n" for row in zip(*columns))
     return path
+
+
+def _stacked_tc_ids() -> list[str]:
+    """TC identifiers of FCP-AC0600's TC steps, in stack order."""
+    from fcp.engine.procedure import load_procedure
+
+    procedure = load_procedure(data_dir("procedures") / "rosetta" / "FCP-AC0600.yaml")
+    return [procedure.mission.commands[step.id].id for step in procedure.steps if step.kind == "tc"]
 
 
 def median_cpu(functions: dict, repeats: int = REPEATS) -> dict[str, float]:

@@ -20,9 +20,10 @@ each chunk becomes numpy columns by the first of four paths that applies, all gi
 table and the same messages:
 
 * pyarrow.csv (:meth:`_TmParser.load_arrow`), for chunks of 1 MiB or more whose every byte is in
-  a small alphabet: digits, ``, . + - e E``, the letters of ``nan``, ``inf`` and ``infinity``, of
+  a small alphabet: digits, ``, . + - e E``, the letters of ``nan``, ``inf`` and ``infinity``
+  (all letters and ``_`` when the file has a free-text column such as the TC history), of
   the enum values of the header's columns and of UTC dates (no quote, space, CR, ``_`` or
-  parenthesis); float, integer and enum columns only; every row with a time.  In that alphabet a
+  parenthesis); float, integer, enum and text columns only; every row with a time.  In that alphabet a
   number pyarrow reads is the double Python's ``float`` reads (both round correctly; the
   tests compare them cell by cell), and what one of them refuses (``1e``, ``1_000``, text in a
   number column, a wrong field count, a blank line) makes pyarrow fail or the chunk fall back,
@@ -427,7 +428,11 @@ class _TmParser:
                 fields = None
                 break
         self.dense_dtype = np.dtype(fields) if fields else None
-        self.arrow = _arrow_reader(header, base, [self.definitions[m] for m in header[1:]]) if fields else None
+        # pyarrow also takes free text (the TC history: a TC identifier at each release, empty
+        # elsewhere), which the fixed-width rows of load_dense cannot; not booleans
+        arrow_types = ("float", "integer", "enum", "string")
+        self.arrow = (_arrow_reader(header, base, [self.definitions[m] for m in header[1:]])
+                      if all(self.definitions[m].type in arrow_types for m in header[1:]) else None)
         for mnemonic in header[1:]:
             if self.definitions[mnemonic].type in NUMERIC_TYPES:
                 self.numeric[mnemonic] = ([], [])
@@ -766,6 +771,12 @@ def _arrow_reader(header: list[str], base: str, definitions: list[TmDefinition])
         if definition.type == "enum":
             types[name] = pa.dictionary(pa.int32(), pa.string())
             alphabet |= set("".join(definition.values).encode())
+        elif definition.type == "string":
+            # words of letters, digits and _ (a TC identifier): any other byte sends the chunk to
+            # the exact paths.  Letters in a number column are a conversion error for pyarrow
+            # unless they spell nan/inf/infinity, which Python reads the same
+            types[name] = pa.dictionary(pa.int32(), pa.string())
+            alphabet |= set(b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz_")
         else:
             types[name] = pa.float64()
     parse_options = pcsv.ParseOptions(delimiter=",", quote_char=False, double_quote=False, escape_char=False,

@@ -624,6 +624,13 @@ ARROW_CASES = {
     "UTC, microseconds": ("utc,NACW0P02,AOCMS_PHASE\n" + "".join(f"{d},{k * 1e-6!r},GSEP\n" for k, d in enumerate(_utc_rows(40))), True),
     "UTC, milliseconds": ("utc,NACW0P02\n" + "".join(f"{d},0.5\n" for d in _utc_rows(40, 3)), True),
     "UTC, whole seconds": ("utc,NACW0P02\n" + "".join(f"{format_utc(1.0e9 + k)[:19]}Z,0.5\n" for k in range(40)), True),
+    # the ground's TC history (free text, a TC identifier at each release, empty elsewhere)
+    "TC history": ("obt,NACW0P00,TCH_RELEASED,AOCMS_PHASE\n"
+                   + "".join(f"{1000 + k / 8!r},{1e-5 * k:.6e},{'ZAC2018' + str(k % 9) if k % 8 == 0 else ''},GSEP\n"
+                             for k in range(60)), True),
+    "TC history, a number column with letters": ("obt,NACW0P00,TCH_RELEASED\n1000,1,ZAC20188\n1001,ZAC,\n", False),
+    "TC history, infinity in a number column": ("obt,NACW0P00,TCH_RELEASED\n1000,Infinity,ZAC20188\n1001,-inf,\n", True),
+    "TC history with a space": ("obt,NACW0P00,TCH_RELEASED\n1000,1,ZAC 20188\n1001,2,\n", False),
     # not plain or not in the alphabet: the numpy paths read the chunk
     "UTC, several lengths": ("utc,NACW0P02\n2001-09-09T01:46:40Z\n2001-09-09T01:46:40.5Z\n".replace("Z\n", "Z,1\n"), False),
     "blank line": ("obt,NACW0P00\n1000,1\n\n1001,2\n", False),
