@@ -36,7 +36,7 @@ from .mission import Mission, TcCommand, TcParameter
 from .tc_encoding import EncodingError, encode
 
 #: struct format of each encoding's word (big-endian, as PUS sends them)
-WORD_FORMAT = {"mil1750a32": ">I", "ieee754_32": ">I", "uint8": ">B", "uint16": ">H", "uint32": ">I",
+WORD_FORMAT = {"mil1750a32": ">I", "ieee754_32": ">I", "ieee754_64": ">Q", "uint8": ">B", "uint16": ">H", "uint32": ">I",
                "int16": ">H", "int32": ">I", "bool8": ">B", "enum8": ">B"}
 IMPLICIT_COUNTER_FORMAT = ">H"
 ACK_FLAGS = {"acceptance": 0b0001, "start": 0b0010, "progress": 0b0100, "completion": 0b1000}
@@ -115,10 +115,11 @@ def _words(entry: dict, p: TcParameter, where: str) -> list[int]:
         raise InvalidInput(Problem(where, None, None, f"parameter '{p.name}' was encoded as {entry.get('encoding')} when the "
                                    f"stack was computed, and the TC database now says {p.encoding}: the database changed "
                                    "since the run; run the procedure again"))
-    raws, values = _flat(entry["raw"]), _flat(entry["value"])
+    # the words from their hex form, which every encoding has (a 64-bit word has no JSON number)
+    raws, values = [int(h, 16) for h in _flat(entry["hex"])], _flat(entry["value"])
     for raw, value in zip(raws, values):
         try:
-            again = encode(int(value) if p.type == "integer" else value, p.encoding, p.values)["raw"]
+            again = int(encode(int(value) if p.type == "integer" else value, p.encoding, p.values)["hex"], 16)
         except (EncodingError, ValueError) as exc:
             raise InvalidInput(Problem(where, None, None, f"parameter '{p.name}' value {value!r} cannot be encoded as "
                                        f"{p.encoding}: {exc}")) from None
@@ -147,7 +148,7 @@ def application_data(entry: dict, command: TcCommand, where: str) -> bytes:
     for p in lay.before:
         out += _pack_words(WORD_FORMAT.get(p.encoding, ">I"), _words(by_name[p.name], p, where))
     if lay.group:
-        rows = {p.name: by_name[p.name]["raw"] for p in lay.group}
+        rows = {p.name: by_name[p.name]["hex"] for p in lay.group}
         words = {p.name: _words(by_name[p.name], p, where) for p in lay.group}
         counts = {name: len(r) for name, r in rows.items()}
         if len(set(counts.values())) != 1:
@@ -244,6 +245,8 @@ def _decode_word(word: int, p: TcParameter):
         return decode1750(word)
     if p.encoding == "ieee754_32":
         return struct.unpack(">f", struct.pack(">I", word))[0]
+    if p.encoding == "ieee754_64":
+        return struct.unpack(">d", struct.pack(">Q", word))[0]
     if p.encoding == "bool8":
         return word != 0
     if p.encoding == "enum8":

@@ -26,6 +26,11 @@ def encode(value, encoding: str | None, values: dict[str, int] | None = None) ->
     if encoding == "ieee754_32":
         raw = struct.unpack(">I", struct.pack(">f", float(value)))[0]
         return {"encoding": encoding, "raw": raw, "hex": f"0x{raw:08X}", "value": struct.unpack(">f", struct.pack(">f", float(value)))[0]}
+    if encoding == "ieee754_64":  # a date to the microsecond: what a single cannot hold
+        word = struct.unpack(">Q", struct.pack(">d", float(value)))[0]
+        # raw stays null: a 64-bit word is beyond the integers a JSON number (an IEEE double,
+        # RFC 8785) carries exactly, so the stack gives the word in hex only
+        return {"encoding": encoding, "raw": None, "hex": f"0x{word:016X}", "value": float(value)}
     if encoding == "enum8":
         if values is None or value not in values:
             raise EncodingError(f"'{value}' has no code (codes: {', '.join(values or {})})")

@@ -7,7 +7,7 @@ What goes where (``fcp import-mdb`` reads it back, engine/xtce_import.py):
   Yamcs knows it as ``/rosetta/RWA_A/set_cmd_ang_mom``; the fcp name and the TC identifier
   (ZAC20035) are aliases of it (name spaces ``fcp`` and ``id``);
 - a TC parameter is an argument with a type of its own: float (``mil1750a32`` as a
-  FloatDataEncoding ``MILSTD_1750A`` of 32 bits, ``ieee754_32`` as ``IEEE754_1985``), integer
+  FloatDataEncoding ``MILSTD_1750A`` of 32 bits, ``ieee754_32``/``ieee754_64`` as ``IEEE754_1985`` of 32/64 bits), integer
   (unsigned or two's complement of 8/16/32 bits), boolean and enumerated (8 bits), with its unit,
   its range as a ValidRange on the calibrated value, and its shape as arrays of arrays (``[3, 12]``
   an array of 3 arrays of 12); a free dimension (``[null]``, one value per segment) ends at the
@@ -236,9 +236,11 @@ def _scalar_type(pymdb, where: str, p: dict):
             enc = pymdb.FloatEncoding(32, scheme=pymdb.FloatEncodingScheme.MILSTD_1750A)
         elif encoding == "ieee754_32":
             enc = pymdb.FloatEncoding(32, scheme=pymdb.FloatEncodingScheme.IEEE754_1985)
+        elif encoding == "ieee754_64":
+            enc = pymdb.FloatEncoding(64, scheme=pymdb.FloatEncodingScheme.IEEE754_1985)
         elif encoding is not None:
             raise _unsupported(where, p)
-        return pymdb.FloatDataType, {"bits": 32, "minimum": p.get("min"), "maximum": p.get("max"), "encoding": enc, **common}
+        return pymdb.FloatDataType, {"bits": 64 if encoding == "ieee754_64" else 32, "minimum": p.get("min"), "maximum": p.get("max"), "encoding": enc, **common}
     if p["type"] == "integer":
         if encoding is None:
             return pymdb.IntegerDataType, {"signed": True, "bits": 32, "minimum": p.get("min"), "maximum": p.get("max"), **common}

@@ -285,7 +285,8 @@ def _encoding(reader: _Reader, t, kind: str) -> str | None:
     bits = enc.get("sizeInBits")
     if kind == "float":
         scheme, bits = enc.get("encoding", "IEEE754_1985"), bits or "32"
-        found = {("MILSTD_1750A", "32"): "mil1750a32", ("IEEE754_1985", "32"): "ieee754_32", ("IEEE754", "32"): "ieee754_32"}.get((scheme, bits))
+        found = {("MILSTD_1750A", "32"): "mil1750a32", ("IEEE754_1985", "32"): "ieee754_32", ("IEEE754", "32"): "ieee754_32",
+                 ("IEEE754_1985", "64"): "ieee754_64", ("IEEE754", "64"): "ieee754_64"}.get((scheme, bits))
     else:
         scheme, bits = enc.get("encoding", "unsigned"), bits or "8"
         table = {("unsigned", "8"): "uint8", ("unsigned", "16"): "uint16", ("unsigned", "32"): "uint32",
@@ -299,7 +300,7 @@ def _encoding(reader: _Reader, t, kind: str) -> str | None:
         found = None
     if found is None:
         reader.problem(enc, f"unknown encoding for fcp: {scheme} of {bits} bits ({enc.get('byteOrder', 'big endian')}) "
-                            f"for a {kind} (fcp encodes mil1750a32, ieee754_32, uint8/16/32, int16/32, bool8, enum8, big endian)")
+                            f"for a {kind} (fcp encodes mil1750a32, ieee754_32, ieee754_64, uint8/16/32, int16/32, bool8, enum8, big endian)")
     return found
 
 

@@ -12,7 +12,6 @@ import csv
 import os
 import shutil
 import signal
-import sqlite3
 import subprocess
 import sys
 from pathlib import Path
@@ -471,11 +470,9 @@ def test_execute_refuses_unapproved_content_as_fcp_run_does(pass_csv, tmp_path):
     assert edited.exit_code == 1 and "not approved" in edited.output and "FCP-AC0600.yaml" in edited.output
 
 
-def test_execute_follows_tm_replayed_from_the_simulator_with_the_real_follower(tmp_path):
-    """The rehearsal an operator runs: fcp replay writes the simulated pass TM progressively
-    (accelerated), fcp execute follows the growing file through engine/live_tm.py (no stand-in),
-    releases the TCs and judges every verifier on the TM as it arrives."""
-    live = tmp_path / "live.csv"
+def replay_and_execute(tmp_path, live):
+    """fcp replay writing FCP-AC0600's simulated execution-phase TM to ``live`` (200x) while fcp
+    execute follows it with every Go given: (execute's result, replay's stderr)."""
     replay = subprocess.Popen([FCP, "replay", str(AC0600), "--param", "mode=out_of_plane", "--phase", "execution",
                                "--speed", "200", "--out", str(live)],
                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -490,6 +487,14 @@ def test_execute_follows_tm_replayed_from_the_simulator_with_the_real_follower(t
     finally:
         _, replay_err = replay.communicate(timeout=120)
     assert replay.returncode == 0, replay_err
+    return result, replay_err
+
+
+def test_execute_follows_tm_replayed_from_the_simulator_with_the_real_follower(tmp_path):
+    """The rehearsal an operator runs: fcp replay writes the simulated pass TM progressively
+    (accelerated), fcp execute follows the growing file through engine/live_tm.py (no stand-in),
+    releases the TCs and judges every verifier on the TM as it arrives."""
+    result, _ = replay_and_execute(tmp_path, tmp_path / "live.csv")
     assert result.returncode == 0, result.stdout + result.stderr
     assert "RELEASED ZAC20188 at OBT" in result.stdout
     log = events(tmp_path / "a.sqlite", 1)

@@ -388,25 +388,10 @@ def test_replay_writes_packets_that_execute_follows_live(tmp_path):
     its header date has come; fcp execute --tm-live live.bin follows the growing packet file and
     judges every verifier on it (the TC history and the acceptance reports travel as packets of
     their own, TC_HISTORY and TC_ACCEPTANCE)."""
-    import yaml
-
-    from .test_execute import FAST, GO_EVERYWHERE, events
+    from .test_execute import events, replay_and_execute
 
     live = tmp_path / "live.bin"
-    replay = subprocess.Popen([FCP, "replay", str(AC0600), "--param", "mode=out_of_plane", "--phase", "execution",
-                               "--speed", "200", "--out", str(live)],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    try:
-        (tmp_path / "answers.yaml").write_text(yaml.safe_dump([a for a in GO_EVERYWHERE if "ZAC2018" != a.get("confirm")],
-                                                              sort_keys=False), encoding="utf-8")
-        result = subprocess.run([FCP, "execute", "--allow-unapproved", str(AC0600), "--param", "mode=out_of_plane",
-                                 "--tm-live", str(live), *FAST, "--answers", str(tmp_path / "answers.yaml"),
-                                 "--operator", "J. Doe", "--out", str(tmp_path / "run"),
-                                 "--archive", str(tmp_path / "a.sqlite")],
-                                capture_output=True, text=True, timeout=300)
-    finally:
-        _, replay_err = replay.communicate(timeout=120)
-    assert replay.returncode == 0, replay_err
+    result, replay_err = replay_and_execute(tmp_path, live)
     assert "not replayed" not in replay_err  # the TC history and acceptance reports are packets too
     assert result.returncode == 0, result.stdout + result.stderr
     assert re.search(r"RELEASED ZAC20035 at OBT 1190\.000 s \(TC history TCH_RELEASED, \S*live\.bin:\d+\)", result.stdout)

@@ -29,7 +29,8 @@ DATA = Path(__file__).parent / "data"
 # matrices (FCP-AC0300)
 CASES = {"ac0600": ("FCP-AC0600", "out_of_plane"), "ac0040": ("FCP-AC0040", "gsp_60deg"),
          "ga0211": ("FCP-GA0211", "sc262_minus_y"), "ac0300": ("FCP-AC0300", "nominal_bol"),
-         "ac0220": ("FCP-AC0220", "six_attitudes")}  # free-length arrays without nb_segments
+         "ac0220": ("FCP-AC0220", "six_attitudes"),  # free-length arrays without nb_segments
+         "ga0501": ("FCP-GA0501", "nominal_orbit")}  # IEEE 754 doubles (t0)
 FCP = [sys.executable, "-m", "fcp"]
 
 
@@ -119,13 +120,18 @@ def test_pus_round_trip_gives_back_every_engineering_value(runs, tmp_path, key):
         for p in entry["parameters"]:
             got, sent, value = tc.values[p["name"]], p["value_sent"], p["value"]
             assert got == sent, p["name"]  # the value the spacecraft decodes is the stack's value_sent
-            assert tc.raw[p["name"]] == p["raw"]
             flat = lambda v: [x for y in v for x in flat(y)] if isinstance(v, list) else [v]  # noqa: E731
+            # the words sent are the stack's (its hex form: a 64-bit word has no exact JSON number)
+            assert flat(tc.raw[p["name"]]) == [int(h, 16) for h in flat(p["hex"])]
+            if p["encoding"] != "ieee754_64":
+                assert tc.raw[p["name"]] == p["raw"]
             for g, v in zip(flat(got), flat(value)):
                 if p["encoding"] == "mil1750a32":  # truncation on the 24-bit mantissa (seed 000 §5.2.4.9)
                     assert abs(g - v) <= 2.0**-22 * abs(v), p["name"]
                 elif p["encoding"] == "ieee754_32":  # rounding to single precision
                     assert abs(g - v) <= 2.0**-24 * abs(v), p["name"]
+                elif p["encoding"] == "ieee754_64":  # the double itself
+                    assert g == v, p["name"]
                 else:
                     assert g == v, p["name"]
     # the packets as bytes: primary header fields and CRC checked by hand
@@ -193,15 +199,18 @@ def test_pus_bad_files_give_one_clear_message(runs, rosetta, tmp_path):
 
 
 def test_pus_refuses_a_tc_the_database_cannot_encode(tmp_path):
-    """FCP-GA0501's t0 (TDB seconds, float) has no encoding in the Galileo TC database: no packet."""
+    """A TC parameter with no encoding in its TC database (here a copy of the Galileo mission whose
+    OBOC.set_sc_orbit t0 lost its encoding): the stack is computed, but no packet can carry it."""
+    mission = _galileo_without_t0_encoding(tmp_path)
     run = tmp_path / "ga0501"
-    assert fcp("dry-run", "FCP-GA0501", *case_params("FCP-GA0501", "nominal_orbit"), "--out", run).returncode == 0
+    done = fcp("dry-run", mission / "FCP-GA0501.yaml", *case_params("FCP-GA0501", "nominal_orbit"), "--out", run)
+    assert done.returncode == 0, done.stderr
     out = tmp_path / "ga.pus"
     result = fcp("export-stack", run, "--format", "pus", "--out", out)
     assert result.returncode == 1
     assert ("TC 1 GAOC0001 OBOC.set_sc_orbit: parameter 't0' has no encoding in the TC database (tc.yaml), so no "
             "PUS packet can carry it: declare its encoding (e.g. encoding: mil1750a32)") in result.stderr
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["ga0501"]  # nothing written, no temporary file left
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ga0501", "galileo-foc"]  # nothing written, no temporary file
 
 
 # -- Yamcs ------------------------------------------------------------------------------------------
@@ -461,13 +470,45 @@ def test_a_repeat_counter_must_be_an_integer_scalar(tmp_path):
             "rows: it must be a scalar of type integer" in str(caught.value))
 
 
-def test_decoding_a_parameter_without_encoding_is_a_message():
+def _galileo_without_t0_encoding(tmp_path) -> Path:
+    """A copy of the Galileo mission whose OBOC.set_sc_orbit t0 has no encoding."""
+    import shutil
+
+    mission = tmp_path / "galileo-foc"
+    shutil.copytree(REPO / "procedures" / "galileo-foc", mission)
+    tc = mission / "tc.yaml"
+    text = tc.read_text(encoding="utf-8")
+    line = "        encoding: ieee754_64  # representative: a date to the microsecond needs a double, not a single\n"
+    assert line in text
+    tc.write_text(text.replace(line, "", 1), encoding="utf-8")
+    return mission
+
+
+def test_decoding_a_parameter_without_encoding_is_a_message(tmp_path):
     from spacepackets.ecss.tc import PusTc
 
     from fcp.engine.errors import InvalidInput
 
-    galileo = load_mission(find_mission_folder("galileo-foc"))
+    galileo = load_mission(_galileo_without_t0_encoding(tmp_path))
     raw = bytes(PusTc(service=200, message_subtype=1, apid=640, app_data=bytes(8)).pack())
     with pytest.raises(InvalidInput, match=r"packets: packet 1 at byte 0: parameter 't0' has no encoding in the TC "
                                            r"database \(tc.yaml\): its words cannot be read"):
         decode_packets(raw, galileo)
+
+
+def test_ieee754_64_words_are_the_double_in_hex_and_not_a_json_number():
+    """A 64-bit word is beyond the integers a JSON number (an IEEE double, RFC 8785) carries
+    exactly: the stack gives it in hex, raw stays null; the value sent is the double itself."""
+    import struct
+
+    from fcp.engine import canonical
+    from fcp.engine.tc_encoding import encode
+
+    t0 = 4.7e8 + 0.123456
+    encoded = encode(t0, "ieee754_64")
+    assert encoded["raw"] is None and encoded["value"] == t0
+    assert encoded["hex"] == "0x" + struct.pack(">d", t0).hex().upper()
+    canonical.jcs({"hex": encoded["hex"], "raw": encoded["raw"]})  # the stack's form hashes (RFC 8785)
+    word = int(encoded["hex"], 16)
+    with pytest.raises(Exception, match="2\\^53"):  # the word itself could not be a JSON number
+        canonical.jcs({"raw": word})

@@ -126,7 +126,8 @@ def test_float_encodings_are_xtce_float_data_encodings(mission, scheme, tmp_path
             ss, t = _arg_type(root, name, p["name"])
             scalar, _ = _scalar(ss, t)
             enc = scalar.xpath("x:FloatDataEncoding", namespaces=NS)[0]
-            assert (enc.get("encoding"), enc.get("sizeInBits")) == (scheme, "32"), (name, p["name"])
+            bits = "64" if p["encoding"] == "ieee754_64" else "32"
+            assert (enc.get("encoding"), enc.get("sizeInBits")) == (scheme, bits), (name, p["name"])
             checked += 1
     assert checked > 10
 

@@ -20,6 +20,7 @@ commands:
         description: Reference time t0 of the elements, TDB seconds since J2000 (representative time scale)
         type: float
         unit: s
+        encoding: ieee754_64  # representative: a date to the microsecond needs a double, not a single
         range_source: representative (1999 .. 2050)
         min: 0
         max: 1.6e9
@@ -131,6 +132,7 @@ commands:
         description: Reference time t0 of the elements, TDB seconds since J2000 (representative time scale)
         type: float
         unit: s
+        encoding: ieee754_64  # representative: a date to the microsecond needs a double, not a single
         range_source: representative (1999 .. 2050)
         min: 0
         max: 1.6e9
@@ -242,6 +244,7 @@ commands:
         description: Reference time t0 of the elements, TDB seconds since J2000 (representative time scale)
         type: float
         unit: s
+        encoding: ieee754_64  # representative: a date to the microsecond needs a double, not a single
         range_source: representative (1999 .. 2050)
         min: 0
         max: 1.6e9
