@@ -369,6 +369,37 @@ class _FcpCodeGenerator(CodeGenerator):
     def visit_Mul(self, node, frame):
         (self._visit_matmul if is_matmul(node) else self._visit_mul)(node, frame)
 
+    def visit_Tuple(self, node, frame):
+        # m[:, 0] parses as m[(Slice, 0)]: Jinja would write "(:, 0)", which is no Python; a
+        # slice inside a tuple becomes slice(start, stop, step)
+        if not any(isinstance(item, nodes.Slice) for item in node.items):
+            return super().visit_Tuple(node, frame)
+        self.write("(")
+        for item in node.items:
+            if isinstance(item, nodes.Slice):
+                self.write("slice(")
+                for k, part in enumerate((item.start, item.stop, item.step)):
+                    if k:
+                        self.write(", ")
+                    if part is None:
+                        self.write("None")
+                    else:
+                        self.visit(part, frame)
+                self.write(")")
+            else:
+                self.visit(item, frame)
+            self.write(", ")
+        self.write(")")
+
+
+def _whole_index(argument):
+    """An index as Python takes it: database integers (table rows, axes) are stored as floats."""
+    if isinstance(argument, (float, np.floating)):
+        if float(argument) != int(argument):
+            raise IndexError(f"index {argument} is not an integer")
+        return int(argument)
+    return argument
+
 
 class _FcpSandbox(ImmutableSandboxedEnvironment):
     """Sandbox that reaches keys of namespaces and nothing of any object's attributes.
@@ -410,12 +441,9 @@ class _FcpSandbox(ImmutableSandboxedEnvironment):
             except KeyError:
                 return self.undefined(obj=obj, name=argument)
         if isinstance(obj, (list, tuple, np.ndarray, str)):
-            if isinstance(argument, (float, np.floating)):
-                # database integers (table rows, axes) are stored as floats
-                if float(argument) != int(argument):
-                    raise IndexError(f"index {argument} is not an integer")
-                argument = int(argument)
-            return obj[argument]
+            if isinstance(argument, tuple):  # m[i, j], m[:, 0]: lists are arrays in expressions
+                return np.asarray(obj)[tuple(_whole_index(a) for a in argument)]
+            return obj[_whole_index(argument)]
         raise SecurityError(f"indexing a {type(obj).__name__} is not available in fcp expressions")
 
     def call(__self, __context, __obj, *args, **kwargs):  # noqa: N805 - jinja's signature
@@ -696,6 +724,8 @@ class _Analyser:
 
     def visit_Getitem(self, node):
         base = self.visit(node.node)
+        if isinstance(node.arg, nodes.Tuple):
+            return self._multi_index(base, node.arg.items)
         if isinstance(node.arg, nodes.Slice):
             if base.kind != "number" or base.shape == ():
                 raise ExpressionProblem("slices apply to arrays only" + (", not to a scalar" if base.shape == () else ""))
@@ -730,6 +760,44 @@ class _Analyser:
             if not -base.shape[0] <= constant < base.shape[0]:
                 raise ExpressionProblem(f"index {constant} is out of range for an array of shape {shape_text(base.shape)}")
         return replace(base, shape=base.shape[1:])
+
+    def _multi_index(self, base: SType, items: list) -> SType:
+        """``m[i, j]``, ``m[:, 0]``, ``m[1:3, :]``: an index drops its dimension, a slice keeps it."""
+        if base.kind == "any":
+            for item in items:
+                if not isinstance(item, nodes.Slice):
+                    self.visit(item)
+            return ANY
+        if base.kind != "number" or base.shape == ():
+            raise ExpressionProblem(f"cannot index {base.describe()}" if base.kind != "number" else "cannot index a scalar")
+        if base.shape is not None and len(items) > len(base.shape):
+            raise ExpressionProblem(f"{len(items)} indices for an array of shape {shape_text(base.shape)}")
+        shape = []
+        for k, item in enumerate(items):
+            dim = base.shape[k] if base.shape is not None else None
+            if isinstance(item, nodes.Slice):
+                parts = [part for part in (item.start, item.stop, item.step) if part is not None]
+                for part in parts:
+                    self._check_index(self.visit(part))
+                shape.append(dim if not parts else None)  # ':' keeps the length, a cut does not say
+                continue
+            self._check_index(self.visit(item))
+            constant = item.value if isinstance(item, nodes.Const) else None
+            if isinstance(item, nodes.Neg) and isinstance(item.node, nodes.Const):  # Jinja parses -1 as Neg(1)
+                constant = -item.node.value if isinstance(item.node.value, int) else None
+            if isinstance(constant, int) and not isinstance(constant, bool) and dim is not None and not -dim <= constant < dim:
+                raise ExpressionProblem(f"index {constant} is out of range for dimension {k + 1} of an array of shape "
+                                        f"{shape_text(base.shape)}")
+        if base.shape is None:
+            return replace(base, shape=None)
+        return replace(base, shape=(*shape, *base.shape[len(items):]))
+
+    @staticmethod
+    def _check_index(index: SType) -> None:
+        if index.kind == "any":
+            return
+        if index.kind != "number" or index.shape != () or (index.unit is not None and not index.unit.is_dimensionless):
+            raise ExpressionProblem(f"an index must be a dimensionless integer, got {index.describe()}")
 
     def _member(self, base: SType, key: str) -> SType:
         if base.kind != "namespace":

@@ -319,6 +319,32 @@ def test_shapes_of_indexing():
     assert static_problem("params.mode[0]") == "cannot index a string"
 
 
+def test_shapes_of_indexing_with_several_indices_and_slices():
+    # m[i, j] and m[:, k] (a column of a matrix, e.g. one axis of an N x 3 TM window)
+    assert typed("params.matrix[1, 2]") == number(DIMENSIONLESS, ())
+    assert typed("params.matrix[:, 0]") == number(DIMENSIONLESS, (3,))
+    assert typed("params.matrix[0, :]") == number(DIMENSIONLESS, (3,))
+    assert typed("params.matrix[1:3, 0]") == number(DIMENSIONLESS, (None,))  # a cut's length is not worked out
+    assert typed("sc.rwa.sc_to_rw[-1, ::2]").shape == (None,)
+    assert static_problem("params.matrix[3, 0]") == "index 3 is out of range for dimension 1 of an array of shape (3, 3)"
+    assert static_problem("params.matrix[0, -4]") == "index -4 is out of range for dimension 2 of an array of shape (3, 3)"
+    assert static_problem("params.h[0, 1]") == "2 indices for an array of shape (3,)"
+    assert static_problem("params.matrix[:, params.duration]") == "an index must be a dimensionless integer, got scalar in s"
+    assert static_problem("params.duration[0, 1]") == "cannot index a scalar"
+    assert static_problem("params.mode[0, 1]") == "cannot index a string"
+
+
+def test_evaluation_of_several_indices_and_slices():
+    m = np.arange(12.0).reshape(3, 4)
+    np.testing.assert_array_equal(evaluate("params.m[:, 0]", m=m), [0.0, 4.0, 8.0])
+    assert evaluate("params.m[1, 2]", m=m) == 6.0
+    np.testing.assert_array_equal(evaluate("params.m[-1, ::2]", m=m), [8.0, 10.0])
+    np.testing.assert_array_equal(evaluate("params.m[0:2, 1:3]", m=m), [[1.0, 2.0], [5.0, 6.0]])
+    assert evaluate("params.m[1.0, 2]", m=m) == 6.0  # database integers stored as floats
+    np.testing.assert_array_equal(evaluate("[[1, 2], [3, 4]][:, 1]"), [2, 4])  # lists are arrays
+    assert "index 1.5 is not an integer" in evaluation_problem("params.m[1.5, 0]", m=m)
+
+
 def test_shapes_of_elementwise_operations_and_reductions():
     assert typed("params.h + 1") == number(NMS, (3,))
     assert typed("params.rate * 2").shape == (None,)
