@@ -244,10 +244,25 @@ phases:
         bias_3: steps.update.final_bias[2]
 
 plots:
+  # seed 003 Fig. 3: the signal against the excursion of the *estimated* attitude from the nominal
+  # one (2 asin of the X / Y part of conj(q_nominal) * q_estimated), not the commanded angle: the
+  # control error of the slew is in the estimated attitude, as in the fit of step earth_direction
   - id: signal_x
-    title: Signal strength during the slew about X
-    x: {value: deg(steps.slew_x.angles), label: Commanded rotation about X (deg)}
+    title: Signal strength during the slew about X, against the estimated excursion
+    x:
+      value: >-
+        deg(2 * asin(params.q_nominal[0] * tm.qx1 - tm.qx0 * params.q_nominal[1]
+        - (params.q_nominal[2] * tm.qx3 - params.q_nominal[3] * tm.qx2)))
+      label: Estimated rotation about X from the nominal attitude (deg)
     y: {value: tm.agc_x, label: Signal strength (dB)}
+  - id: signal_y
+    title: Signal strength during the slew about Y, against the estimated excursion
+    x:
+      value: >-
+        deg(2 * asin(params.q_nominal[0] * tm.qy2 - tm.qy0 * params.q_nominal[2]
+        - (params.q_nominal[3] * tm.qy1 - params.q_nominal[1] * tm.qy3)))
+      label: Estimated rotation about Y from the nominal attitude (deg)
+    y: {value: tm.agc_y, label: Signal strength (dB)}
 
 simulation:
   evaluation:
