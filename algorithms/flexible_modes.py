@@ -519,24 +519,23 @@ def _pencil_modes(y, f_tm):
     return sorted(modes, key=lambda m: -m.rms_rad_s)
 
 
-def _refine(y, f_tm, modes):
-    """Variable-projection least squares of (fn, xi) of ``modes`` on y = offset + sum of modes."""
-    if not modes:
-        return []
+def _refinement_problem(y, f_tm, modes):
+    """The bounded least squares that refines ``modes``: (residual(p), p0, lo, hi, scale), with
+    p = (fn, xi, fn, xi, ...) started from the matrix pencil's modes."""
     t = np.arange(y.size) / f_tm
-
-    def basis(p):
-        return _damped_basis(p, t)
-
-    def residual(p):
-        return _projection_residual(p, t, y)
-
     p0 = np.array([[m.frequency_hz, min(max(m.damping_ratio, -0.2), 0.5)] for m in modes]).ravel()
     lo = np.tile([1e-6, -0.3], len(modes))
     hi = np.tile([f_tm / 2.0, 0.9], len(modes))
     scale = np.tile([1e-3, 1e-3], len(modes))
-    p = _bounded_least_squares(residual, p0, lo, hi, scale)
-    b = basis(p)
+    return (lambda p: _projection_residual(p, t, y)), p0, lo, hi, scale
+
+
+def _refine(y, f_tm, modes):
+    """Variable-projection least squares of (fn, xi) of ``modes`` on y = offset + sum of modes."""
+    if not modes:
+        return []
+    p = _bounded_least_squares(*_refinement_problem(y, f_tm, modes))
+    b = _damped_basis(p, np.arange(y.size) / f_tm)
     coef = np.linalg.lstsq(b, y, rcond=None)[0]
     out = []
     for k, (fn, xi) in enumerate(p.reshape(-1, 2)):

@@ -285,10 +285,16 @@ def added_count_arguments(params) -> dict[str, str]:
     return {get(p, "name"): f"{get(p, 'name')}_count" for p in params if None in tuple(get(p, "shape") or ())}
 
 
+def count_argument_description(array: str) -> str:
+    """The description of the count argument the export adds before ``array``: fcp import-mdb
+    knows these arguments by it when the side file is missing."""
+    return f"Number of elements of {array} (added by fcp: XTCE arrays need a length)"
+
+
 def _arguments(pymdb, command: str, params: list) -> tuple[list, list, dict]:
     """(pymdb arguments, names of the count arguments fcp added, side data per parameter)."""
     names = {p["name"] for p in params}
-    has_count = any(p["name"] == COUNT_ARGUMENT and p["type"] == "integer" and not p.get("shape") for p in params)
+    counts = added_count_arguments(params)
     arguments, synthesized, side = [], [], {}
     for p in params:
         # fcp-only facts of an argument: where its range comes from, whether it counts the
@@ -304,15 +310,15 @@ def _arguments(pymdb, command: str, params: list) -> tuple[list, list, dict]:
                        pymdb.BooleanDataType: pymdb.BooleanArgument, pymdb.EnumeratedDataType: pymdb.EnumeratedArgument}[cls]
             arguments.append(arg_cls(p["name"], **{k: v for k, v in kwargs.items() if v is not None or k == "encoding"}, **description))
             continue
-        if None in shape and not has_count:
-            count = f"{p['name']}_count"
+        if p["name"] in counts:
+            count = counts[p["name"]]
             if count in names:
                 raise InvalidInput(Problem(f"tc.yaml {command}", None, None,
                                            f"parameter {p['name']}: a free dimension needs a count argument and {count} is taken"))
             arguments.append(pymdb.IntegerArgument(count, signed=False, bits=16, encoding=pymdb.uint16_t,
-                                                   short_description=f"Number of elements of {p['name']} (added by fcp: XTCE arrays need a length)"))
+                                                   short_description=count_argument_description(p["name"])))
             synthesized.append(count)
-        length_ref = pymdb.ArgumentValue(COUNT_ARGUMENT if has_count else f"{p['name']}_count")
+        length_ref = pymdb.ArgumentValue(counts.get(p["name"], COUNT_ARGUMENT))
         element = cls(**{k: v for k, v in kwargs.items() if v is not None or k == "encoding"})
         for dim in reversed(shape[1:]):
             element = pymdb.ArrayDataType(element, length=dim if dim is not None else length_ref)

@@ -24,7 +24,7 @@ from pathlib import Path
 import yaml
 
 from .errors import InvalidInput, Problem
-from .xtce_export import SIDE_FORMAT, side_path
+from .xtce_export import SIDE_FORMAT, count_argument_description, side_path
 
 MAX_XTCE_BYTES = 64 * 1024 * 1024
 SCALAR_TYPES = {"Float": "float", "Integer": "integer", "Boolean": "boolean", "Enumerated": "enum", "String": "string"}
@@ -479,8 +479,7 @@ def _read_commands(reader: _Reader, side: dict, tm: dict, origin: str, notes: li
         names = {p["name"] for p in params if p is not None}
         added |= {p["name"] for p in params if p is not None and p["name"].endswith("_count")
                   and p["name"][: -len("_count")] in names
-                  and p.get("description") == f"Number of elements of {p['name'][: -len('_count')]} "
-                                               "(added by fcp: XTCE arrays need a length)"}
+                  and p.get("description") == count_argument_description(p["name"][: -len("_count")])}
         side_params = extra.get("parameters", {})
         c["parameters"] = []
         for p in params:

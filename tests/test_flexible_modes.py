@@ -555,14 +555,7 @@ def test_bounded_least_squares_reaches_scipys_optimum(mode, seed):
     rate = _window(mode, None, seed)
     y = rate / np.std(rate)
     start = fm._significant(fm._pencil_modes(y, F_TM))[:fm._MAX_REFINED_MODES]
-    t = np.arange(y.size) / F_TM
-
-    def residual(p):
-        return fm._projection_residual(p, t, y)
-
-    p0 = np.array([[m.frequency_hz, min(max(m.damping_ratio, -0.2), 0.5)] for m in start]).ravel()
-    lo, hi = np.tile([1e-6, -0.3], len(start)), np.tile([F_TM / 2.0, 0.9], len(start))
-    scale = np.tile([1e-3, 1e-3], len(start))
+    residual, p0, lo, hi, scale = fm._refinement_problem(y, F_TM, start)
     ours = fm._bounded_least_squares(residual, p0, lo, hi, scale)
     theirs = optimize.least_squares(residual, p0, bounds=(lo, hi), x_scale=scale,
                                     xtol=1e-12, ftol=1e-12, gtol=1e-12).x

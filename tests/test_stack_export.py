@@ -429,10 +429,8 @@ def test_altered_stack_and_existing_output_are_refused(runs, tmp_path):
 
 def test_a_changed_tc_database_is_refused_for_pus(runs, tmp_path):
     """A stack routed to another APID than the database now says is never packed silently."""
-    mission = tmp_path / "procedures" / "rosetta"
-    shutil.copytree(REPO / "procedures" / "rosetta", mission)
+    mission = _mission_copy(tmp_path / "procedures", "rosetta", "apid: 769\n", "apid: 770\n")
     tc = mission / "tc.yaml"
-    tc.write_text(tc.read_text(encoding="utf-8").replace("apid: 769\n", "apid: 770\n"), encoding="utf-8")
     run = tmp_path / "run"
     assert fcp("dry-run", mission / "FCP-AC0600.yaml", *case_params("FCP-AC0600", "out_of_plane"), "--phase", "preparation",
                "--out", run).returncode == 0
@@ -454,14 +452,21 @@ def test_acknowledgement_flags_follow_the_verifier_stages():
     assert ack_flags(["start", "progress", "completion"]) == 0b1111
 
 
-def test_a_repeat_counter_must_be_an_integer_scalar(tmp_path):
-    mission = tmp_path / "rosetta"
-    shutil.copytree(REPO / "procedures" / "rosetta", mission)
-    tc = mission / "tc.yaml"
+def _mission_copy(tmp_path, mission: str, old: str, new: str) -> Path:
+    """A copy of procedures/<mission> in tmp_path whose tc.yaml has its first ``old`` replaced by ``new``."""
+    folder = tmp_path / mission
+    shutil.copytree(REPO / "procedures" / mission, folder)
+    tc = folder / "tc.yaml"
     text = tc.read_text(encoding="utf-8")
+    assert old in text
+    tc.write_text(text.replace(old, new, 1), encoding="utf-8")
+    return folder
+
+
+def test_a_repeat_counter_must_be_an_integer_scalar(tmp_path):
     marker = "      - name: tc_date\n        description: Sending date of the TC, per segment (OBT, s)\n"
-    assert marker in text
-    tc.write_text(text.replace(marker, marker + "        repeat_counter: true\n", 1), encoding="utf-8")
+    mission = _mission_copy(tmp_path, "rosetta", marker, marker + "        repeat_counter: true\n")
+    tc = mission / "tc.yaml"
     from fcp.engine.errors import InvalidInput
 
     with pytest.raises(InvalidInput) as caught:
@@ -472,16 +477,8 @@ def test_a_repeat_counter_must_be_an_integer_scalar(tmp_path):
 
 def _galileo_without_t0_encoding(tmp_path) -> Path:
     """A copy of the Galileo mission whose OBOC.set_sc_orbit t0 has no encoding."""
-    import shutil
-
-    mission = tmp_path / "galileo-foc"
-    shutil.copytree(REPO / "procedures" / "galileo-foc", mission)
-    tc = mission / "tc.yaml"
-    text = tc.read_text(encoding="utf-8")
     line = "        encoding: ieee754_64  # representative: a date to the microsecond needs a double, not a single\n"
-    assert line in text
-    tc.write_text(text.replace(line, "", 1), encoding="utf-8")
-    return mission
+    return _mission_copy(tmp_path, "galileo-foc", line, "")
 
 
 def test_decoding_a_parameter_without_encoding_is_a_message(tmp_path):
