@@ -1,6 +1,6 @@
 """Cramér–Rao lower bounds of the estimators of fcp (the reference of the sensitivity campaigns).
 
-A campaign (``fcp campaign``, engine/campaign.py) compares the spread of an estimator over many
+A campaign (``fcp campaign``, engine/campaign/design.py) compares the spread of an estimator over many
 simulated runs with the smallest spread any unbiased estimator can reach on the same data: the
 Cramér–Rao lower bound (CRLB), the inverse of the Fisher information.  Here: one damped sinusoid
 in white Gaussian noise, the model behind the FCP-AC0600 estimators of the solar array flexible

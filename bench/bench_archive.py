@@ -29,8 +29,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from fcp.engine.archive import RunArchive  # noqa: E402
-from fcp.engine.commands import show_history  # noqa: E402
+from fcp.run.archive import RunArchive  # noqa: E402
+from fcp.cli.commands import show_history  # noqa: E402
 
 RUNS = 10_000
 PROCEDURES = 7  # runs spread over this many procedure ids, so that --procedure filters

@@ -24,10 +24,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_tm import write_tm  # noqa: E402
 
-from fcp.engine.live_tm import LiveTm  # noqa: E402
-from fcp.engine.mission import load_mission  # noqa: E402
-from fcp.engine.resources import data_dir  # noqa: E402
-from fcp.engine.telemetry import read_tm_csv  # noqa: E402
+from fcp.tm.live_tm import LiveTm  # noqa: E402
+from fcp.language.mission import load_mission  # noqa: E402
+from fcp.resources import data_dir  # noqa: E402
+from fcp.tm.csv_reader import read_tm_csv  # noqa: E402
 
 
 def follow(data: bytes, path: Path, definitions, polls: int, query: bool) -> tuple[float, object]:

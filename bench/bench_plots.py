@@ -1,7 +1,7 @@
 """Plots of long series: the min/max envelope per pixel column vs plotting every sample.
 
 Run: ``.venv/bin/python bench/bench_plots.py``.  Renders, with the run folder's own plot function
-(fcp.engine.artefacts._plot, Agg, PNG), a year at 60 s (525,600 samples) as one line and as the
+(fcp.run.artefacts._plot, Agg, PNG), a year at 60 s (525,600 samples) as one line and as the
 six lines of the FCP-AC0172 distances plot, once from the envelope (what fcp does) and once from
 the raw series (the baseline), best of a few runs each, after checking that the envelope keeps
 the extremes of every line.  Goal: the year plots in well under a second.
@@ -17,8 +17,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-import fcp.engine.decimation as decimation  # noqa: E402
-from fcp.engine.artefacts import _plot  # noqa: E402
+import fcp.tm.decimation as decimation  # noqa: E402
+from fcp.run.artefacts import _plot  # noqa: E402
 
 YEAR_AT_60_S = 525_600
 

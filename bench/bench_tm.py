@@ -7,7 +7,7 @@ It writes, in a temporary folder, 1 h and 24 h of FCP-AC0600 TM at 8 Hz (the IMP
 momenta, AOCMS_PHASE, RCS_ORB_STATUS) with the wheel off-loading 10 s after the start, as a
 recorded pass followed by hours of NM, then prints:
 
-* the reader (fcp.engine.telemetry.read_tm_csv) vs ``pyarrow.csv.read_csv`` (one thread, and
+* the reader (fcp.tm.telemetry.read_tm_csv) vs ``pyarrow.csv.read_csv`` (one thread, and
   its default of several) on the 24 h file dated in OBT, then the same file dated in UTC: CPU
   time, medians of calls in turn, after checking that both read the same numbers; goal: <= 2x.
   The reader without pyarrow (its numpy paths, as where pyarrow is not installed) for reference;
@@ -31,9 +31,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from fcp.algorithms import gyro_simulator  # noqa: E402
-from fcp.engine.mission import load_mission  # noqa: E402
-from fcp.engine.telemetry import read_tm_csv  # noqa: E402
-from fcp.engine.resources import data_dir  # noqa: E402
+from fcp.language.mission import load_mission  # noqa: E402
+from fcp.tm.csv_reader import read_tm_csv  # noqa: E402
+from fcp.resources import data_dir  # noqa: E402
 
 F_TM_HZ = 8.0
 T_WOL_OBT_S = 100_000.0
@@ -70,7 +70,7 @@ def write_tm(path: Path, hours: float) -> Path:
 
 def _stacked_tc_ids() -> list[str]:
     """TC identifiers of FCP-AC0600's TC steps, in stack order."""
-    from fcp.engine.procedure import load_procedure
+    from fcp.language.procedure import load_procedure
 
     procedure = load_procedure(data_dir("procedures") / "rosetta" / "FCP-AC0600.yaml")
     return [procedure.mission.commands[step.id].id for step in procedure.steps if step.kind == "tc"]
@@ -90,7 +90,7 @@ def median_cpu(functions: dict, repeats: int = REPEATS) -> dict[str, float]:
 
 def utc_copy(path: Path) -> Path:
     """The same TM dated in UTC (``YYYY-MM-DDTHH:MM:SS.ffffffZ``, 8 Hz across many minutes)."""
-    from fcp.engine.timebase import format_utc
+    from fcp.language.timebase import format_utc
 
     out = path.with_name(path.stem + "_utc.csv")
     with open(path, encoding="utf-8") as source, open(out, "w", encoding="utf-8", newline="") as target:
@@ -110,7 +110,7 @@ def reader_vs_pyarrow(path: Path) -> None:
     except ImportError:
         print("reader vs pyarrow.csv: skipped (pip install pyarrow to compare)")
         return
-    import fcp.engine.telemetry as telemetry
+    import fcp.tm.csv_reader as telemetry
 
     definitions = load_mission(data_dir("procedures") / "rosetta").tm
     one_thread = pcsv.ReadOptions(use_threads=False)

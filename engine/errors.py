@@ -94,7 +94,7 @@ class ArchiveError(FcpError):
 
 
 class Interrupted(BaseException):
-    """SIGINT or SIGTERM during a run (engine/interrupts.py). A BaseException, like
+    """SIGINT or SIGTERM during a run (engine/run/interrupts.py). A BaseException, like
     KeyboardInterrupt, so that no ``except Exception`` on the way out swallows it."""
 
     def __init__(self, signum: int):

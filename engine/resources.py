@@ -1,19 +1,21 @@
 """Where fcp finds its data folders: procedures/, templates/ and schemas/.
 
-They sit beside the engine folder both in a source checkout (the repository's top-level folders)
-and in an installed wheel (``fcp/procedures`` beside ``fcp/engine``; see the package-dir mapping
-in pyproject.toml).
+Installed from a wheel they sit inside the package (``fcp/procedures`` beside this file); in a
+source checkout, editable or not, they are the repository's top-level folders, beside engine/
+(the folder that is the package ``fcp``; see the package-dir mapping in pyproject.toml).
+This module imports nothing of fcp.
 """
 from __future__ import annotations
 
 from pathlib import Path
 
-_ROOT = Path(__file__).resolve().parent.parent
+_PACKAGE = Path(__file__).resolve().parent
 
 
 def data_dir(name: str) -> Path:
     """Folder ``name`` (``"procedures"``, ``"templates"`` or ``"schemas"``)."""
-    return _ROOT / name
+    inside = _PACKAGE / name
+    return inside if inside.is_dir() else _PACKAGE.parent / name
 
 
 def schema_path(name: str) -> Path:

@@ -8,8 +8,8 @@ import pytest
 from click.testing import CliRunner
 
 from fcp.algorithms import gyro_simulator
-from fcp.engine.cli import cli
-from fcp.engine.telemetry import write_tm_csv
+from fcp.cli.app import cli
+from fcp.tm.telemetry import write_tm_csv
 
 REPO = Path(__file__).resolve().parents[1]
 AC0600 = REPO / "procedures" / "rosetta" / "FCP-AC0600.yaml"

@@ -26,7 +26,7 @@ def test_simulated_modes_lie_off_the_dft_grid(mode):
 def reports(tmp_path_factory):
     from click.testing import CliRunner
 
-    from fcp.engine.cli import cli
+    from fcp.cli.app import cli
 
     out = {}
     for mode in MODE_ROWS:

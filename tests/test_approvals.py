@@ -13,10 +13,10 @@ import sqlite3
 
 import pytest
 
-from fcp.engine.approvals import content_manifest, require_approval
-from fcp.engine.archive import RunArchive
-from fcp.engine.errors import InvalidInput
-from fcp.engine.procedure import load_procedure
+from fcp.run.approvals import content_manifest, require_approval
+from fcp.run.archive import RunArchive
+from fcp.errors import InvalidInput
+from fcp.language.procedure import load_procedure
 
 from .conftest import REPO
 
@@ -223,7 +223,7 @@ def _assert_follows_the_schema(report: dict) -> None:
     import jsonschema
     from referencing import Registry, Resource
 
-    from fcp.engine.resources import schema_path
+    from fcp.resources import schema_path
 
     schemas = {name: json.loads(schema_path(name).read_text()) for name in ("tc_stack", "report")}
     registry = Registry().with_resources(

@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fcp.engine import archive as archive_module
-from fcp.engine.archive import ROW_LIMIT, SCHEMA_VERSION, RunArchive, default_archive_path
-from fcp.engine.errors import ArchiveError
+from fcp.run import archive as archive_module
+from fcp.run.archive import ROW_LIMIT, SCHEMA_VERSION, RunArchive, default_archive_path
+from fcp.errors import ArchiveError
 
 from .conftest import AC0600, REPO
 
@@ -58,7 +58,7 @@ def test_archive_of_fcp_0_1_0_is_migrated_and_read(invoke, v0):
 
 @pytest.mark.parametrize("fixture, runs", [(V0, [3, 2, 1]), (V1, [2, 1])])
 def test_archives_of_schema_0_and_1_are_migrated_to_approvals(invoke, tmp_path, fixture, runs):
-    """Schema 2 adds the approvals (engine/approvals.py): the runs archived before have none
+    """Schema 2 adds the approvals (engine/run/approvals.py): the runs archived before have none
     recorded, the archive takes approvals and approved runs at once."""
     path = tmp_path / fixture.name
     shutil.copy(fixture, path)
@@ -81,8 +81,8 @@ def test_archives_of_schema_0_and_1_are_migrated_to_approvals(invoke, tmp_path, 
     assert invoke("approve", AC0600, "--by", "J. Doe", "--archive", path).exit_code == 0
     assert invoke("dry-run", AC0600, "--param", "mode=in_plane", "--out", tmp_path / "dry").exit_code == 0
     report = json.loads((tmp_path / "dry" / "report.json").read_text())
-    from fcp.engine.approvals import require_approval
-    from fcp.engine.procedure import load_procedure
+    from fcp.run.approvals import require_approval
+    from fcp.language.procedure import load_procedure
 
     report["approval"] = require_approval(load_procedure(AC0600), path, False)
     run_id = RunArchive(path).record(report, None, "2026-01-01T00:00:00Z", "2026-01-01T00:00:01Z")
@@ -194,7 +194,7 @@ def test_readme_recipe_recomputes_the_stored_stack_hash(invoke, tmp_path, monkey
 
 def test_stack_hash_form_is_rfc_8785():
     """The example of RFC 8785 §3.2.2 (numbers in ES6 form, keys sorted, no whitespace)."""
-    from fcp.engine import canonical
+    from fcp.run import canonical
 
     value = {"numbers": [333333333.33333329, 1e30, 4.50, 2e-3, 0.000000000000000000000000001],
              "string": "\u20ac$\u000f\nA'B\"\\\\\"/", "literals": [None, True, False]}

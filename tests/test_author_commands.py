@@ -5,8 +5,8 @@ import inspect
 
 import pytest
 
-from fcp.engine.cli import cli
-from fcp.engine.registry import SIMULATORS
+from fcp.cli.app import cli
+from fcp.language.registry import SIMULATORS
 
 from .conftest import REPO
 

@@ -1,4 +1,4 @@
-"""fcp campaign (engine/campaign.py, engine/campaign_dask.py): the FCP-AC0600 CRLB campaign in
+"""fcp campaign (engine/campaign/design.py, engine/campaign/cluster.py): the FCP-AC0600 CRLB campaign in
 small, reproducibility of a sample alone, an existing Dask cluster, a failing sample, the spec's
 errors at file:line:col, the progress bar on a real terminal and Ctrl-C."""
 from __future__ import annotations
@@ -13,8 +13,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from fcp.engine import campaign as campaigns
-from fcp.engine.errors import InvalidInput
+from fcp.campaign import design as campaigns
+from fcp.errors import InvalidInput
 
 from .conftest import REPO
 
@@ -40,7 +40,7 @@ def fcp(*args, cwd=None, env=None):
 @pytest.fixture(scope="module")
 def small_run(tmp_path_factory):
     """The small campaign in this process (synchronous), through the command's own function."""
-    from fcp.engine.campaign_dask import run_campaign_command
+    from fcp.campaign.cluster import run_campaign_command
 
     folder = tmp_path_factory.mktemp("campaign")
     spec = small_spec(folder, grid={"noise": [2.0e-6, 1.0e-5], "amplitude": [5.0e-5], "offset_bins": [0.0, 0.5]})
@@ -117,7 +117,7 @@ def test_an_unreachable_scheduler_is_one_message(tmp_path):
 
 
 def test_a_failing_sample_is_reported_with_its_seed_and_the_others_kept(tmp_path):
-    from fcp.engine.campaign_dask import run_campaign_command
+    from fcp.campaign.cluster import run_campaign_command
 
     spec = small_spec(tmp_path, repeats=1)
     data = yaml.safe_load(spec.read_text(encoding="utf-8"))
@@ -210,7 +210,7 @@ def test_the_shipped_campaign_validates():
 
 def test_other_commands_do_not_import_dask():
     probe = ("import sys; sys.argv = ['fcp', 'validate', 'procedures/rosetta/FCP-AC0600.yaml']\n"
-             "from fcp.engine.cli import main\ntry:\n    main()\nexcept SystemExit:\n    pass\n"
+             "from fcp.cli.app import main\ntry:\n    main()\nexcept SystemExit:\n    pass\n"
              "print(sorted(m for m in sys.modules if m.split('.')[0] in ('dask', 'distributed')))")
     done = subprocess.run([sys.executable, "-c", probe], cwd=REPO, capture_output=True, text=True)
     assert done.stdout.splitlines()[-1] == "[]"
@@ -311,7 +311,7 @@ def test_table_13_4_2_campaign_reproduces_the_seeds_trends(tmp_path):
     """The shipped inertia campaign, 3 samples per run instead of 20: the direction of each trend of
     Table 13.4-2 that the slew simulator models (errors of the FCP-AC0044 estimate against the
     simulated truth)."""
-    from fcp.engine.campaign_dask import run_campaign_command
+    from fcp.campaign.cluster import run_campaign_command
 
     spec = yaml.safe_load(INERTIA_SPEC.read_text(encoding="utf-8"))
     spec["repeats"] = 3

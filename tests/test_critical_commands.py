@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from fcp.engine.errors import InvalidInput
-from fcp.engine.mission import load_mission
+from fcp.errors import InvalidInput
+from fcp.language.mission import load_mission
 
 from .conftest import AC0600, REPO, pass_tm
 

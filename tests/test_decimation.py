@@ -1,4 +1,4 @@
-"""Plot decimation (engine/decimation.py): the min/max envelope keeps what the picture shows."""
+"""Plot decimation (engine/tm/decimation.py): the min/max envelope keeps what the picture shows."""
 from __future__ import annotations
 
 import numpy as np
@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fcp.engine.decimation import decimate_line, envelope_indices
+from fcp.tm.decimation import decimate_line, envelope_indices
 
 BUCKETS = 50
 
@@ -91,7 +91,7 @@ def test_xlim_puts_the_intervals_on_the_visible_range():
 
 
 def test_a_year_at_60_s_is_plotted_from_its_envelope(tmp_path):
-    from fcp.engine.artefacts import _plot
+    from fcp.run.artefacts import _plot
 
     x = np.arange(525_600) * 60.0
     y = np.column_stack([np.sin(x / 86400.0), np.cos(x / 3.15e7)])

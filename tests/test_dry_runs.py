@@ -1,7 +1,7 @@
 """Every procedure dry-runs on simulated TM, and its TC stack matches the reviewed golden file.
 
 The cases are tests/dry_run_cases.yaml; the comparison is the one ``fcp test`` does for any
-procedures folder (fcp.engine.testing), so fcp's own suite and a mission's CI judge alike.
+procedures folder (fcp.run.testing), so fcp's own suite and a mission's CI judge alike.
 Regenerate after a reviewed change with ``FCP_UPDATE_GOLDEN=1 python -m pytest tests/test_dry_runs.py``
 (or ``fcp test tests/dry_run_cases.yaml --update``)."""
 from __future__ import annotations
@@ -10,9 +10,9 @@ import os
 
 import pytest
 
-from fcp.engine.commands import find_procedures
-from fcp.engine.procedure import load_procedure
-from fcp.engine.testing import find_procedure, load_cases, run_case
+from fcp.language.procedure_files import find_procedures
+from fcp.language.procedure import load_procedure
+from fcp.run.testing import find_procedure, load_cases, run_case
 
 from .conftest import REPO
 

@@ -20,8 +20,8 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
-from fcp.engine.archive import RunArchive
-from fcp.engine.cli import cli
+from fcp.run.archive import RunArchive
+from fcp.cli.app import cli
 
 from .conftest import AC0600, H_RW_INIT, write_channels
 
@@ -217,7 +217,7 @@ def test_no_go_of_the_flight_director_stops_the_execution(pass_csv, tmp_path):
     import jsonschema
     from referencing import Registry, Resource
 
-    from fcp.engine.resources import schema_path
+    from fcp.resources import schema_path
 
     report = json.loads((tmp_path / "run" / "report.json").read_text())
     schemas = {name: json.loads(schema_path(name).read_text()) for name in ("tc_stack", "report")}
@@ -395,10 +395,11 @@ def test_hold_then_a_failed_acceptance_asks_retry_then_continue(pass_csv, tmp_pa
 
 
 class _GrowingTm:
-    """A stand-in for the live follower (engine/live_tm.py): each poll shows 10 more rows of the file (1.25 s of 8 Hz TM)."""
+    """A stand-in for the live follower (engine/tm/live_tm.py): each poll shows 10 more rows of the file (1.25 s of 8 Hz TM)."""
 
     def __init__(self, path, definitions, display=None):
-        from fcp.engine.telemetry import Telemetry, parse_tm_csv
+        from fcp.tm.telemetry import Telemetry
+        from fcp.tm.csv_reader import parse_tm_csv
 
         self.header, *self.rows = Path(path).read_text().rstrip("\n").split("\n")
         self.k, self.definitions, self.name = 0, definitions, display or str(path)
@@ -411,7 +412,8 @@ class _GrowingTm:
 
 
 def test_live_tm_steps_and_verifiers_wait_for_the_tm(pass_csv, tmp_path, monkeypatch):
-    from fcp.engine import execution, tm_source
+    from fcp.operations import execution
+    from fcp.tm import tm_source
 
     monkeypatch.setattr(execution, "POLL_S", 0.01)
     monkeypatch.setattr(execution, "live_source",
@@ -431,9 +433,11 @@ def test_live_tm_steps_and_verifiers_wait_for_the_tm(pass_csv, tmp_path, monkeyp
 
 
 def test_a_window_the_tm_has_not_reached_is_pending_live_and_unverified_recorded(pass_csv):
-    from fcp.engine.mission import load_mission
-    from fcp.engine.telemetry import Telemetry, parse_tm_csv
-    from fcp.engine.timebase import OBT, TimePoint
+    from fcp.language.mission import load_mission
+    from fcp.tm.telemetry import Telemetry
+    from fcp.tm.csv_reader import parse_tm_csv
+    from fcp.language.timebase import OBT, TimePoint
+    from fcp.operations.verifiers import judge
 
     mission = load_mission(AC0600.parent.resolve())
     verifier = mission.commands["WOL_MGR.switch_on"].verifiers["execution"]
@@ -441,17 +445,17 @@ def test_a_window_the_tm_has_not_reached_is_pending_live_and_unverified_recorded
     release = TimePoint(1193.0, OBT)
     early = [r for r in rows if float(r.split(",")[0]) < 1199.0]  # before the WOL entry (1200 s)
     tm = Telemetry([parse_tm_csv("\n".join([header, *early]) + "\n", mission.tm, "head.csv")])
-    assert verifier.judge(tm, release, final=False)["outcome"] == "pending"
-    unverified = verifier.judge(tm, release, final=True)
+    assert judge(verifier, tm, release, final=False)["outcome"] == "pending"
+    unverified = judge(verifier, tm, release, final=True)
     assert unverified["outcome"] == "unverified"
     assert unverified["note"] == "the TM ends at OBT 1198.875 s, before the window closes at OBT 1253.000 s"
     whole = Telemetry([parse_tm_csv("\n".join([header, *rows]) + "\n", mission.tm, "pass.csv")])
-    passed = verifier.judge(whole, release, final=False)
+    passed = judge(verifier, whole, release, final=False)
     assert passed["outcome"] == "passed" and passed["seen"]["seconds"] == 1200.0
 
 
 def test_execute_refuses_unapproved_content_as_fcp_run_does(pass_csv, tmp_path):
-    """The approval gate of fcp run (engine/approvals.py) holds for fcp execute: an unapproved or
+    """The approval gate of fcp run (engine/run/approvals.py) holds for fcp execute: an unapproved or
     edited procedure is refused before anything is shown; once approved, the execution starts."""
     folder = tmp_path / "rosetta"
     shutil.copytree(AC0600.parent, folder)
@@ -492,7 +496,7 @@ def replay_and_execute(tmp_path, live):
 
 def test_execute_follows_tm_replayed_from_the_simulator_with_the_real_follower(tmp_path):
     """The rehearsal an operator runs: fcp replay writes the simulated pass TM progressively
-    (accelerated), fcp execute follows the growing file through engine/live_tm.py (no stand-in),
+    (accelerated), fcp execute follows the growing file through engine/tm/live_tm.py (no stand-in),
     releases the TCs and judges every verifier on the TM as it arrives."""
     result, _ = replay_and_execute(tmp_path, tmp_path / "live.csv")
     assert result.returncode == 0, result.stdout + result.stderr

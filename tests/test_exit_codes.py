@@ -8,7 +8,7 @@ import shutil
 
 import pytest
 
-from fcp.engine.cli import EXIT_CODES_EPILOG
+from fcp.cli.app import EXIT_CODES_EPILOG
 
 from .conftest import AC0600, REPO
 

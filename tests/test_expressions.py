@@ -1,4 +1,4 @@
-"""The expression sandbox (engine/expressions.py): native values at run time, nothing of Python
+"""The expression sandbox (engine/language/expressions.py): native values at run time, nothing of Python
 reachable, and the static rules of units and shapes ``fcp validate`` relies on."""
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from fcp.engine.expressions import (BOOL, RUNTIME_HELPERS, STRING, Compiled, EvaluationError, ExpressionProblem,
+from fcp.language.expressions import (BOOL, RUNTIME_HELPERS, STRING, Compiled, EvaluationError, ExpressionProblem,
                                 Namespace, Scope, SType, analyse, number)
-from fcp.engine.units import DEG, DIMENSIONLESS, RAD, SECOND, Unit
+from fcp.language.units import DEG, DIMENSIONLESS, RAD, SECOND, Unit
 
 NMS = Unit.parse("N.m.s")
 HELPERS = ", ".join(sorted(RUNTIME_HELPERS))  # listed in messages about names and calls

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from click.testing import CliRunner
 
-from fcp.engine.cli import cli
+from fcp.cli.app import cli
 from tests.test_validate import check, mutate, procedure_text, write
 
 H_REF = "        h_rw_ref: tm.h_rw_init + steps.dh.delta_h_rw\n"

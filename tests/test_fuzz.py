@@ -25,13 +25,15 @@ from click.testing import CliRunner
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
-from fcp.engine.cli import cli
-from fcp.engine.errors import InvalidInput, Problem, TelemetryError
-from fcp.engine.expressions import Compiled
-from fcp.engine.mission import load_mission
-from fcp.engine.procedure import Procedure, load_procedure
-from fcp.engine.telemetry import Telemetry, TmFile, read_tm_csv
-from fcp.engine.timebase import OBT, UTC, TimePoint
+from fcp.cli.app import cli
+from fcp.errors import InvalidInput, Problem, TelemetryError
+from fcp.language.expressions import Compiled
+from fcp.language.mission import load_mission
+from fcp.language.procedure import Procedure, load_procedure
+from fcp.tm.telemetry import Telemetry
+from fcp.tm.tm_file import TmFile
+from fcp.tm.csv_reader import read_tm_csv
+from fcp.language.timebase import OBT, UTC, TimePoint
 
 REPO = Path(__file__).resolve().parents[1]
 AC0600 = REPO / "procedures" / "rosetta" / "FCP-AC0600.yaml"
@@ -575,9 +577,9 @@ def test_fcp_run_on_targeted_tm_defects(tmp_path, pass_tm, kind, expected_exit):
 # -- resource bounds: hostile sizes give a message, never minutes, gigabytes or a RecursionError -----------------
 # Integers, exponents, nesting and aliases of attacker-chosen size.  Each example either types and
 # evaluates to a value no larger than its source, or is refused with a message: the bounds of
-# engine/expressions.py, engine/units.py and engine/yaml_source.py make every one finish.
-from fcp.engine.expressions import EvaluationError, ExpressionProblem, Scope, analyse  # noqa: E402
-from fcp.engine.yaml_source import parse_yaml  # noqa: E402
+# engine/language/expressions.py, engine/language/units.py and engine/language/yaml_source.py make every one finish.
+from fcp.language.expressions import EvaluationError, ExpressionProblem, Scope, analyse  # noqa: E402
+from fcp.language.yaml_source import parse_yaml  # noqa: E402
 
 big_int = st.one_of(st.integers(0, 12), st.integers(0, 10**6), st.sampled_from([9**9, 10**18, 2**1023, 2**1024]))
 atom = st.one_of(big_int.map(str), st.sampled_from(["1e308", "1e400", "2.5", "[0]", "[1, 2]", "[[1, 0], [0, 1]]"]))

@@ -1,4 +1,4 @@
-"""Live TM (engine/live_tm.py): a CSV file followed as it grows reads exactly what
+"""Live TM (engine/tm/live_tm.py): a CSV file followed as it grows reads exactly what
 read_tm_csv reads of the final file, with the same errors at the poll that sees them, every byte
 parsed once, and truncation, replacement and rewriting refused.
 
@@ -13,12 +13,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fcp.engine import live_tm
-from fcp.engine.errors import TelemetryError
-from fcp.engine.live_tm import LiveTm, RecordedTm, TmWaitTimeout
-from fcp.engine.mission import load_mission
-from fcp.engine.telemetry import TmFile, read_tm_csv
-from fcp.engine.timebase import OBT, TimePoint
+from fcp.tm import live_tm
+from fcp.errors import TelemetryError
+from fcp.tm.live_tm import LiveTm, RecordedTm, TmWaitTimeout
+from fcp.language.mission import load_mission
+from fcp.tm.tm_file import TmFile
+from fcp.tm.csv_reader import read_tm_csv
+from fcp.language.timebase import OBT, TimePoint
 
 REPO = Path(__file__).resolve().parents[1]
 TM_DEFS = load_mission((REPO / "procedures" / "rosetta").resolve()).tm
@@ -291,7 +292,7 @@ def test_polls_parse_each_byte_once_however_many_polls(monkeypatch):
 def test_the_sampled_rows_given_to_telemetry_are_those_it_finds_itself():
     """The live Telemetry is handed each mnemonic's sampled rows, kept as the file grows; at every
     poll they are what a Telemetry of the same rows finds by scanning the columns."""
-    from fcp.engine.telemetry import Telemetry
+    from fcp.tm.telemetry import Telemetry
 
     # NACW0P00 in every row, NACW0G06 from the first row at 1 Hz, NACW0P02 from row 3 on, with a
     # missing sample at row 50; AOCMS_PHASE missing in rows 10 to 19

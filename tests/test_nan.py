@@ -10,8 +10,8 @@ import shutil
 import numpy as np
 import pytest
 
-from fcp.engine import canonical
-from fcp.engine.archive import RunArchive
+from fcp.run import canonical
+from fcp.run.archive import RunArchive
 
 from .conftest import REPO
 
@@ -109,7 +109,7 @@ def test_non_finite_tc_parameter_is_a_failed_hold_check(invoke, procedure, tmp_p
             f"within its range): {tc_value}: value is {word} (limit between") in result.output
     assert not list((tmp_path / "run").glob("*stack*"))
     result = invoke("run", path, "--waive", "RWA_A.set_cmd_ang_mom.ang_mom.range", "--reason", "x", "--out", tmp_path / "run2")
-    # not waivable either: a waiver of a TC range check is refused before the run (engine/waivers.py)
+    # not waivable either: a waiver of a TC range check is refused before the run (engine/run/waivers.py)
     assert result.exit_code == 1, result.output
     assert "is the range check of a TC parameter" in result.output and "cannot be waived" in result.output
     assert not (tmp_path / "run2").exists()
@@ -129,7 +129,7 @@ def test_report_of_a_nan_run_follows_its_schema(invoke, procedure, tmp_path):
     import jsonschema
     from referencing import Registry, Resource
 
-    from fcp.engine.resources import schema_path
+    from fcp.resources import schema_path
 
     schemas = {name: json.loads(schema_path(name).read_text()) for name in ("tc_stack", "report")}
     registry = Registry().with_resources(

@@ -40,7 +40,7 @@ def test_the_wheel_has_one_top_level_package(installed):
     names = zipfile.ZipFile(wheel).namelist()
     tops = {n.split("/")[0] for n in names if not n.split("/")[0].endswith(".dist-info")}
     assert tops == {"fcp"}
-    for inside in ("fcp/__main__.py", "fcp/engine/cli.py", "fcp/algorithms/slew.py", "fcp/procedures/rosetta/tc.yaml",
+    for inside in ("fcp/__main__.py", "fcp/engine/cli/app.py", "fcp/algorithms/slew.py", "fcp/procedures/rosetta/tc.yaml",
                    "fcp/templates/checklist.html.j2", "fcp/schemas/procedure.schema.json"):
         assert inside in names, inside
 

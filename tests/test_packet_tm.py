@@ -1,5 +1,5 @@
-"""TM as CCSDS space packets (engine/packets.py) and packet-structured CSV, with the fine datation of
-seed 000 §15 (engine/datation.py): packets written here with struct per CCSDS 133.0-B (not with
+"""TM as CCSDS space packets (engine/tm/packets.py) and packet-structured CSV, with the fine datation of
+seed 000 §15 (engine/tm/datation.py): packets written here with struct per CCSDS 133.0-B (not with
 the library fcp reads them with) and read back through fcp, in process and as `fcp run`.
 
 The truth: the calibration pass TM of FCP-AC0600 simulated at 8 Hz.  Packet n of YAC00001 holds
@@ -21,11 +21,12 @@ import pytest
 
 from fcp.algorithms import gyro_simulator
 from fcp.algorithms.datation import acquisition_minus_header, header_difference_bounds
-from fcp.engine.errors import TelemetryError
-from fcp.engine.mission import load_mission
-from fcp.engine.packets import LivePackets, read_tm_file
-from fcp.engine.telemetry import Telemetry, read_tm_csv, write_tm_csv
-from fcp.engine.timebase import OBT, TimePoint
+from fcp.errors import TelemetryError
+from fcp.language.mission import load_mission
+from fcp.tm.packets import LivePackets, read_tm_file
+from fcp.tm.telemetry import Telemetry, write_tm_csv
+from fcp.tm.csv_reader import read_tm_csv
+from fcp.language.timebase import OBT, TimePoint
 
 from .conftest import AC0600, AC0600_TCS, H_RW_INIT, REPO
 
@@ -348,7 +349,7 @@ def _mission_copy(tmp_path: Path, edit_packets=None, edit_tm=None) -> Path:
 
 
 def test_packet_layout_mistakes_are_reported_with_file_and_line(tmp_path):
-    from fcp.engine.errors import InvalidInput
+    from fcp.errors import InvalidInput
 
     def edit(text):
         text = text.replace("{mnemonic: NACW0P01, type: float, bits: 64, samples: 8}", "{mnemonic: NACW0P01, type: float, bits: 64}")
@@ -372,7 +373,7 @@ def test_packet_layout_mistakes_are_reported_with_file_and_line(tmp_path):
 
 
 def test_tm_database_datation_declarations_are_checked(tmp_path):
-    from fcp.engine.errors import InvalidInput
+    from fcp.errors import InvalidInput
 
     folder = _mission_copy(tmp_path, edit_tm=lambda t: t.replace("    datation: time_dp_precision\n", ""))
     (folder / "packets.yaml").unlink()
@@ -410,7 +411,7 @@ def test_packet_structured_csv_reads_the_same_with_and_without_pyarrow_and_in_an
     gives the table the numpy paths give; chunks cut anywhere read as one; empty cells are not
     samples."""
     pytest.importorskip("pyarrow")
-    import fcp.engine.telemetry as telemetry
+    import fcp.tm.csv_reader as telemetry
 
     from .test_telemetry import _table, _through
 
@@ -443,9 +444,9 @@ def test_packet_structured_csv_reads_the_same_with_and_without_pyarrow_and_in_an
 def test_galileo_packets_replay_the_simulated_tm_exactly():
     """Galileo's layouts (per-sample housekeeping packets, no fine datation): the dry run's
     simulated TM written as packets by fcp replay's encoder and read back is the same table."""
-    from fcp.engine.packets import decode_packets, load_layouts
-    from fcp.engine.replay import _as_packets, simulated_tm
-    from fcp.engine.telemetry import parse_tm_csv
+    from fcp.tm.packets import decode_packets, load_layouts
+    from fcp.operations.replay import _as_packets, simulated_tm
+    from fcp.tm.csv_reader import parse_tm_csv
 
     galileo = load_mission((REPO / "procedures" / "galileo-foc").resolve())
     tm = simulated_tm("FCP-GA0201", ["t_start=1000", "simulated_scenario=one_wing_stowed"])
@@ -461,7 +462,7 @@ def test_galileo_packets_replay_the_simulated_tm_exactly():
 def test_field_encodings_round_trip_and_out_of_range_raw_values_are_refused():
     """Signed counts with scale and offset, enum codes and ASCII, through fcp's encoder and
     ccsdspy's decoder; a value that does not fit its field is an error naming it."""
-    from fcp.engine.packets import Field, Layout, decode_packets, encode_packet
+    from fcp.tm.packets import Field, Layout, decode_packets, encode_packet
 
     header = (Field("obt_coarse", "uint", 32, role="obt_coarse"), Field("obt_fine", "uint", 16, role="obt_fine"))
     layout = Layout("TEST", 961, header, (Field("NACW0G06", "int", 12, scale=0.002, offset=1.0),

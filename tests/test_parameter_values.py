@@ -1,4 +1,4 @@
-"""Operator parameter values that are refused with a message naming the parameter (engine/params.py)."""
+"""Operator parameter values that are refused with a message naming the parameter (engine/language/params.py)."""
 from __future__ import annotations
 
 import pytest

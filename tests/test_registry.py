@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from fcp.engine.registry import ALGORITHMS, SIMULATORS
+from fcp.language.registry import ALGORITHMS, SIMULATORS
 
 ENTRIES = {**ALGORITHMS, **SIMULATORS}
 
@@ -26,7 +26,7 @@ def test_declared_inputs_match_the_function_signature(name):
 def test_reading_the_registry_imports_no_algorithm_module():
     # the engine's time base is built on the one UTC parser of fcp (algorithms/timescales.py, plain
     # Python): that module is the only one allowed, and it must not bring ERFA or scipy along
-    probe = ("import sys; from fcp.engine.registry import ALGORITHMS; "
+    probe = ("import sys; from fcp.language.registry import ALGORITHMS; "
              "[a.required_inputs() for a in ALGORITHMS.values()]; "
              "print(sorted(m for m in sys.modules if m.startswith('fcp.algorithms.')), "
              "[m for m in ('erfa', 'scipy', 'matplotlib') if m in sys.modules])")

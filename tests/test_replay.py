@@ -1,4 +1,4 @@
-"""``fcp replay`` (engine/replay.py): the dry run's simulated TM written progressively, followed by
+"""``fcp replay`` (engine/operations/replay.py): the dry run's simulated TM written progressively, followed by
 a LiveTm while it is written, stopped cleanly by Ctrl-C.  Speeds make every replay last < 2 s."""
 from __future__ import annotations
 
@@ -13,11 +13,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fcp.engine.live_tm import LiveTm
-from fcp.engine.procedure import load_procedure
-from fcp.engine.replay import play, simulated_tm
-from fcp.engine.runner import RunOptions, execute
-from fcp.engine.telemetry import TmFile, read_tm_csv
+from fcp.tm.live_tm import LiveTm
+from fcp.language.procedure import load_procedure
+from fcp.operations.replay import play, simulated_tm
+from fcp.run.runner import RunOptions, execute
+from fcp.tm.tm_file import TmFile
+from fcp.tm.csv_reader import read_tm_csv
 
 from .conftest import AC0600
 

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from fcp.engine.cli import cli
+from fcp.cli.app import cli
 from tests.test_validate import mutate, procedure_text, where, write
 from tests.test_yaml_source import alias_bomb
 

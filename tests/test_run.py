@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from fcp.algorithms.gyro_simulator import FlexibleMode
-from fcp.engine.archive import RunArchive
+from fcp.run.archive import RunArchive
 
 from .conftest import AC0600, pass_tm
 
@@ -291,7 +291,7 @@ def test_outputs_follow_their_schemas(invoke, tmp_path):
     import jsonschema
     from referencing import Registry, Resource
 
-    from fcp.engine.resources import schema_path
+    from fcp.resources import schema_path
 
     schemas = {name: json.loads(schema_path(name).read_text()) for name in ("tc_stack", "report")}
     registry = Registry().with_resources(
@@ -304,7 +304,7 @@ def test_outputs_follow_their_schemas(invoke, tmp_path):
         jsonschema.Draft202012Validator(schemas["report"], registry=registry).validate(report)
     stack = json.loads((tmp_path / "ok" / "tc_stack.json").read_text())
     jsonschema.Draft202012Validator(schemas["tc_stack"], registry=registry).validate(stack)
-    from fcp.engine import canonical
+    from fcp.run import canonical
 
     body = {k: v for k, v in stack.items() if k not in ("schema", "schema_version", "sha256")}
     assert canonical.sha256(body) == stack["sha256"]
@@ -312,7 +312,7 @@ def test_outputs_follow_their_schemas(invoke, tmp_path):
 
 def test_internal_error_gives_exit_70_and_a_log_file(invoke, tmp_path, monkeypatch):
     from fcp.algorithms import flexible_modes
-    from fcp.engine import registry
+    from fcp.language import registry
 
     def broken(**kwargs):
         raise RuntimeError("simulated bug")

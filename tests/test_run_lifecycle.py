@@ -1,8 +1,8 @@
 """A failed, interrupted or killed run never leaves anything that holds a TC stack, and every
-archived run has its folder (engine/run_commit.py; README "Failure semantics").
+archived run has its folder (engine/run/run_commit.py; README "Failure semantics").
 
 Real ``fcp run`` processes are stopped at named moments of the commit with the test hook of
-engine/run_commit.py (``FCP_TEST_PAUSE_AT``, ``FCP_TEST_RESUME_FILE``), killed there (SIGKILL,
+engine/run/run_commit.py (``FCP_TEST_PAUSE_AT``, ``FCP_TEST_RESUME_FILE``), killed there (SIGKILL,
 SIGTERM, SIGINT) or fed a broken archive, and one loop kills runs at random moments (seeded,
 bounded). After each: either a complete, archived run or nothing containing a stack; and the next
 fcp command removes what a killed process left.
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pytest
 
-from fcp.engine.archive import RunArchive
+from fcp.run.archive import RunArchive
 
 from .conftest import REPO
 
@@ -137,7 +137,7 @@ def test_kill_9_leaves_a_complete_archived_run_or_nothing_with_a_stack(site, poi
     expected = {"next"} | ({"run"} if point == "committed" else set())
     assert {p.name for p in (site / "runs").iterdir()} == expected
     if point in ("pending", "renamed"):  # its row was settled, not shown as a run
-        from fcp.engine.errors import ArchiveError
+        from fcp.errors import ArchiveError
 
         with pytest.raises(ArchiveError, match="run 1 in .* was interrupted before it completed: it left no run folder"):
             RunArchive(site / "archive.sqlite").get(1)
@@ -292,7 +292,7 @@ def test_failed_render_leaves_nothing(invoke, site, monkeypatch):
     """A full disk while the folder is written: 'cannot write DIR: reason', exit 1, nothing left."""
     import errno
 
-    from fcp.engine import artefacts
+    from fcp.run import artefacts
 
     real = artefacts._write_text
 

@@ -1,4 +1,4 @@
-"""The faster JSON Schema validator of engine/schema_check.py reports what jsonschema reports.
+"""The faster JSON Schema validator of engine/language/schema_check.py reports what jsonschema reports.
 
 schema_check's validator rules out oneOf/anyOf branches that certainly reject an instance and
 resolves local $refs once (issue 7: validating the documents was most of `fcp validate`'s time per
@@ -14,9 +14,9 @@ import json
 import pytest
 from jsonschema import Draft202012Validator
 
-from fcp.engine.yaml_source import load_yaml
-from fcp.engine.resources import schema_path
-from fcp.engine.schema_check import validator
+from fcp.language.yaml_source import load_yaml
+from fcp.resources import schema_path
+from fcp.language.schema_check import validator
 
 from .conftest import REPO
 

@@ -6,7 +6,7 @@ import json
 import pytest
 from jsonschema import Draft202012Validator
 
-from fcp.engine.resources import data_dir
+from fcp.resources import data_dir
 
 SCHEMAS = sorted(data_dir("schemas").glob("*.schema.json"))
 

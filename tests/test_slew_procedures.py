@@ -14,7 +14,7 @@ from fcp.algorithms.mil1750a import decode1750
 from fcp.algorithms.quaternion import from_axis_angle
 
 from .conftest import REPO
-from fcp.engine.telemetry import write_tm_csv
+from fcp.tm.telemetry import write_tm_csv
 
 AC0040 = REPO / "procedures" / "rosetta" / "FCP-AC0040.yaml"
 AC0044 = REPO / "procedures" / "rosetta" / "FCP-AC0044.yaml"

@@ -18,8 +18,8 @@ import jsonschema
 import pytest
 import yaml
 
-from fcp.engine.mission import find_mission_folder, load_mission
-from fcp.engine.pus_tc import decode_packets
+from fcp.language.mission import find_mission_folder, load_mission
+from fcp.interfaces.pus_tc import decode_packets
 
 from .conftest import AC0600, REPO, pass_tm
 
@@ -54,7 +54,7 @@ def export(run, fmt, out, *extra):
     below cover the process itself); returns the exit code and the output."""
     from click.testing import CliRunner
 
-    from fcp.engine.cli import cli
+    from fcp.cli.app import cli
 
     result = CliRunner().invoke(cli, ["export-stack", str(run), "--format", fmt, "--out", str(out), *map(str, extra)],
                                 catch_exceptions=False)
@@ -182,7 +182,7 @@ def test_pus_bad_files_give_one_clear_message(runs, rosetta, tmp_path):
     out = tmp_path / "ac0600.pus"
     assert export(runs["ac0600"], "pus", out)[0] == 0
     data = out.read_bytes()
-    from fcp.engine.errors import InvalidInput
+    from fcp.errors import InvalidInput
 
     with pytest.raises(InvalidInput, match=r"packets: packet 4 at byte \d+: truncated: the file ends"):
         decode_packets(data[:-3], rosetta)
@@ -445,7 +445,7 @@ def test_a_changed_tc_database_is_refused_for_pus(runs, tmp_path):
 
 def test_acknowledgement_flags_follow_the_verifier_stages():
     """ECSS-E-ST-70-41C §7.4.3.1: acceptance 0b0001, start 0b0010, progress 0b0100, completion 0b1000."""
-    from fcp.engine.pus_tc import ack_flags
+    from fcp.interfaces.pus_tc import ack_flags
 
     assert ack_flags([]) == 0b0001  # acceptance is always requested
     assert ack_flags(["acceptance", "execution"]) == 0b0001  # fcp's execution stage is TM, no PUS report
@@ -467,7 +467,7 @@ def test_a_repeat_counter_must_be_an_integer_scalar(tmp_path):
     marker = "      - name: tc_date\n        description: Sending date of the TC, per segment (OBT, s)\n"
     mission = _mission_copy(tmp_path, "rosetta", marker, marker + "        repeat_counter: true\n")
     tc = mission / "tc.yaml"
-    from fcp.engine.errors import InvalidInput
+    from fcp.errors import InvalidInput
 
     with pytest.raises(InvalidInput) as caught:
         load_mission(mission)
@@ -484,7 +484,7 @@ def _galileo_without_t0_encoding(tmp_path) -> Path:
 def test_decoding_a_parameter_without_encoding_is_a_message(tmp_path):
     from spacepackets.ecss.tc import PusTc
 
-    from fcp.engine.errors import InvalidInput
+    from fcp.errors import InvalidInput
 
     galileo = load_mission(_galileo_without_t0_encoding(tmp_path))
     raw = bytes(PusTc(service=200, message_subtype=1, apid=640, app_data=bytes(8)).pack())
@@ -498,8 +498,8 @@ def test_ieee754_64_words_are_the_double_in_hex_and_not_a_json_number():
     exactly: the stack gives it in hex, raw stays null; the value sent is the double itself."""
     import struct
 
-    from fcp.engine import canonical
-    from fcp.engine.tc_encoding import encode
+    from fcp.run import canonical
+    from fcp.run.tc_encoding import encode
 
     t0 = 4.7e8 + 0.123456
     encoded = encode(t0, "ieee754_64")

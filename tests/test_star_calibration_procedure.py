@@ -15,8 +15,8 @@ import yaml
 from fcp.algorithms import star_calibration as sc
 from fcp.algorithms import star_simulator as sim
 from fcp.algorithms.errors import AlgorithmInputError
-from fcp.engine.registry import SIMULATOR_CHANNELS
-from fcp.engine.telemetry import write_tm_csv
+from fcp.language.registry import SIMULATOR_CHANNELS
+from fcp.tm.telemetry import write_tm_csv
 
 REPO = Path(__file__).resolve().parents[1]
 AC0220 = REPO / "procedures" / "rosetta" / "FCP-AC0220.yaml"

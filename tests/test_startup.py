@@ -7,14 +7,14 @@ import json
 import subprocess
 import sys
 
-from fcp.engine.cli import single_threaded_blas_default
+from fcp.cli.app import single_threaded_blas_default
 
 from .conftest import REPO
 
 _PROBE = """
 import json, os, sys
 sys.argv = ["fcp", *sys.argv[1:]]
-from fcp.engine.cli import main
+from fcp.cli.app import main
 try:
     main()
 except SystemExit:
@@ -35,7 +35,7 @@ def test_validate_imports_neither_scipy_numerics_nor_matplotlib():
     # algorithms are loaded on first call only; the one UTC parser (plain Python) is the engine's time base
     assert sorted(m for m in modules if m.startswith("fcp.algorithms.")) == ["fcp.algorithms.timescales"]
     assert "erfa" not in modules  # ERFA's leap-second table is read when a UTC date is first converted
-    assert "fcp.engine.registry" in modules  # the registry itself was loaded: validate checks the ports
+    assert "fcp.language.registry" in modules  # the registry itself was loaded: validate checks the ports
 
 
 def test_blas_is_single_threaded_unless_the_user_chose():

@@ -6,8 +6,8 @@ import shutil
 
 import pytest
 
-from fcp.engine.errors import InvalidInput
-from fcp.engine.procedure import load_procedure
+from fcp.errors import InvalidInput
+from fcp.language.procedure import load_procedure
 
 from .conftest import REPO
 

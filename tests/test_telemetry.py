@@ -1,4 +1,4 @@
-"""TM CSV files (engine/telemetry.py): the header and every cell checked against the Rosetta TM
+"""TM CSV files (engine/tm/csv_reader.py, engine/tm/telemetry.py): the header and every cell checked against the Rosetta TM
 database, OBT and UTC dating, and snapshots, windows and events read without ever resampling.
 
 Every bad-input test asserts the whole message, ``file:line:col: message`` where the reader knows
@@ -9,13 +9,16 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import os
 import numpy as np
 import pytest
 
-from fcp.engine.errors import InvalidInput, Problem, TelemetryError
-from fcp.engine.mission import load_mission
-from fcp.engine.telemetry import Telemetry, TmFile, read_tm_csv
-from fcp.engine.timebase import OBT, UTC, TimePoint, format_utc, parse_utc
+from fcp.errors import InvalidInput, Problem, TelemetryError
+from fcp.language.mission import load_mission
+from fcp.tm.telemetry import Telemetry
+from fcp.tm.tm_file import TmFile
+from fcp.tm.csv_reader import read_tm_csv
+from fcp.language.timebase import OBT, UTC, TimePoint, format_utc, parse_utc
 
 REPO = Path(__file__).resolve().parents[1]
 TM_DEFS = load_mission((REPO / "procedures" / "rosetta").resolve()).tm
@@ -398,7 +401,7 @@ def _table(tm: TmFile) -> tuple:
 def test_chunks_cut_anywhere_read_like_one_chunk(monkeypatch):
     # rows cut by chunk boundaries (every 7 bytes) must read exactly as the whole file at once,
     # with blank lines, empty cells, CRLF, quotes and spaces (which the csv module reads)
-    import fcp.engine.telemetry as telemetry
+    import fcp.tm.csv_reader as telemetry
 
     text = ("obt,NACW0P00,AOCMS_PHASE,NACW0G06\r\n"
             "1000,1e-5,GSEP,8.74\r\n\r\n"
@@ -425,7 +428,7 @@ def test_plain_and_csv_module_paths_read_the_same(monkeypatch):
 
 
 def test_an_error_in_a_later_chunk_names_its_line(monkeypatch):
-    import fcp.engine.telemetry as telemetry
+    import fcp.tm.csv_reader as telemetry
 
     monkeypatch.setattr(telemetry, "_CHUNK_BYTES", 64)
     rows = ["obt,NACW0P00"] + [f"{1000 + k},{k}" for k in range(40)]
@@ -481,11 +484,11 @@ def test_a_file_over_the_size_bound_is_refused_naming_the_bound_and_how_to_raise
 
 def test_a_file_growing_past_the_bound_while_read_is_stopped(monkeypatch):
     # /proc files and files still being written report a size that is not what a read returns
-    import fcp.engine.telemetry as telemetry
+    import fcp.tm.csv_reader as telemetry
 
     monkeypatch.setattr(telemetry, "_CHUNK_BYTES", 256)
-    real_fstat = telemetry.os.fstat
-    monkeypatch.setattr(telemetry.os, "fstat", lambda fd: os_stat_with_size(real_fstat(fd), 0))
+    real_fstat = os.fstat
+    monkeypatch.setattr(os, "fstat", lambda fd: os_stat_with_size(real_fstat(fd), 0))
     write("growing.csv", "obt,NACW0P00\n" + "".join(f"{1000 + k},1\n" for k in range(200)))
     with pytest.raises(TelemetryError) as info:
         read_tm_csv(Path("growing.csv"), TM_DEFS, max_bytes=1024)
@@ -503,7 +506,7 @@ def os_stat_with_size(result, size: int):
 def test_dense_rows_read_the_same_through_every_path(monkeypatch):
     # no empty cell: numpy's CSV parser (load_dense) reads the chunk; the same text through the
     # numpy splitter and through the csv module must give the same table
-    import fcp.engine.telemetry as telemetry
+    import fcp.tm.csv_reader as telemetry
 
     rows = [f"{1000 + k / 8!r},{1e-5 * k:.6e},{'WOLP' if k % 3 else 'GSEP'},{8.74 + k:.3f}" for k in range(50)]
     text = "obt,NACW0P00,AOCMS_PHASE,NACW0G06\n" + "\n".join(rows) + "\n"
@@ -533,7 +536,7 @@ def test_dense_rows_the_c_parser_refuses_are_read_by_the_exact_paths():
       "2004-03-02 07:17:44Z", "2004-03-02T07:17:44.Z", "2004-03-02T07:17:4aZ", "x"], False),
 ])
 def test_utc_column_gives_exactly_what_parse_utc_gives(cells, fast):
-    from fcp.engine.telemetry import utc_column
+    from fcp.tm.utc_dates import utc_column
 
     times, done = utc_column(np.array([c.encode() for c in cells], dtype="S40"))
     assert done.tolist() == [fast] * len(cells)
@@ -566,7 +569,7 @@ def _outcome(name: str, data: str):
 def test_mutated_tm_reads_the_same_whatever_the_chunk_size(monkeypatch, data, chunk):
     # the same table or, for a file with one mistake, the same message: with several mistakes
     # in different chunks the first one met is reported, which may differ
-    import fcp.engine.telemetry as telemetry
+    import fcp.tm.csv_reader as telemetry
 
     whole = _outcome("whole.csv", data)
     with monkeypatch.context() as patch:
@@ -590,7 +593,7 @@ def test_event_on_an_enum_never_matches_an_empty_cell():
 def _through(monkeypatch, name: str, text: str, arrow: bool, min_bytes: int = 0):
     """The outcome of reading ``text`` with pyarrow offered every chunk (``arrow``) or without
     pyarrow at all (as where it is not installed), and whether pyarrow's table was taken."""
-    import fcp.engine.telemetry as telemetry
+    import fcp.tm.csv_reader as telemetry
 
     taken = []
     real = telemetry._TmParser.load_arrow
@@ -671,7 +674,7 @@ def test_pyarrow_and_the_numpy_paths_read_the_same_table_or_message(monkeypatch,
 def test_a_file_of_several_chunks_reads_the_same_with_and_without_pyarrow(monkeypatch):
     # chunks of the size pyarrow is offered, and a last one too small for it
     pytest.importorskip("pyarrow")
-    import fcp.engine.telemetry as telemetry
+    import fcp.tm.csv_reader as telemetry
 
     monkeypatch.setattr(telemetry, "_CHUNK_BYTES", 4096)
     text = "obt,NACW0P00,AOCMS_PHASE,NACW0G06\n" + "".join(
@@ -693,7 +696,7 @@ def test_mutated_tm_reads_the_same_with_and_without_pyarrow(monkeypatch, data):
 
 @pytest.mark.parametrize("decimals", [0, 1, 2, 3, 4, 5, 6])
 def test_utc_dates_of_one_length_give_exactly_what_parse_utc_gives(decimals):
-    from fcp.engine.telemetry import utc_column
+    from fcp.tm.utc_dates import utc_column
 
     cells = _utc_rows(50, decimals)
     cells[7] = cells[7][:17] + "60" + cells[7][19:]  # second 60: parse_utc says whether it exists

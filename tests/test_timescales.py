@@ -10,8 +10,8 @@ import pytest
 
 from fcp.algorithms import ephemerides as eph
 from fcp.algorithms import timescales
-from fcp.engine.telemetry import read_tm_csv
-from fcp.engine.timebase import TimeBaseError, format_utc, parse_utc
+from fcp.tm.csv_reader import read_tm_csv
+from fcp.language.timebase import TimeBaseError, format_utc, parse_utc
 
 from .conftest import REPO
 
@@ -111,7 +111,7 @@ def test_utc_tm_sampled_across_the_leap_second_is_regular(tmp_path):
 
 
 def _tm_defs():
-    from fcp.engine.mission import load_mission
-    from fcp.engine.resources import data_dir
+    from fcp.language.mission import load_mission
+    from fcp.resources import data_dir
 
     return load_mission(data_dir("procedures") / "rosetta").tm

@@ -1,9 +1,9 @@
-"""Unit algebra of the static unit check (engine/units.py)."""
+"""Unit algebra of the static unit check (engine/language/units.py)."""
 from __future__ import annotations
 
 import pytest
 
-from fcp.engine.units import DEG, DIMENSIONLESS, RAD, Unit, UnitSyntaxError
+from fcp.language.units import DEG, DIMENSIONLESS, RAD, Unit, UnitSyntaxError
 
 U = Unit.parse
 
@@ -75,7 +75,7 @@ def test_powers_of_units_are_bounded():
 
 
 def test_the_units_of_the_databases_and_seeds_are_known():
-    # fcp reads its own short list of units (engine/units.txt), not pint's default thousand
+    # fcp reads its own short list of units (engine/language/units.txt), not pint's default thousand
     for text in ("N.m.s", "mN.m.s", "kg.m^2", "rad/s^2", "deg/s/min", "km", "au", "min", "h", "day", "Hz", "N.m",
                  "arcsec", "kg^0.5.m", "bar", "W", "V", "%", "rpm"):
         U(text)
@@ -87,7 +87,7 @@ def test_importing_fcp_builds_no_unit_registry():
     import subprocess
     import sys
 
-    code = ("import sys; import fcp.engine.units as u; from fcp.engine.units import RAD, DEG; "
+    code = ("import sys; import fcp.language.units as u; from fcp.language.units import RAD, DEG; "
             "print(u._registry.cache_info().currsize, 'pint' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.split() == ["0", "False"]

@@ -1,7 +1,7 @@
-"""The hand-written unit algebra (engine/units.py) gives pint's results, to the bit.
+"""The hand-written unit algebra (engine/language/units.py) gives pint's results, to the bit.
 
 fcp used pint until issue 7; its import chain cost most of the start-up budget of `fcp validate`,
-so engine/units.py follows pint's rules itself.  pint stays a test-only dependency (the `test`
+so engine/language/units.py follows pint's rules itself.  pint stays a test-only dependency (the `test`
 extra) so that this file can prove the two agree: on the unit table read from units.txt, on every
 unit text written in procedures/, schemas/, the test cases and the algorithm registry, on products,
 quotients and powers generated from them (display text, reduced factor compared with ==, base
@@ -17,15 +17,15 @@ from functools import lru_cache
 import pytest
 import yaml
 
-from fcp.engine import units as fcp_units
-from fcp.engine.units import Unit, UnitSyntaxError
+from fcp.language import units as fcp_units
+from fcp.language.units import Unit, UnitSyntaxError
 
 from .conftest import REPO
 
 pint = pytest.importorskip("pint")
 
 
-# -- pint's side: what engine/units.py did with pint before issue 7 ------------------------------------
+# -- pint's side: what engine/language/units.py did with pint before issue 7 ------------------------------------
 @lru_cache(maxsize=1)
 def _pint_registry():
     return pint.UnitRegistry(str(fcp_units._DEFINITIONS))
@@ -56,7 +56,7 @@ def pint_text(pint_unit) -> str:
 def pint_base(pint_unit) -> tuple:
     # pint caches reductions by container, and its containers compare equal whatever their order: the
     # last bit of km.deg's factor was then that of deg.km if reduced first.  Reduce from clean caches
-    # so that the comparison is with pint's rule, not with its history (engine/units.py's own cache
+    # so that the comparison is with pint's rule, not with its history (engine/language/units.py's own cache
     # keeps the order, so its results do not depend on what was reduced before).
     registry = _pint_registry()
     for cache in ("root_units", "conversion_factor", "dimensionality"):
@@ -103,7 +103,7 @@ def unit_texts() -> tuple[str, ...]:
         _walk_units(yaml.safe_load(path.read_text(encoding="utf-8")), found)
     for path in sorted((REPO / "schemas").glob("*.json")):
         _walk_units(json.loads(path.read_text(encoding="utf-8")), found)
-    from fcp.engine.registry import ALGORITHMS
+    from fcp.language.registry import ALGORITHMS
 
     for algorithm in ALGORITHMS.values():
         for port in (*algorithm.inputs.values(), *algorithm.outputs.values(), *algorithm.channels.values()):
@@ -113,7 +113,7 @@ def unit_texts() -> tuple[str, ...]:
     found.update(table._units)
     found.update(f"{prefix}{unit}" for prefix in table._prefixes if prefix for unit in ("m", "s", "g", "N", "rad", "Hz"))
     # pint redefines a base unit spelt with a prefix ('kilog' is kilogram), after which its reductions
-    # through it never end: engine/units.py keeps the base unit (tests/test_units.py), pint is not asked
+    # through it never end: engine/language/units.py keeps the base unit (tests/test_units.py), pint is not asked
     return tuple(sorted(t for t in found if t is not None and t != "kilog"))
 
 
@@ -182,7 +182,7 @@ def parsed_pool() -> list:
 @pytest.mark.parametrize("operation", ["mul", "div"])
 def test_products_and_quotients_as_pint(operation):
     for (a, pa), (b, pb) in itertools.product(parsed_pool(), repeat=2):
-        # engine/units.py keeps the author's text when one side is dimensionless (as before)
+        # engine/language/units.py keeps the author's text when one side is dimensionless (as before)
         if b.is_dimensionless or (operation == "mul" and a.is_dimensionless):
             continue
         if operation == "mul":

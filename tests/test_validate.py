@@ -12,13 +12,13 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from fcp.engine.cli import cli
-from fcp.engine.errors import InvalidInput, Problem
-from fcp.engine.expressions import RUNTIME_HELPERS
-from fcp.engine.mission import load_mission
-from fcp.engine.procedure import load_procedure
-from fcp.engine.resources import data_dir
-from fcp.engine.schema_check import STEP_KINDS
+from fcp.cli.app import cli
+from fcp.errors import InvalidInput, Problem
+from fcp.language.expressions import RUNTIME_HELPERS
+from fcp.language.mission import load_mission
+from fcp.language.procedure import load_procedure
+from fcp.resources import data_dir
+from fcp.language.schema_check import STEP_KINDS
 
 REPO = Path(__file__).resolve().parents[1]
 ROSETTA = data_dir("procedures") / "rosetta"  # the databases of any procedure with mission: rosetta
@@ -668,7 +668,7 @@ def test_unknown_simulator_channel(tmp_path):
 
 def test_declared_simulator_channels_are_what_the_simulators_return():
     from fcp.algorithms import gyro_simulator, thrusters
-    from fcp.engine.registry import SIMULATOR_CHANNELS, SIMULATORS
+    from fcp.language.registry import SIMULATOR_CHANNELS, SIMULATORS
 
     made = {
         "gyro_simulator.pre_pass_tm": gyro_simulator.simulate_pre_pass_tm([8.74, 11.02, 11.41]),

@@ -9,9 +9,9 @@ from pathlib import Path
 import jsonschema
 import pytest
 
-from fcp.engine.errors import Problem
-from fcp.engine.reporting_formats import RULES, rule_of
-from fcp.engine.resources import schema_path
+from fcp.errors import Problem
+from fcp.run.reporting_formats import RULES, rule_of
+from fcp.resources import schema_path
 
 from .test_validate import mutate, procedure_text, where
 from .junit_structure import check_junit
@@ -95,7 +95,7 @@ def test_github_annotations_at_file_line_col(invoke, folder, monkeypatch):
 
 
 def test_github_annotation_escapes_newlines_and_property_separators():
-    from fcp.engine.reporting_formats import FileResult, render
+    from fcp.run.reporting_formats import FileResult, render
 
     problem = Problem("a,b:c.yaml", 2, 3, "100% wrong\nsecond line")
     out = render([FileResult("a,b:c.yaml", [problem])], "github", "0")

@@ -1,5 +1,5 @@
 """Waivers mean exactly what they say: each applies (recorded) or is refused before the run starts;
-one that turned out not to matter is recorded as unused and said so (engine/waivers.py)."""
+one that turned out not to matter is recorded as unused and said so (engine/run/waivers.py)."""
 from __future__ import annotations
 
 import json

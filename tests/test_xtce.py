@@ -19,11 +19,11 @@ import yaml
 from elementpath.datatypes import Duration
 from lxml import etree
 
-from fcp.engine.errors import InvalidInput
-from fcp.engine.mission import load_mission
-from fcp.engine.yaml_source import load_yaml
-from fcp.engine.xtce_export import mission_to_xtce, split_name
-from fcp.engine.xtce_import import read_xtce
+from fcp.errors import InvalidInput
+from fcp.language.mission import load_mission
+from fcp.language.yaml_source import load_yaml
+from fcp.interfaces.xtce_export import mission_to_xtce, split_name
+from fcp.interfaces.xtce_import import read_xtce
 
 from .conftest import REPO
 

@@ -1,13 +1,13 @@
-"""Marked YAML loading (engine/yaml_source.py): positions, YAML 1.2 core schema, duplicates."""
+"""Marked YAML loading (engine/language/yaml_source.py): positions, YAML 1.2 core schema, duplicates."""
 from __future__ import annotations
 
 from pathlib import Path
 
 import pytest
 
-from fcp.engine import yaml_source
-from fcp.engine.errors import InvalidInput
-from fcp.engine.yaml_source import KEY, load_yaml, parse_yaml
+from fcp.language import yaml_source
+from fcp.errors import InvalidInput
+from fcp.language.yaml_source import KEY, load_yaml, parse_yaml
 
 REPO = Path(__file__).resolve().parents[1]
 

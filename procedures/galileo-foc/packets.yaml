@@ -1,5 +1,5 @@
 # Galileo FOC TM packet layouts (CCSDS space packets, CCSDS 133.0-B), read by `--tm FILE.bin`
-# (engine/packets.py). Seed 004 gives no packet: every APID, field order, encoding and the time
+# (engine/tm/packets.py). Seed 004 gives no packet: every APID, field order, encoding and the time
 # format here are representative (as every TM mnemonic of this mission is), to be replaced by the
 # mission database. One housekeeping packet per group of parameters sampled together, at their
 # rate, dated by its header (no fine datation: seed 000 §15 is Rosetta's AOCMS).

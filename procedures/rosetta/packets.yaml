@@ -1,5 +1,5 @@
 # Rosetta AOCMS TM packet layouts (CCSDS space packets, CCSDS 133.0-B), read by `--tm FILE.bin`
-# (engine/packets.py). Seed 000 names packet YAC00001 and says it carries TIME_DP.CURRENT_FINE_OBT
+# (engine/tm/packets.py). Seed 000 names packet YAC00001 and says it carries TIME_DP.CURRENT_FINE_OBT
 # (NAWD0500 on 4 bytes, LSB 1 s; NAWD0501 on 2 bytes, LSB 2^-16 s) and the measured rate (§15.1);
 # it gives no APID, no field order and no encoding: those are `representative: true`, to be
 # replaced by the mission database's packet definitions.

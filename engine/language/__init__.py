@@ -1,0 +1,1 @@
+"""fcp.language."""
