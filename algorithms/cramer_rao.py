@@ -104,7 +104,7 @@ def damped_sinusoid_crlb(frequency: float, damping: float, amplitude: float, noi
 
     Undamped limit (xi = 0, no offset, N large, fn away from 0 and f_s / 2):
     ``var(fn) >= 12 f_s^2 / ((2 pi)^2 eta N (N^2 - 1))`` with ``eta = A^2 / (2 sigma^2)``
-    (Kay eq. 3.41); tests/test_cramer_rao.py checks it.
+    (Kay eq. 3.41); tests/algorithms/test_cramer_rao.py checks it.
 
     Parameters
     ----------

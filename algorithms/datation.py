@@ -19,7 +19,7 @@ within the 1 Hz cycle, 1..8, with k = 0 standing for the last cycle of the 1 Hz 
 the seed introduces it for the bounds.  Seed slip: §15.1 calls that cycle "the (k = 9)th cycle of
 the (n-1)th 1 Hz cycle"; a 1 Hz cycle has eight, and TIME_DP^(n-1) + (9-1) * 0.125 s = TIME_DP^n
 would be cycle 1 of cycle n.  k = 0 of cycle n is cycle 8 of cycle n-1:
-TIME_DP^n - 0.125 s = TIME_DP^(n-1) + 0.875 s (tests/test_datation.py).  TIME_DP's two TM parts are COARSE_OBT (NAWD0500,
+TIME_DP^n - 0.125 s = TIME_DP^(n-1) + 0.875 s (tests/algorithms/test_datation.py).  TIME_DP's two TM parts are COARSE_OBT (NAWD0500,
 4 bytes, LSB 1 s) and PRECISION (NAWD0501, 2 bytes, LSB 2^-16 s): :func:`fine_obt`.
 """
 from __future__ import annotations

@@ -233,7 +233,7 @@ def utc_to_tdb_seconds(iso_utc_strings_or_datetimes):
     ``g = 357.53 deg + 0.98560028 deg/day * d`` the Earth's mean anomaly and d the TT days from
     J2000 (Explanatory Supplement to the Astronomical Almanac; USNO Circular 179 eq. 2.6 without
     its 22 us term).  The neglected periodic terms reach 50 us (against ERFA's full series ``dtdb``
-    over 1995-2035, tests/test_oem_trajectory.py; "~30 us" was said here before); the Earth moves
+    over 1995-2035, tests/algorithms/test_oem_trajectory.py; "~30 us" was said here before); the Earth moves
     at 30 km/s, so they shift positions by < 1.5 m: irrelevant for km-level ephemerides.  A date beyond the
     validity of the leap-second table keeps its last TAI - UTC and gives a notice
     (fcp.algorithms.timescales): a leap second announced since would shift it by 1 s.

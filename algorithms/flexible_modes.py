@@ -568,7 +568,7 @@ def _bounded_least_squares(residual, p0, lo, hi, scale, max_iterations=200):
 
     Written here rather than calling ``scipy.optimize.least_squares`` because importing
     scipy.optimize costs a quarter of a whole FCP-AC0600 dry run (issue 7), for a problem of two to
-    four parameters started next to its optimum by the matrix pencil.  tests/test_flexible_modes.py
+    four parameters started next to its optimum by the matrix pencil.  tests/algorithms/test_flexible_modes.py
     checks that it reaches the optimum scipy's trust-region solver reaches.  ``scale`` is the
     typical size of each parameter (the variables are ``p / scale``); the Jacobian is a forward
     difference as scipy's default ``"2-point"``.

@@ -15,7 +15,7 @@ components) as *rows*; that matrix maps S/C components to Rast components, the o
 other ``M_X/Y`` of the chapter, and its quaternion inverts the payload misalignment: with it the
 commanded attitude points ``Z_ast`` off the asteroid by twice the misalignment.  :func:`rast_quaternion`
 uses them as *columns* (``M_SC/Rast`` mapping Rast to S/C components), which puts Z_ast on the line
-of sight (tests/test_flyby.py proves it, and that the rows version does not).  For the nominal
+of sight (tests/algorithms/test_flyby.py proves it, and that the rows version does not).  For the nominal
 Z_ast = Z_SC both are the identity, which is how the slip could go unnoticed.
 
 Units: distances in m (or any length, the same for d_min and v_rel), velocities in m/s, times in s,

@@ -146,7 +146,7 @@ def momentum_equations(q_est, h_rw) -> np.ndarray:
     itself writes ``[0, h]``.  With this module's quaternion (S/C w.r.t. inertial, scalar first,
     Hamilton) ``q [0, v_sc] q*`` is the vector in inertial axes, as the seed's
     ``Q_RI/Rref (x) v (x) Q~_RI/Rref`` is, so the seed's products are kept in their order; the
-    round trip of tests/test_inertia.py proves it (and that the conjugate reading fails).
+    round trip of tests/algorithms/test_inertia.py proves it (and that the conjugate reading fails).
     """
     q = np.asarray(q_est, dtype=float)
     h = np.asarray(h_rw, dtype=float)

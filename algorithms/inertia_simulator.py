@@ -113,7 +113,7 @@ class SlewNoise:
     ----------
     gyro : GyroModel
         IMP gyro model; default ref. [13]'s values (tests on the real IMP), with which the seed's
-        least squares is not biased by the rate noise (see tests/test_inertia.py).
+        least squares is not biased by the rate noise (see tests/algorithms/test_inertia.py).
     gyro_factor : float
         Noise amplification factor of the gyro configuration, on the standard deviation
         (1 for configuration 1; seed 000 §13.4.4 run 5 uses a configuration of factor 16).

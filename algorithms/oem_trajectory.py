@@ -22,7 +22,7 @@ Interpolation
     states), ``LINEAR`` between the two states around the date.  Never across two segments, never
     outside a segment's useable window or its states (no extrapolation).  A segment without
     ``INTERPOLATION`` is used at its own epochs only.  The reader's own interpolator (``segment(epoch)``)
-    gives the same positions to 1e-6 km (tests/test_oem_trajectory.py) but costs 1.7 ms a date
+    gives the same positions to 1e-6 km (tests/algorithms/test_oem_trajectory.py) but costs 1.7 ms a date
     through astropy, a quarter of an hour for an arc of a year at 60 s; the one here, vectorised,
     1.1 us a date (bench/bench_oem_interpolation.py).
 Units

@@ -16,7 +16,7 @@ since ``E`` is the rotation axis); wheel speeds in the wheel frame (rad/s); SI u
 the §4.2.2.5 limits in deg/s, deg/s/min and deg converted once below.
 
 Corrections to the seed's piecewise profile (each proved by a continuity test in
-tests/test_slew.py) are marked ``SEED SLIP`` where they are made.
+tests/algorithms/test_slew.py) are marked ``SEED SLIP`` where they are made.
 """
 from __future__ import annotations
 

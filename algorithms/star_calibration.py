@@ -23,7 +23,7 @@ Conventions (ARCHITECTURE §4), stated once here:
   (the seed's sign, §12.2.4.2).  The estimate of a pair is ``Delta delta = delta_a - delta_b``
   (STR - CAM A, CAM B - CAM A) and :func:`correct_alignment` applies it to sensor ``a``.
 
-Seed slips corrected here (each proved by the round trips of tests/test_star_calibration.py):
+Seed slips corrected here (each proved by the round trips of tests/algorithms/test_star_calibration.py):
 
 - Observation matrix (§12.2.4.2): the seed prints ``H = [0; -w^T] Xp + [w^T; 0] Yp + [v^T; -u^T]``.
   Differentiating ``X = d_x/d_z`` gives ``H = [v^T - Yp w^T; -u^T + Xp w^T]``: the Xp and Yp
@@ -501,7 +501,7 @@ def estimate_misalignment(obs_a: SensorObservations, obs_b: SensorObservations, 
     the orthonormal complement of ``G`` (17 rows per attitude of 5 + 5 stars).  The seed's pair
     combinations are particular vectors of that complement, so this uses all the information they
     use and more: the roll about the CAM bore-sight, which only the CAM's off-axis stars see, gets
-    about half the seed's formal sigma (tests/test_star_calibration.py).
+    about half the seed's formal sigma (tests/algorithms/test_star_calibration.py).
 
     Raises
     ------

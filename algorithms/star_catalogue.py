@@ -9,7 +9,7 @@ Hipparcos is complete only to V ~ 8-9 (it holds a selection of fainter stars dow
 it is far sparser than a complete magnitude-11 catalogue (~1 million stars).  It is still dense
 enough for the CAM: over 20,000 random bore-sight directions the 2.45 deg cone of the seed's FOV
 test holds at least 23 stars of Hp <= 11 (median 50), so five stars are always available
-(``tests/test_star_calibration.py::test_hipparcos_gives_five_stars_everywhere``).  What a complete
+(``tests/algorithms/test_star_calibration.py::test_hipparcos_gives_five_stars_everywhere``).  What a complete
 catalogue would change is only which five stars are picked (fainter ones closer to the FOV edge),
 not the method; a synthetic catalogue is therefore not needed.  Tests may build their own
 catalogue with :func:`from_arrays`.

@@ -66,7 +66,7 @@ def invoke(tmp_path, monkeypatch):
 def approve(invoke):
     """Approve procedure files in the test's archive, as the flight control team does before a
     procedure is run: ``fcp run`` refuses a procedure whose exact content is not approved (the
-    rules of approval are tested in tests/test_approvals.py). Returns the procedure path."""
+    rules of approval are tested in tests/run/test_approvals.py). Returns the procedure path."""
 
     def run(path, by="T. Approver"):
         result = invoke("approve", path, "--by", by)

@@ -5,7 +5,7 @@ writing a plain function in algorithms/ and one :class:`Algorithm` entry here, n
 as ``"module:function"`` of fcp.algorithms and its inputs that have defaults (``optional``). The
 module is imported when the function is first called, so that ``fcp validate`` and ``fcp
 algorithms``, which only read the ports, never load the numerical modules (start-up time, issue 7;
-tests/test_registry.py checks the declarations against the functions).  The entry says,
+tests/language/test_registry.py checks the declarations against the functions).  The entry says,
 for every input and output, its shape (``None`` for a free dimension), its unit and what it is;
 the validator checks every binding of a procedure against it, and ``fcp algorithms`` prints it.
 """
@@ -1530,7 +1530,7 @@ ALGORITHMS.update({a.name: a for a in [
 
 def _star_tm_channels() -> dict[str, Port]:
     """The packet channels of star_simulator.calibration_tm (kept equal to its
-    calibration_channels() by tests/test_star_calibration_procedure.py, without importing it here)."""
+    calibration_channels() by tests/procedures/test_star_calibration_procedure.py, without importing it here)."""
     out = {}
     for sensor in ("str_a", "str_b"):
         for j in range(1, 10):

@@ -27,7 +27,7 @@ STEP_KINDS = ("compute", "define", "check", "tc", "manual", "verify", "wait", "p
 @lru_cache(maxsize=None)
 def validator(name: str) -> Draft202012Validator:
     # fcp's own schemas are checked against the 2020-12 meta-schema by the tests
-    # (tests/test_schemas.py), not at every start: that check cost more than validating the documents
+    # (tests/language/test_schemas.py), not at every start: that check cost more than validating the documents
     with open(schema_path(name), encoding="utf-8") as handle:
         schema = json.load(handle)
     return _validator_class(schema)(schema) if _single_resource(schema) else Draft202012Validator(schema)
@@ -42,7 +42,7 @@ def _validator_class(root: dict) -> type:
     absent: necessary conditions only), and the remaining ones are checked until the outcome is
     known.  When the keyword holds (one valid branch for oneOf, any for anyOf), it reports nothing,
     as jsonschema would; otherwise jsonschema's own implementation runs and yields its errors, so
-    every message, path and context is jsonschema's (tests/test_schema_check.py compares both)."""
+    every message, path and context is jsonschema's (tests/language/test_schema_check.py compares both)."""
     one_of, any_of = Draft202012Validator.VALIDATORS["oneOf"], Draft202012Validator.VALIDATORS["anyOf"]
     plain_ref = Draft202012Validator.VALIDATORS["$ref"]
 

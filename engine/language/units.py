@@ -16,7 +16,7 @@ some sixty units.  The rules below are pint 0.25's, followed step by step so tha
 the same to the bit: the same tokenizer (Python's ``tokenize``) and operator precedence, the same
 prefix/plural resolution of names, the same order of the factors multiplied when reducing, the same
 display text (``f"{unit:~}"``: numerator then denominator, each sorted by the unit's full name).
-pint stays a test-only dependency (the ``test`` extra): tests/test_units_pint.py compares both on
+pint stays a test-only dependency (the ``test`` extra): tests/language/test_units_pint.py compares both on
 every unit text of procedures/ and schemas/ and on generated products, quotients and powers.
 """
 from __future__ import annotations

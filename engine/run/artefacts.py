@@ -94,7 +94,7 @@ def checklist_model(result: RunResult) -> dict:
     """What the checklist shows, from the procedure and the report.
 
     Both checklists (Markdown and HTML) render this one model, so that they carry the same items;
-    tests/test_checklist_browser.py checks that every item of checklist.md is in checklist.html.
+    tests/run/test_checklist_browser.py checks that every item of checklist.md is in checklist.html.
     """
     p = result.procedure
     raw = p.raw

@@ -22,7 +22,7 @@ processes beside its own ``--out``, and the ``fcp-run-<pid>-*`` temporary folder
 processes; :func:`resolve_unfinished` removes the folders of the ``pending`` rows of dead processes
 (marking them ``interrupted``) and finishes step 5 for their ``committed`` rows.
 
-Test hook (for tests/test_run_lifecycle.py only, never set in operations): with
+Test hook (for tests/run/test_run_lifecycle.py only, never set in operations): with
 ``FCP_TEST_PAUSE_AT=<point>`` the process prints ``fcp test hook: paused at <point> (pid N)`` on
 stderr and waits there up to ``FCP_TEST_PAUSE_S`` seconds (default 30), until a signal, or until the
 file ``FCP_TEST_RESUME_FILE`` exists, so that a test can kill it, or break something, at a known

@@ -1,6 +1,6 @@
 """``fcp test CASES.yaml``: dry-run cases of a procedures folder compared to reviewed golden TC stacks.
 
-What fcp's own test suite does for its shipped procedures (tests/test_dry_runs.py calls this
+What fcp's own test suite does for its shipped procedures (tests/run/test_dry_runs.py calls this
 module), as a command for the CI of any procedure repository. CASES.yaml
 (schemas/test_cases.schema.json) maps each procedure to named cases, each a set of parameters:
 

@@ -466,7 +466,7 @@ data:
     # 3/4/5/6 (-Z), 5/6/7/8 (-X), 1/2/7/8 (+Z), 1/3/6/8 (+Y), 2/4/5/7 (-Y) sits on one body side and
     # gives 3-axis torque; 3/4/5/6 thrust towards +Z (Z torques in burn with a residual thrust along
     # the burn), 1/2/7/8 towards -Z; pods 9-12 on the -Z face thrust along +Z (burns in
-    # off-modulation). B sits 5 cm from A in its pod, parallel to it. tests/test_thrusters.py checks
+    # off-modulation). B sits 5 cm from A in its pod, parallel to it. tests/algorithms/test_thrusters.py checks
     # these properties.
     thrust:
       value: [10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0]
