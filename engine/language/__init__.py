@@ -1,1 +1,13 @@
-"""fcp.language."""
+"""The procedure language and its static validation: what a procedure author writes and what
+``fcp validate`` checks before anything runs.
+
+Owns: YAML loading with the line and column of every node (yaml_source), JSON Schema checks with
+located messages (schema_check), units (units) and on-board time / UTC (timebase), operator
+parameters (params), expressions with their static typing of units and shapes (expressions), the
+ports of the algorithms procedures may call (registry), the mission databases (mission: spacecraft,
+TC and TM databases; tm_definitions; packet_layouts; verifiers), where procedure files are
+(procedure_files), and the procedure model with its validation (procedure).
+
+May import: fcp.errors, fcp.resources and fcp.algorithms (a few pure helpers such as time scales),
+nothing else of fcp. Everything above builds on it.
+"""
