@@ -7,7 +7,7 @@ It writes, in a temporary folder, 1 h and 24 h of FCP-AC0600 TM at 8 Hz (the IMP
 momenta, AOCMS_PHASE, RCS_ORB_STATUS) with the wheel off-loading 10 s after the start, as a
 recorded pass followed by hours of NM, then prints:
 
-* the reader (fcp.tm.telemetry.read_tm_csv) vs ``pyarrow.csv.read_csv`` (one thread, and
+* the reader (fcp.tm.csv_reader.read_tm_csv) vs ``pyarrow.csv.read_csv`` (one thread, and
   its default of several) on the 24 h file dated in OBT, then the same file dated in UTC: CPU
   time, medians of calls in turn, after checking that both read the same numbers; goal: <= 2x.
   The reader without pyarrow (its numpy paths, as where pyarrow is not installed) for reference;
@@ -110,7 +110,7 @@ def reader_vs_pyarrow(path: Path) -> None:
     except ImportError:
         print("reader vs pyarrow.csv: skipped (pip install pyarrow to compare)")
         return
-    import fcp.tm.csv_reader as telemetry
+    import fcp.tm.csv_chunks as chunks
 
     definitions = load_mission(data_dir("procedures") / "rosetta").tm
     one_thread = pcsv.ReadOptions(use_threads=False)
@@ -124,11 +124,11 @@ def reader_vs_pyarrow(path: Path) -> None:
             assert np.array_equal(ours, theirs) if ours.dtype.kind == "f" else list(ours) == list(theirs), mnemonic
 
         def numpy_only(tm_path=tm_path):  # the reader where pyarrow is not installed
-            saved, telemetry._ARROW[:] = telemetry._ARROW[:], [None]
+            saved, chunks._ARROW[:] = chunks._ARROW[:], [None]
             try:
                 read_tm_csv(tm_path, definitions)
             finally:
-                telemetry._ARROW[:] = saved
+                chunks._ARROW[:] = saved
 
         # pyarrow turns the UTC column into timestamps (its own date parser): as text, the
         # cheapest read pyarrow can do of that file, for a stricter comparison

@@ -593,6 +593,7 @@ def test_event_on_an_enum_never_matches_an_empty_cell():
 def _through(monkeypatch, name: str, text: str, arrow: bool, min_bytes: int = 0):
     """The outcome of reading ``text`` with pyarrow offered every chunk (``arrow``) or without
     pyarrow at all (as where it is not installed), and whether pyarrow's table was taken."""
+    import fcp.tm.csv_chunks as chunks
     import fcp.tm.csv_reader as telemetry
 
     taken = []
@@ -603,7 +604,7 @@ def _through(monkeypatch, name: str, text: str, arrow: bool, min_bytes: int = 0)
             patch.setattr(telemetry._TmParser, "load_arrow",
                           lambda self, data: taken.append(real(self, data)) or taken[-1])
         else:
-            patch.setattr(telemetry, "_ARROW", [None])
+            patch.setattr(chunks, "_ARROW", [None])
         return _outcome(name, text), any(split is not None for split in taken)
 
 
