@@ -129,9 +129,9 @@ def test_help_epilogue_states_the_exit_codes(invoke):
     assert "--waive without --reason" in result.output and "--param NAME with no =VALUE" in result.output
 
 
-def test_readme_states_the_same_exit_codes():
-    readme = (REPO / "README.md").read_text()
-    section = readme[readme.index("### Exit codes"):]
+def test_docs_state_the_same_exit_codes():
+    page = (REPO / "docs" / "operators.md").read_text()
+    section = page[page.index("## Exit codes"):]
     for code in ("| 0 |", "| 1 |", "| 2 |", "| 3 |", "| 70 |", "| 130 |", "| 143 |"):
         assert code in section
     assert "`--waive` without `--reason`" in section and "`--param NAME` without `=VALUE`" in section

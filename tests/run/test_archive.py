@@ -1,5 +1,5 @@
 """The run archive: schema version and migration of an archive written by fcp 0.1.0, bounded rows,
-a history that reads list columns only, the default path, and the stack hash recipe of README."""
+a history that reads list columns only, the default path, and the stack hash recipe of docs/interfaces.md."""
 from __future__ import annotations
 
 import hashlib
@@ -171,14 +171,14 @@ def test_default_archive_path_is_the_user_data_folder(monkeypatch, tmp_path):
     assert default_archive_path() == tmp_path / "mine.sqlite"
 
 
-def _readme_recipe() -> str:
-    readme = (REPO / "README.md").read_text()
-    section = readme[readme.index("### The stack hash"):]
+def _docs_recipe() -> str:
+    page = (REPO / "docs" / "interfaces.md").read_text()
+    section = page[page.index("## The stack hash"):]
     return re.search(r"```python\n(.*?)```", section, re.S).group(1)
 
 
-def test_readme_recipe_recomputes_the_stored_stack_hash(invoke, tmp_path, monkeypatch):
-    recipe = _readme_recipe()
+def test_docs_recipe_recomputes_the_stored_stack_hash(invoke, tmp_path, monkeypatch):
+    recipe = _docs_recipe()
     assert len(recipe.strip().splitlines()) <= 5
     assert invoke("dry-run", AC0600, "--param", "mode=torsion", "--out", tmp_path / "run").exit_code == 0
     folders = [tmp_path / "run"] + [tmp_path / f"g{i}" for i, _ in enumerate(sorted((REPO / "tests" / "golden").glob("*.json")))]

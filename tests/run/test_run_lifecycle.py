@@ -1,5 +1,5 @@
 """A failed, interrupted or killed run never leaves anything that holds a TC stack, and every
-archived run has its folder (engine/run/run_commit.py; README "Failure semantics").
+archived run has its folder (engine/run/run_commit.py; docs/operators.md "Failure semantics").
 
 Real ``fcp run`` processes are stopped at named moments of the commit with the test hook of
 engine/run/run_commit.py (``FCP_TEST_PAUSE_AT``, ``FCP_TEST_RESUME_FILE``), killed there (SIGKILL,
