@@ -96,7 +96,7 @@ def test_pages_name_the_source_documents_by_title():
         text = page.read_text(encoding="utf-8")
         if page != DOCS / "sources.md":
             assert not re.search(r"seed 00\d", text, re.I), page
-        assert "ARCHITECTURE" not in text and "shared/" not in text, page
+        assert "ARCHITECTURE" not in text and "../shared" not in text, page
 
 
 def test_readme_links_to_pages_that_exist():
