@@ -20,19 +20,18 @@ Units: positions m, AAC m (times rad/s gives m/s), RSC and RPC m (times (rad/s)^
 """
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from .errors import AlgorithmInputError
+from .inputs import finite
 
 
-def _matrix(value, shape, name):
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise AlgorithmInputError(f"{name}: expected numbers of shape {shape}, got {value!r}") from None
-    if a.shape != shape or not np.all(np.isfinite(a)):
-        raise AlgorithmInputError(f"{name}: expected finite numbers of shape {shape}, got shape {a.shape}")
-    return a
+# the wording accelerometers gives the shared finite check (tests/algorithms/test_accelerometers.py)
+_NOT_A_MATRIX = "{name}: expected finite numbers of shape {expected}, got shape {shape}"
+_matrix = partial(finite, not_numbers="{name}: expected numbers of shape {expected}, got {value!r}",
+                  wrong_shape=_NOT_A_MATRIX, not_finite=_NOT_A_MATRIX)
 
 
 def size_effect_matrices_general(positions_imp, axes_imp):
@@ -42,8 +41,8 @@ def size_effect_matrices_general(positions_imp, axes_imp):
     ``axes_imp`` (3, 3): row i its unit sensitive axis in IMP axes. RPC columns: rate products
     (wy wz, wx wz, wx wy) (see the module docstring).
     """
-    r = _matrix(positions_imp, (3, 3), "positions_imp")
-    a = _matrix(axes_imp, (3, 3), "axes_imp")
+    r = _matrix("positions_imp", positions_imp, (3, 3))
+    a = _matrix("axes_imp", axes_imp, (3, 3))
     norms = np.linalg.norm(a, axis=1)
     if np.any(np.abs(norms - 1.0) > 1e-6):
         raise AlgorithmInputError(f"axes_imp: expected unit sensitive axes, got norms {np.round(norms, 6).tolist()}")
@@ -63,9 +62,9 @@ def size_effect_matrices(acc_positions_sc, com_sc, sc_to_imp):
     positions in IMP axes are T^t (pos - com)). Returns the three 3 x 3 matrices (m), with the
     seed's zero-diagonal layout; RSC with the centripetal sign (see the module docstring).
     """
-    p = _matrix(acc_positions_sc, (3, 3), "acc_positions_sc")
-    com = _matrix(com_sc, (3,), "com_sc")
-    t = _matrix(sc_to_imp, (3, 3), "sc_to_imp")
+    p = _matrix("acc_positions_sc", acc_positions_sc, (3, 3))
+    com = _matrix("com_sc", com_sc, (3,))
+    t = _matrix("sc_to_imp", sc_to_imp, (3, 3))
     err = np.max(np.abs(t @ t.T - np.eye(3)))
     if err > 1e-6 or np.linalg.det(t) < 0:
         raise AlgorithmInputError(

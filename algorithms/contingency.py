@@ -2,9 +2,10 @@
 
 The public face of the subject: Eq. 1 (residual gyro bias), the §3.2 direction from two
 projected angles, Eq. 2 (orbit to direction uncertainty), the Earth direction in the S/C frame
-from HGA slews (the mirror-symmetry fit of §3.3, in :mod:`fcp.algorithms.hga_signal`), the HGA
-boresight calibration (§3.1, §5.2), the SAS Sun angle (§4.1, §5.3), the self-consistent rotation
-about the Earth direction (§4.3) and Rosetta's Earth Strobing Mode (§6).
+from HGA slews (the mirror-symmetry fit of §3.3), the HGA boresight calibration (§3.1, §5.2), the
+SAS Sun angle (§4.1, §5.3), the self-consistent rotation about the Earth direction (§4.3) and
+Rosetta's Earth Strobing Mode (§6).  The §3.2 angles, the symmetry fit and the boresight
+calibration are :mod:`fcp.algorithms.hga_signal`'s (the antenna's subject), importable from here.
 
 Conventions (stated once here, again where they matter):
 
@@ -28,8 +29,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
-from fcp.algorithms.hga_signal import (BoresightCalibration, SymmetryFit, beam_loss_db, boresight_calibration,
-                                       symmetry_axis)
+from fcp.algorithms.hga_signal import (BoresightCalibration, SymmetryFit, angles_from_direction, beam_loss_db,
+                                       boresight_calibration, direction_from_angles, symmetry_axis)
+from fcp.algorithms.inputs import direction, finite
 from fcp.algorithms.quaternion import axis_angle, from_axis_angle, mat2qua, to_matrix
 
 __all__ = ["SAS_PYRAMID_ANGLE", "residual_gyro_bias", "direction_from_angles", "angles_from_direction",
@@ -42,25 +44,6 @@ __all__ = ["SAS_PYRAMID_ANGLE", "residual_gyro_bias", "direction_from_angles", "
 
 #: Pyramid angle alpha of the SAS tetrahedron of Mars Express, Venus Express and Rosetta (§4.1).
 SAS_PYRAMID_ANGLE = math.radians(22.0)
-
-
-# ------------------------------------------------------------------------ input checks
-
-def _finite(name: str, x, shape=None) -> np.ndarray:
-    a = np.asarray(x, dtype=float)
-    if shape is not None and (a.ndim != len(shape) or any(e is not None and e != f for e, f in zip(shape, a.shape))):
-        raise AlgorithmInputError(f"{name}: expected shape {tuple('n' if e is None else e for e in shape)}, got {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise AlgorithmInputError(f"{name}: expected finite numbers, found NaN or infinity")
-    return a
-
-
-def _unit(name: str, v) -> np.ndarray:
-    v = _finite(name, v, (3,))
-    n = np.linalg.norm(v)
-    if n == 0.0:
-        raise AlgorithmInputError(f"{name}: expected a non-zero 3-vector, got [0, 0, 0]")
-    return v / n
 
 
 def _rotation(axis: np.ndarray, angle: float) -> np.ndarray:
@@ -100,35 +83,11 @@ def residual_gyro_bias(drift_angle, drift_axis, elapsed) -> np.ndarray:
     The seed prints the axis with a dot over it (e_phi dot) as if it were a rate; it is the unit
     vector of the drift axis, the rate being the division by Delta t.
     """
-    angle = float(_finite("drift_angle", drift_angle, ()))
-    dt = float(_finite("elapsed", elapsed, ()))
+    angle = float(finite("drift_angle", drift_angle, ()))
+    dt = float(finite("elapsed", elapsed, ()))
     if dt <= 0.0:
         raise AlgorithmInputError(f"elapsed: expected a positive time since the bias was frozen, got {dt} s")
-    return angle * _unit("drift_axis", drift_axis) / dt
-
-
-def direction_from_angles(x, y) -> np.ndarray:
-    """Unit direction whose x/z and y/z projections make the angles ``x`` and ``y`` with z (§3.2).
-
-    ``[tan x, tan y, 1] / sqrt(1 + tan^2 x + tan^2 y)``; the seed writes the third component as
-    ``sqrt(1 - (tan^2 x + tan^2 y) / (1 + tan^2 x + tan^2 y))``, the same number for |x|, |y| < 90 deg
-    (z > 0, the hemisphere of the boresight).  Inverse: :func:`angles_from_direction`.
-    """
-    x = float(_finite("x", x, ()))
-    y = float(_finite("y", y, ()))
-    if abs(x) >= math.pi / 2 or abs(y) >= math.pi / 2:
-        raise AlgorithmInputError(f"x, y: expected angles within +-90 deg of the boresight, got {math.degrees(x):.3f}, "
-                                  f"{math.degrees(y):.3f} deg")
-    tx, ty = math.tan(x), math.tan(y)
-    return np.array([tx, ty, 1.0]) / math.sqrt(1.0 + tx * tx + ty * ty)
-
-
-def angles_from_direction(d) -> tuple[float, float]:
-    """The angles ``(x, y)`` of :func:`direction_from_angles`: ``atan2(d_x, d_z), atan2(d_y, d_z)``."""
-    d = _unit("d", d)
-    if d[2] <= 0.0:
-        raise AlgorithmInputError(f"d: expected a direction in the +Z hemisphere (the boresight side), got {d.tolist()}")
-    return math.atan2(d[0], d[2]), math.atan2(d[1], d[2])
+    return angle * direction("drift_axis", drift_axis) / dt
 
 
 def direction_uncertainty(position_sigma, distance) -> float:
@@ -138,8 +97,8 @@ def direction_uncertainty(position_sigma, distance) -> float:
     ``Delta = r phi``, so ``d phi / d Delta = 1 / r`` (the seed prints ``(r d phi / d phi)^-1``,
     i.e. ``(d Delta / d phi)^-1``).  ``position_sigma`` and ``distance`` in the same unit (m or km).
     """
-    sigma = float(_finite("position_sigma", position_sigma, ()))
-    r = float(_finite("distance", distance, ()))
+    sigma = float(finite("position_sigma", position_sigma, ()))
+    r = float(finite("distance", distance, ()))
     if r <= 0.0 or sigma < 0.0:
         raise AlgorithmInputError(f"distance, position_sigma: expected distance > 0 and sigma >= 0, got {r}, {sigma}")
     return sigma / r
@@ -157,8 +116,8 @@ def slew_excursion(quaternions, q_reference) -> np.ndarray:
     :func:`direction_from_angles` of the current +Z in the reference frame: a rotation by phi about
     X moves it to y = -phi, about Y to x = +phi (Fig. 1).  Returns (n, 2), rad.
     """
-    q = _finite("quaternions", quaternions, (None, 4))
-    ref = _finite("q_reference", q_reference)
+    q = finite("quaternions", quaternions, (None, 4))
+    ref = finite("q_reference", q_reference)
     if ref.shape not in ((4,), q.shape):
         raise AlgorithmInputError(f"q_reference: expected shape (4,) or {q.shape}, got {ref.shape}")
     r_ref = to_matrix(ref)
@@ -207,10 +166,10 @@ def earth_direction_from_slews(q_x_slew, signal_x, q_y_slew, signal_y, boresight
         Nominal attitude the slews are made about (see :func:`slew_excursion`): one, or one per
         sample of the X slew then of the Y slew when the guidance moves.
     """
-    b = _unit("boresight", boresight)
-    qx = _finite("q_x_slew", q_x_slew, (None, 4))
-    qy = _finite("q_y_slew", q_y_slew, (None, 4))
-    ref = _finite("q_reference", q_reference)
+    b = direction("boresight", boresight)
+    qx = finite("q_x_slew", q_x_slew, (None, 4))
+    qy = finite("q_y_slew", q_y_slew, (None, 4))
+    ref = finite("q_reference", q_reference)
     if ref.shape == (4,):
         ref_x = ref_y = ref
     elif ref.shape == (len(qx) + len(qy), 4):
@@ -239,7 +198,7 @@ def earth_direction_in_sc(x_det, y_det, boresight, z_rotation=0.0) -> np.ndarray
     boresight on Z, to first order in the angles).  §3.3: "these values need to be added to those
     for the calibrated boresight".
     """
-    b = _unit("boresight", boresight)
+    b = direction("boresight", boresight)
     rz = _rotation(np.array([0.0, 0.0, 1.0]), float(z_rotation))
     bx, by = angles_from_direction(rz.T @ b)
     return rz @ direction_from_angles(bx + float(x_det), by + float(y_det))
@@ -265,11 +224,11 @@ def hga_slew_profile(q_nominal, axis, amplitude, duration, dt) -> SlewProfile:
     about +Y towards +x, the order of Fig. 2.  ``q_nominal`` wrt J2000, scalar first; ``axis``
     (3,) S/C frame; ``amplitude`` rad (1 deg in the seed), ``duration`` and ``dt`` s.
     """
-    q0 = _finite("q_nominal", q_nominal, (4,))
-    u = _unit("axis", axis)
-    a = float(_finite("amplitude", amplitude, ()))
-    T = float(_finite("duration", duration, ()))
-    step = float(_finite("dt", dt, ()))
+    q0 = finite("q_nominal", q_nominal, (4,))
+    u = direction("axis", axis)
+    a = float(finite("amplitude", amplitude, ()))
+    T = float(finite("duration", duration, ()))
+    step = float(finite("dt", dt, ()))
     if T <= 0 or step <= 0 or T / step < 8 or T / step > 100_000:
         raise AlgorithmInputError(f"duration, dt: expected 8 to 100000 steps of dt > 0 in the slew, got {T} s and {step} s")
     times = np.linspace(0.0, T, int(round(T / step)) + 1)
@@ -287,8 +246,8 @@ def hga_slew_profile(q_nominal, axis, amplitude, duration, dt) -> SlewProfile:
 
 def sas_normalised_difference(v1, v2) -> np.ndarray:
     """Eq. 4: ``V_n = (V1 - V2) / (V1 + V2)`` of the currents of two opposite cells."""
-    v1 = _finite("v1", v1)
-    v2 = _finite("v2", v2)
+    v1 = finite("v1", v1)
+    v2 = finite("v2", v2)
     total = v1 + v2
     if np.any(total <= 0.0) or np.any(v1 < 0.0) or np.any(v2 < 0.0):
         raise AlgorithmInputError("v1, v2: expected non-negative cell currents with a positive sum (the Sun on the SAS), "
@@ -316,7 +275,7 @@ def sas_sun_angle(v1, v2, pyramid_angle=SAS_PYRAMID_ANGLE, method="exact"):
         alpha (22 deg for Mars Express, Venus Express and Rosetta).
     method : "exact" or "linear"
     """
-    alpha = float(_finite("pyramid_angle", pyramid_angle, ()))
+    alpha = float(finite("pyramid_angle", pyramid_angle, ()))
     if not 0.0 < alpha < math.pi / 2:
         raise AlgorithmInputError(f"pyramid_angle: expected 0 < alpha < 90 deg, got {math.degrees(alpha):.3f} deg")
     if method not in ("exact", "linear"):
@@ -342,9 +301,9 @@ def sas_calibration(aspect_angles, v_n, theta):
     ``v_n`` (n,) normalised differences, ``theta`` (n,) rad true angles (from the STR attitude).
     Returns (m, 3): aspect angle, c0 (rad), c1 (rad) per distinct aspect angle, ascending.
     """
-    asp = _finite("aspect_angles", aspect_angles, (None,))
-    vn = _finite("v_n", v_n, (asp.size,))
-    th = _finite("theta", theta, (asp.size,))
+    asp = finite("aspect_angles", aspect_angles, (None,))
+    vn = finite("v_n", v_n, (asp.size,))
+    th = finite("theta", theta, (asp.size,))
     keys = np.unique(np.round(asp, 9))
     rows = []
     for k in keys:
@@ -360,8 +319,8 @@ def sas_calibration(aspect_angles, v_n, theta):
 def sas_calibrated_angle(v1, v2, aspect_angle, table) -> float:
     """theta (rad) from the calibration ``table`` of :func:`sas_calibration`, its coefficients
     interpolated linearly in the solar aspect angle (rad) within the calibrated range."""
-    t = _finite("table", table, (None, 3))
-    a = float(_finite("aspect_angle", aspect_angle, ()))
+    t = finite("table", table, (None, 3))
+    a = float(finite("aspect_angle", aspect_angle, ()))
     if not t[0, 0] - 1e-9 <= a <= t[-1, 0] + 1e-9:
         raise AlgorithmInputError(f"aspect_angle: {math.degrees(a):.2f} deg outside the calibrated range "
                                   f"{math.degrees(t[0, 0]):.1f} to {math.degrees(t[-1, 0]):.1f} deg")
@@ -429,14 +388,14 @@ def self_consistent_attitude(x_det, y_det, boresight, q_estimated, earth_directi
         attitude at the SAS reading carries a control error of its own: x_det, y_det locate the
         boresight relative to the Earth direction *in the reference attitude*.
     """
-    b = _unit("boresight", boresight)
-    r_est = to_matrix(_finite("q_estimated", q_estimated, (4,)))
-    e_j = _unit("earth_direction", earth_direction)
-    s_j = _unit("sun_direction", sun_direction)
-    m = _finite("sas_to_sc", sas_to_sc, (3, 3))
+    b = direction("boresight", boresight)
+    r_est = to_matrix(finite("q_estimated", q_estimated, (4,)))
+    e_j = direction("earth_direction", earth_direction)
+    s_j = direction("sun_direction", sun_direction)
+    m = finite("sas_to_sc", sas_to_sc, (3, 3))
     if np.max(np.abs(m @ m.T - np.eye(3))) > 1e-6:
         raise AlgorithmInputError("sas_to_sc: expected a rotation matrix (orthonormal columns)")
-    th = float(_finite("theta_y", theta_y, ()))
+    th = float(finite("theta_y", theta_y, ()))
     sep = math.acos(float(np.clip(e_j @ s_j, -1.0, 1.0)))
     if min(sep, math.pi - sep) < float(min_separation):
         raise AlgorithmInputError(
@@ -444,7 +403,7 @@ def self_consistent_attitude(x_det, y_det, boresight, q_estimated, earth_directi
             f"(expected at least {math.degrees(min_separation):.0f} deg from 0 and 180 deg); the rotation cannot be "
             "determined from the SAS at this date")
     e_e, s_e = r_est.T @ e_j, r_est.T @ s_j
-    r_ref = r_est if q_reference is None else to_matrix(_finite("q_reference", q_reference, (4,)))
+    r_ref = r_est if q_reference is None else to_matrix(finite("q_reference", q_reference, (4,)))
     ex, ey = angles_from_direction(r_ref.T @ e_j)
     b_e = direction_from_angles(ex - float(x_det), ey - float(y_det))
     base = _minimal_rotation(b, b_e)
@@ -505,11 +464,11 @@ def bias_update(frozen_bias, residual_bias, elapsed, drift_back_duration, gyro_a
     TCs are per gyro axis: ``gyro_axes`` (3, 3) has the gyro input axes (S/C frame) as rows.
     ``frozen_bias`` and ``residual_bias`` S/C frame, rad/s.
     """
-    b0 = _finite("frozen_bias", frozen_bias, (3,))
-    r = _finite("residual_bias", residual_bias, (3,))
-    dt = float(_finite("elapsed", elapsed, ()))
-    t = float(_finite("drift_back_duration", drift_back_duration, ()))
-    g = _finite("gyro_axes", gyro_axes, (3, 3))
+    b0 = finite("frozen_bias", frozen_bias, (3,))
+    r = finite("residual_bias", residual_bias, (3,))
+    dt = float(finite("elapsed", elapsed, ()))
+    t = float(finite("drift_back_duration", drift_back_duration, ()))
+    g = finite("gyro_axes", gyro_axes, (3, 3))
     if dt <= 0 or t <= 0:
         raise AlgorithmInputError(f"elapsed, drift_back_duration: expected positive times, got {dt} s, {t} s")
     return BiasUpdate(g @ (b0 + r * (1.0 + dt / t)), g @ (b0 + r), t)
@@ -539,9 +498,9 @@ def esm_peak_times(times, signal, commanded_period, depth_db=15.0, min_counterpa
     period whose strongest sample stands less than ``min_prominence_db`` above its median holds
     no peak (noise only).  Returns (times, sigmas).
     """
-    t = _finite("times", times, (None,))
-    s = _finite("signal", signal, (t.size,))
-    p = float(_finite("commanded_period", commanded_period, ()))
+    t = finite("times", times, (None,))
+    s = finite("signal", signal, (t.size,))
+    p = float(finite("commanded_period", commanded_period, ()))
     if p <= 0:
         raise AlgorithmInputError(f"commanded_period: expected > 0, got {p} s")
     if t.size < 2 or np.any(np.diff(t) <= 0):
@@ -582,9 +541,9 @@ def esm_gyro_bias(times, signal, phase, commanded_period, t_update, depth_db=15.
     ``t_update``, after which the Earth is at ``phase(last peak) + r (t_update - last peak)`` (mod 2 pi),
     where the rotation is stopped.  ``phase`` (n,) rad is the on-board guidance phase TM.
     """
-    t = _finite("times", times, (None,))
-    ph = _finite("phase", phase, (t.size,))
-    p_cmd = float(_finite("commanded_period", commanded_period, ()))
+    t = finite("times", times, (None,))
+    ph = finite("phase", phase, (t.size,))
+    p_cmd = float(finite("commanded_period", commanded_period, ()))
     peaks, sig = esm_peak_times(t, signal, p_cmd, depth_db)
     if peaks.size < 3:
         raise AlgorithmInputError(
@@ -606,8 +565,8 @@ def esm_gyro_bias(times, signal, phase, commanded_period, t_update, depth_db=15.
 def esm_gyro_bias_uniform(t_start, sample_period, signal, phase, commanded_period, t_update,
                           depth_db=15.0) -> EsmBias:
     """:func:`esm_gyro_bias` for a TM window without gaps: sample times ``t_start + k sample_period``."""
-    s = _finite("signal", signal, (None,))
-    dt = float(_finite("sample_period", sample_period, ()))
+    s = finite("signal", signal, (None,))
+    dt = float(finite("sample_period", sample_period, ()))
     if dt <= 0:
         raise AlgorithmInputError(f"sample_period: expected > 0, got {dt} s")
     return esm_gyro_bias(float(t_start) + dt * np.arange(s.size), s, phase, commanded_period, t_update, depth_db)

@@ -24,9 +24,12 @@ TIME_DP^n - 0.125 s = TIME_DP^(n-1) + 0.875 s (tests/algorithms/test_datation.py
 """
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from .errors import AlgorithmInputError
+from .inputs import finite
 
 #: s: one 8 Hz cycle of the AOCMS sequencer (seed 000 §15.1)
 CYCLE_S = 0.125
@@ -53,11 +56,8 @@ def _cycle(k, allow_zero: bool = True) -> np.ndarray:
     return k_arr.astype(np.int64)
 
 
-def _finite(name: str, value) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
-    if not np.all(np.isfinite(arr)):
-        raise AlgorithmInputError(f"{name}: expected finite on-board times in seconds, found {value!r}")
-    return arr
+# the wording datation gives the shared finite check (its inputs are all on-board times)
+_finite = partial(finite, not_finite="{name}: expected finite on-board times in seconds, found {value!r}")
 
 
 def fine_obt(coarse_s, precision_counts):

@@ -36,9 +36,6 @@ import datetime as _dt
 import functools
 import importlib.resources
 import math
-import os
-import re
-import stat
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -48,8 +45,10 @@ import numpy as np
 from jplephem.exceptions import OutOfRangeError
 from jplephem.spk import SPK
 
-from fcp.algorithms import timescales
+from fcp.algorithms import oem_trajectory, timescales
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.trajectory_files import (DEFAULT_MAX_TRAJECTORY_BYTES, MAX_TRAJECTORY_SIZE_ENV,  # noqa: F401 (public here)
+                                             max_trajectory_bytes, open_trajectory, too_large)
 
 __all__ = [
     "MU_SUN_KM3_S2", "OBLIQUITY_J2000_RAD", "SSB", "SUN", "EMB", "EARTH", "MOON",
@@ -292,55 +291,6 @@ _CSV_COLUMNS = ("x_km", "y_km", "z_km")
 _CSV_TIME_COLUMNS = ("utc", "tdb_s")
 
 
-#: Bound on the size of a trajectory file (bytes): a year at 60 s is about 35 MB of CSV.
-DEFAULT_MAX_TRAJECTORY_BYTES = 256 * 2**20
-MAX_TRAJECTORY_SIZE_ENV = "FCP_MAX_TRAJECTORY_SIZE"
-
-
-def max_trajectory_bytes() -> int:
-    """``$FCP_MAX_TRAJECTORY_SIZE`` (bytes, or with a K/M/G suffix) if set, else the default."""
-    text = os.environ.get(MAX_TRAJECTORY_SIZE_ENV, "").strip()
-    if not text:
-        return DEFAULT_MAX_TRAJECTORY_BYTES
-    match = re.fullmatch(r"(\d+)([kKmMgG]?)", text)
-    if not match:
-        raise AlgorithmInputError(
-            f"{MAX_TRAJECTORY_SIZE_ENV}: expected a size such as 512M or 1073741824, got {text!r}")
-    return int(match.group(1)) * 1024 ** " KMG".index(match.group(2).upper() or " ")
-
-
-def _open_trajectory(path: Path, max_bytes: int):
-    """The file opened for reading if it is a regular file within ``max_bytes``.
-
-    Opened non-blocking and checked on the descriptor: a FIFO would block the read forever, a
-    device (/dev/zero) never ends."""
-    try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
-    except OSError as exc:
-        raise AlgorithmInputError(
-            f"{path}: expected a readable trajectory file (CSV or CCSDS OEM), got {exc.strerror or exc} "
-            "(check the path)") from None
-    info = os.fstat(fd)
-    if not stat.S_ISREG(info.st_mode):
-        os.close(fd)
-        what = ("a directory" if stat.S_ISDIR(info.st_mode) else "a FIFO (named pipe)"
-                if stat.S_ISFIFO(info.st_mode) else "a device or special file")
-        raise AlgorithmInputError(
-            f"{path}: expected a regular trajectory file (CSV or CCSDS OEM), got {what} (give the path of the file)")
-    if info.st_size > max_bytes:
-        os.close(fd)
-        raise AlgorithmInputError(_too_large(path, info.st_size, max_bytes))
-    if hasattr(os, "set_blocking"):
-        os.set_blocking(fd, True)
-    return os.fdopen(fd, "rb")
-
-
-def _too_large(path, size: int | None, max_bytes: int) -> str:
-    found = f"{size} bytes" if size is not None else "more"
-    return (f"{path}: expected a trajectory file of at most {max_bytes} bytes, got {found} (sample the "
-            f"trajectory on the arc's grid only, or raise the bound with {MAX_TRAJECTORY_SIZE_ENV}=SIZE)")
-
-
 def read_trajectory_csv(path, max_bytes: int | None = None) -> Trajectory:
     """Read a spacecraft trajectory: position w.r.t. the SUN (heliocentric), J2000 equatorial, km.
 
@@ -367,11 +317,11 @@ def read_trajectory_csv(path, max_bytes: int | None = None) -> Trajectory:
     lines, times, xyz = [], [], []
     header = None
     total = 0
-    with _open_trajectory(path, limit) as handle:
+    with open_trajectory(path, limit) as handle:
         for number, raw in enumerate(handle, start=1):
             total += len(raw)
             if total > limit:
-                raise AlgorithmInputError(_too_large(path, None, limit))
+                raise AlgorithmInputError(too_large(path, None, limit))
             try:
                 line = raw.decode("utf-8-sig" if number == 1 else "utf-8")
             except UnicodeDecodeError:
@@ -705,10 +655,8 @@ def trajectory_arc(path, start_utc, duration_s, step_s) -> EphemerisArc:
     DE421)."""
     offsets, tdb = _grid(start_utc, float(duration_s), float(step_s))  # bounded before the file is read
     path = Path(path)
-    with _open_trajectory(path, max_trajectory_bytes()) as handle:
+    with open_trajectory(path, max_trajectory_bytes()) as handle:
         head = handle.read(64)
-    from fcp.algorithms import oem_trajectory
-
     if oem_trajectory.is_oem(head):
         return _arc(offsets, tdb, _oem_positions(path, start_utc, offsets, tdb))
     trajectory = read_trajectory_csv(path)
@@ -725,8 +673,6 @@ def trajectory_arc(path, start_utc, duration_s, step_s) -> EphemerisArc:
 
 def _oem_positions(path: Path, start_utc, offsets: np.ndarray, tdb: np.ndarray) -> np.ndarray:
     """Heliocentric J2000 positions (N, 3), km, of an OEM trajectory at ``tdb``."""
-    from fcp.algorithms import oem_trajectory
-
     trajectory = oem_trajectory.read_oem(path)
     system = trajectory.segments[0].time_system
     start = timescales.utc_seconds(_utc_date(start_utc, "start_utc"))

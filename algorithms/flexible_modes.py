@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.inputs import finite, positive_number
 
 __all__ = [
     "MODE_AXES",
@@ -620,14 +621,8 @@ def _check_rate(rate) -> np.ndarray:
 
 
 def _check_positive(name, value, unit, hint) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        v = math.nan
-    if not (math.isfinite(v) and v > 0):
-        raise AlgorithmInputError(f"{name}: expected a positive finite value in {unit}, got "
-                                  f"{value!r} ({hint})")
-    return v
+    return positive_number(name, value, message="{name}: expected a positive finite value in {unit}, got {value!r} ({hint})",
+                           message_for_non_numbers=True, unit=unit, hint=hint)
 
 
 def _check_method(method) -> str:
@@ -638,11 +633,8 @@ def _check_method(method) -> str:
 
 
 def _vector3(name, value, unit) -> np.ndarray:
-    v = np.asarray(value, dtype=float)
-    if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise AlgorithmInputError(f"{name}: expected 3 finite coordinates in {unit}, got shape "
-                                  f"{v.shape}")
-    return v
+    wrong = "{name}: expected 3 finite coordinates in {unit}, got shape {shape}"
+    return finite(name, value, (3,), wrong_shape=wrong, not_finite=wrong, unit=unit)
 
 
 def _show(v: np.ndarray) -> str:

@@ -25,10 +25,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.inputs import at, direction, positive_number
 from fcp.algorithms.quaternion import mat2qua, qconj, qmul
 
 __all__ = ["MAX_INCLINATION_RAD", "rast_quaternion", "flyby_plane_quaternion", "tracking_angle",
@@ -39,21 +41,11 @@ MAX_INCLINATION_RAD = math.radians(4.0)
 _PARALLEL_SINE = 1e-6
 
 
-def _vector(name: str, v, date=None) -> np.ndarray:
-    try:
-        a = np.asarray(v, dtype=float)
-    except (TypeError, ValueError):
-        raise AlgorithmInputError(f"{name}: expected a 3-vector of numbers, got {v!r}") from None
-    if a.shape != (3,) or not np.all(np.isfinite(a)):
-        raise AlgorithmInputError(f"{name}: expected a finite 3-vector [x, y, z], got {a.tolist() if a.size < 10 else a.shape}")
-    norm = float(np.linalg.norm(a))
-    if norm == 0.0:
-        raise AlgorithmInputError(f"{name}: expected a direction, got the zero vector{_at(date)}")
-    return a / norm
-
-
-def _at(date) -> str:
-    return f" at {date}" if date is not None else ""
+# the wording flyby gives the shared direction check (tests/algorithms/test_flyby.py)
+_NOT_A_VECTOR = "{name}: expected a finite 3-vector [x, y, z], got {shown}"
+_vector = partial(direction, not_numbers="{name}: expected a 3-vector of numbers, got {value!r}",
+                  wrong_shape=_NOT_A_VECTOR, not_finite=_NOT_A_VECTOR,
+                  zero="{name}: expected a direction, got the zero vector{at}")
 
 
 def _eps(eps_geom) -> float:
@@ -67,16 +59,15 @@ def _eps(eps_geom) -> float:
     return value
 
 
-def _positive(name: str, value, unit: str) -> float:
+def _norm(name: str, value, unit: str) -> float:
+    """A positive norm, given as a number or as the vector itself."""
     a = np.asarray(value, dtype=float)
     if a.shape == (3,):  # a vector (D_min, V_rel) given for its norm
         a = np.linalg.norm(a)
     if a.shape not in ((), (1,)):
         raise AlgorithmInputError(f"{name}: expected a norm ({unit}), got an array of shape {a.shape}")
-    v = float(a.reshape(()))
-    if not (math.isfinite(v) and v > 0.0):
-        raise AlgorithmInputError(f"{name}: expected a positive norm ({unit}), got {value!r}")
-    return v
+    return positive_number(name, a.reshape(()), message="{name}: expected a positive norm ({unit}), got {value!r}",
+                           given=value, unit=unit)
 
 
 def _quaternion(name: str, q) -> np.ndarray:
@@ -140,7 +131,7 @@ def flyby_plane_quaternion(v_rel, los, eps_geom, date=None) -> np.ndarray:
     sine = float(np.linalg.norm(normal))
     if sine < _PARALLEL_SINE:
         raise AlgorithmInputError(
-            f"los, v_rel: the asteroid is on the velocity line{_at(date)} (angle between LOS and V_rel "
+            f"los, v_rel: the asteroid is on the velocity line{at(date)} (angle between LOS and V_rel "
             f"{math.degrees(math.asin(min(1.0, sine))):.4f} deg from 0/180): no fly-by plane is defined; use a "
             "LOS measured further from the velocity direction, or check the relative velocity")
     y = eps * normal / sine
@@ -155,8 +146,8 @@ def tracking_angle(d_min, v_rel, t, t_ca, eps_geom) -> float:
     ``eps (pi - atan(d / (v |t - t_CA|)))`` after it: both are ``eps atan2(d, -v (t - t_CA))``.
     """
     eps = _eps(eps_geom)
-    d = _positive("d_min", d_min, "m")
-    v = _positive("v_rel", v_rel, "m/s")
+    d = _norm("d_min", d_min, "m")
+    v = _norm("v_rel", v_rel, "m/s")
     return eps * math.atan2(d, -v * (float(t) - float(t_ca)))
 
 

@@ -26,10 +26,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.inputs import at, direction
 from fcp.algorithms.quaternion import mat2qua, to_matrix
 
 __all__ = ["SSCE_MIN_ANGLE_RAD", "SSCE_MIN_EARTH_DISTANCE_KM", "SUN_OUT_OF_XZ_LIMIT_RAD",
@@ -61,24 +63,11 @@ _Y_OPTIONS = ("ecliptic", "SSCE")
 
 # ---------------------------------------------------------------- inputs
 
-def _vector(name: str, v, date=None) -> np.ndarray:
-    try:
-        a = np.asarray(v, dtype=float)
-    except (TypeError, ValueError):
-        raise AlgorithmInputError(f"{name}: expected a 3-vector of numbers (J2000), got {v!r}") from None
-    if a.shape != (3,):
-        raise AlgorithmInputError(f"{name}: expected a 3-vector [x, y, z] (J2000), got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise AlgorithmInputError(f"{name}: expected finite numbers, got {a.tolist()}{_at(date)}")
-    norm = float(np.linalg.norm(a))
-    if norm == 0.0:
-        raise AlgorithmInputError(f"{name}: expected a direction, got the zero vector{_at(date)} "
-                                  "(check the ephemerides at that date)")
-    return a / norm
-
-
-def _at(date) -> str:
-    return f" at {date}" if date is not None else ""
+# the wording guidance gives the shared direction check (tests/algorithms/test_guidance.py)
+_vector = partial(direction, not_numbers="{name}: expected a 3-vector of numbers (J2000), got {value!r}",
+                  wrong_shape="{name}: expected a 3-vector [x, y, z] (J2000), got shape {shape}",
+                  not_finite="{name}: expected finite numbers, got {values}{at}",
+                  zero="{name}: expected a direction, got the zero vector{at} (check the ephemerides at that date)")
 
 
 def _option(name: str, value, allowed: tuple[str, ...]) -> str:
@@ -91,7 +80,7 @@ def _option(name: str, value, allowed: tuple[str, ...]) -> str:
 def _normalised(name: str, v: np.ndarray, what: str, date) -> np.ndarray:
     norm = float(np.linalg.norm(v))
     if norm < DEGENERATE_SINE:
-        raise AlgorithmInputError(f"{name}: {what}{_at(date)} (|cross product| = {norm:.3g} < "
+        raise AlgorithmInputError(f"{name}: {what}{at(date)} (|cross product| = {norm:.3g} < "
                                   f"{DEGENERATE_SINE:g}): no plane is defined; choose the other option")
     return v / norm
 

@@ -1,5 +1,6 @@
-"""Antenna signal strength against pointing: the mirror-symmetry fit of seed 003 §3.3 and the
-boresight calibration of §3.1 / §5.2 (public through :mod:`fcp.algorithms.contingency`).
+"""Antenna signal strength against pointing: the direction from two projected angles of seed 003
+§3.2 and back, the mirror-symmetry fit of §3.3 and the boresight calibration of §3.1 / §5.2 (public
+through :mod:`fcp.algorithms.contingency`, which builds on them).
 
 Signal strengths are in dB (the ground station's AGC reading); angles in rad.
 """
@@ -11,9 +12,34 @@ from dataclasses import dataclass
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.inputs import direction, finite
 
 #: u of the uniformly illuminated circular aperture where (2 J1(u) / u)^2 = 1/2.
 _AIRY_HALF_POWER_U = 1.616339948
+
+
+def direction_from_angles(x, y) -> np.ndarray:
+    """Unit direction whose x/z and y/z projections make the angles ``x`` and ``y`` with z (§3.2).
+
+    ``[tan x, tan y, 1] / sqrt(1 + tan^2 x + tan^2 y)``; the seed writes the third component as
+    ``sqrt(1 - (tan^2 x + tan^2 y) / (1 + tan^2 x + tan^2 y))``, the same number for |x|, |y| < 90 deg
+    (z > 0, the hemisphere of the boresight).  Inverse: :func:`angles_from_direction`.
+    """
+    x = float(finite("x", x, ()))
+    y = float(finite("y", y, ()))
+    if abs(x) >= math.pi / 2 or abs(y) >= math.pi / 2:
+        raise AlgorithmInputError(f"x, y: expected angles within +-90 deg of the boresight, got {math.degrees(x):.3f}, "
+                                  f"{math.degrees(y):.3f} deg")
+    tx, ty = math.tan(x), math.tan(y)
+    return np.array([tx, ty, 1.0]) / math.sqrt(1.0 + tx * tx + ty * ty)
+
+
+def angles_from_direction(d) -> tuple[float, float]:
+    """The angles ``(x, y)`` of :func:`direction_from_angles`: ``atan2(d_x, d_z), atan2(d_y, d_z)``."""
+    d = direction("d", d)
+    if d[2] <= 0.0:
+        raise AlgorithmInputError(f"d: expected a direction in the +Z hemisphere (the boresight side), got {d.tolist()}")
+    return math.atan2(d[0], d[2]), math.atan2(d[1], d[2])
 
 
 def beam_loss_db(offset, half_power_angle, pattern="gaussian"):
@@ -207,8 +233,6 @@ def boresight_calibration(earth_directions, signal, pattern="gaussian", depth_db
     pattern : "gaussian" or "airy"
     """
     from scipy.optimize import least_squares
-
-    from fcp.algorithms.contingency import angles_from_direction, direction_from_angles
 
     d = np.asarray(earth_directions, dtype=float)
     s = np.asarray(signal, dtype=float)

@@ -24,10 +24,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.inputs import finite, positive_number
 from fcp.algorithms.gyro_simulator import REF13_GYRO, GyroModel
 from fcp.algorithms.quaternion import qconj, qmul
 
@@ -129,19 +131,9 @@ class SlewNoise:
     attitude_noise_rad: float = 1.0e-5
 
 
-def _positive(name: str, value, allow_zero: bool = False) -> float:
-    v = float(value)
-    if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
-        raise AlgorithmInputError(f"{name}: expected a {'non-negative' if allow_zero else 'positive'} "
-                                  f"finite value, got {value!r}")
-    return v
-
-
-def _matrix3(name: str, value) -> np.ndarray:
-    m = np.asarray(value, dtype=float)
-    if m.shape != (3, 3) or not np.all(np.isfinite(m)):
-        raise AlgorithmInputError(f"{name}: expected a finite 3 x 3 matrix, got shape {m.shape}")
-    return m
+# the wording inertia_simulator gives the shared finite check
+_NOT_A_MATRIX = "{name}: expected a finite 3 x 3 matrix, got shape {shape}"
+_matrix3 = partial(finite, shape=(3, 3), wrong_shape=_NOT_A_MATRIX, not_finite=_NOT_A_MATRIX)
 
 
 def _inertia(name: str, value) -> np.ndarray:
@@ -192,7 +184,7 @@ def reference_slew_profile(rate_max=REFERENCE_RATE_MAX, starts=REFERENCE_STARTS,
     if np.any(length <= 0) or np.any(t0 < 0):
         raise AlgorithmInputError(f"starts, durations: expected starts >= 0 and durations > 0 s, got "
                                   f"{t0.tolist()} and {length.tolist()}")
-    dt = _positive("dt", dt)
+    dt = positive_number("dt", dt)
     end = float(np.max(t0 + length))
     times = np.arange(int(math.ceil(end / dt - 1e-9)) + 1) * dt
 
@@ -288,10 +280,10 @@ def simulate_slew(times, quaternions, rates, inertia, h_wheels_0, onboard_inerti
         raise AlgorithmInputError(f"h_wheels_0: expected 3 finite values in N.m.s (S/C axes), got shape {h_w.shape}")
     if sade not in SADE_MODES:
         raise AlgorithmInputError(f"sade: expected one of {', '.join(SADE_MODES)}, got {sade!r}")
-    f_tm = _positive("f_tm", f_tm)
-    t_before = _positive("t_before", t_before, allow_zero=True)
-    t_after = _positive("t_after", t_after, allow_zero=True)
-    sa_inertia_y = _positive("sa_inertia_y", sa_inertia_y, allow_zero=True)
+    f_tm = positive_number("f_tm", f_tm)
+    t_before = positive_number("t_before", t_before, allow_zero=True)
+    t_after = positive_number("t_after", t_after, allow_zero=True)
+    sa_inertia_y = positive_number("sa_inertia_y", sa_inertia_y, allow_zero=True)
     dt = 1.0 / f_tm
     kp, kd = bandwidth ** 2, 2.0 * damping * bandwidth
 
@@ -369,10 +361,10 @@ def measure_slew(truth: SlewTruth, sc_to_rw, wheel_inertia: float, noise: SlewNo
     b = _matrix3("sc_to_rw", sc_to_rw)
     if abs(np.linalg.det(b)) < 1e-9:
         raise AlgorithmInputError("sc_to_rw: expected an invertible S/C-to-wheel matrix (three wheels spanning the axes)")
-    i_w = _positive("wheel_inertia", wheel_inertia)
-    factor = _positive("gyro_factor", noise.gyro_factor)
-    tacho = _positive("tacho_noise_rad_s", noise.tacho_noise_rad_s, allow_zero=True)
-    att = _positive("attitude_noise_rad", noise.attitude_noise_rad, allow_zero=True)
+    i_w = positive_number("wheel_inertia", wheel_inertia)
+    factor = positive_number("gyro_factor", noise.gyro_factor)
+    tacho = positive_number("tacho_noise_rad_s", noise.tacho_noise_rad_s, allow_zero=True)
+    att = positive_number("attitude_noise_rad", noise.attitude_noise_rad, allow_zero=True)
     rng = np.random.default_rng(seed)
     n = truth.t.size
     dt = 1.0 / truth.f_tm
@@ -425,12 +417,13 @@ def simulate_calibration_slew_tm(times, quaternions, rates, t_start: float, whee
     speeds0 = np.asarray(wheel_speeds, dtype=float)
     if speeds0.shape != (3,) or not np.all(np.isfinite(speeds0)):
         raise AlgorithmInputError(f"wheel_speeds: expected 3 finite values in rad/s (RWA A, B, C), got shape {speeds0.shape}")
-    i_w = _positive("wheel_inertia", wheel_inertia)
+    i_w = positive_number("wheel_inertia", wheel_inertia)
     h0 = np.linalg.solve(b, speeds0 * i_w)
     truth = simulate_slew(t_prof - t_prof[0], quaternions, rates, true_inertia, h0, onboard_inertia=onboard_inertia,
                           inertia_change=inertia_change, sade=sade, t_before=t_before, t_after=t_after, f_tm=f_tm)
-    gyro = GyroModel(read_out_noise_rad=_positive("gyro_read_out_noise", gyro_read_out_noise, True),
-                     arw_deg_sqrt_h=_positive("gyro_arw", gyro_arw, True), lsb_rad=_positive("gyro_lsb", gyro_lsb))
+    gyro = GyroModel(read_out_noise_rad=positive_number("gyro_read_out_noise", gyro_read_out_noise, allow_zero=True),
+                     arw_deg_sqrt_h=positive_number("gyro_arw", gyro_arw, allow_zero=True),
+                     lsb_rad=positive_number("gyro_lsb", gyro_lsb))
     noise = SlewNoise(gyro=gyro, gyro_factor=gyro_factor, tacho_noise_rad_s=tacho_noise,
                       attitude_noise_rad=attitude_noise)
     if float(seed) != int(seed) or int(seed) < 0:
@@ -462,7 +455,7 @@ def simulate_pre_slew_tm(q_attitude, wheel_speeds, sc_to_rw, wheel_inertia: floa
 
     tm = simulate_pointing_tm(q_attitude, wheel_speeds, t_end=t_end, duration=duration, f_tm=f_tm, seed=int(seed))
     b = _matrix3("sc_to_rw", sc_to_rw)
-    i_w = _positive("wheel_inertia", wheel_inertia)
+    i_w = positive_number("wheel_inertia", wheel_inertia)
     phase = tm.pop("aocms_phase")
     for i in range(4):
         tm[f"q_est{i}"] = tm[f"q{i}"].copy()

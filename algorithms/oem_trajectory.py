@@ -42,6 +42,7 @@ import numpy as np
 
 from fcp.algorithms import timescales
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.trajectory_files import max_trajectory_bytes, open_trajectory, too_large
 
 __all__ = [
     "MAX_INTERPOLATION_DEGREE", "OemSegment", "OemTrajectory", "is_oem", "read_oem", "interpolate",
@@ -191,14 +192,12 @@ def read_oem(path, max_bytes: int | None = None) -> OemTrajectory:
     AlgorithmInputError
         Naming the file, the line and what was expected.
     """
-    from fcp.algorithms import ephemerides
-
     path = Path(path)
-    limit = ephemerides.max_trajectory_bytes() if max_bytes is None else int(max_bytes)
-    with ephemerides._open_trajectory(path, limit) as handle:
+    limit = max_trajectory_bytes() if max_bytes is None else int(max_bytes)
+    with open_trajectory(path, limit) as handle:
         data = handle.read(limit + 1)
     if len(data) > limit:
-        raise AlgorithmInputError(ephemerides._too_large(path, None, limit))
+        raise AlgorithmInputError(too_large(path, None, limit))
     for magic, kind in _COMPRESSED.items():
         if data.startswith(magic):
             raise AlgorithmInputError(

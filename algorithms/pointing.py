@@ -21,10 +21,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.inputs import direction
 from fcp.algorithms.quaternion import to_matrix
 
 
@@ -47,14 +49,10 @@ class ZoneMargin:
     zone: tuple[float, float] | None  # the nearest zone (rad)
 
 
-def _unit(name: str, v) -> np.ndarray:
-    v = np.asarray(v, dtype=float)
-    if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise AlgorithmInputError(f"{name}: expected a finite 3-vector (J2000), got shape {v.shape}")
-    norm = float(np.linalg.norm(v))
-    if norm < 1e-12:
-        raise AlgorithmInputError(f"{name}: the direction is the zero vector: give a direction, e.g. the S/C-to-Sun unit vector")
-    return v / norm
+# the wording pointing gives the shared direction check (tests/algorithms/test_pointing.py)
+_NOT_A_VECTOR = "{name}: expected a finite 3-vector (J2000), got shape {shape}"
+_unit = partial(direction, wrong_shape=_NOT_A_VECTOR, not_finite=_NOT_A_VECTOR, smallest=1e-12,
+                zero="{name}: the direction is the zero vector: give a direction, e.g. the S/C-to-Sun unit vector")
 
 
 def body_direction(q_attitude, direction_j2000) -> np.ndarray:

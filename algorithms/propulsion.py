@@ -22,11 +22,13 @@ Tank
 from __future__ import annotations
 
 import math
+from functools import partial
 from typing import NamedTuple
 
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.inputs import finite, finite_positive
 
 __all__ = [
     "R_HELIUM_J_KG_K", "TANK_VOLUME_1BAR_M3", "G0_M_S2", "hydrazine_density", "hydrazine_vapour_pressure_bar",
@@ -45,15 +47,12 @@ _T_MELT_K = 274.7
 _T_MAX_K = 366.15
 
 
-def _finite(name: str, value, positive: bool = False, nonnegative: bool = False) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
-    if not np.all(np.isfinite(arr)):
-        raise AlgorithmInputError(f"{name}: expected finite values, got NaN or infinity")
-    if positive and np.any(arr <= 0.0):
-        raise AlgorithmInputError(f"{name}: expected positive values, got {float(arr[arr <= 0.0].flat[0]):g}")
-    if nonnegative and np.any(arr < 0.0):
-        raise AlgorithmInputError(f"{name}: expected values >= 0, got {float(arr[arr < 0.0].flat[0]):g}")
-    return arr
+# the wording propulsion gives the shared checks (tests/algorithms/test_propulsion.py)
+_NOT_FINITE = "{name}: expected finite values, got NaN or infinity"
+_finite = partial(finite, not_finite=_NOT_FINITE)
+_positive = partial(finite_positive, not_finite=_NOT_FINITE, not_positive="{name}: expected positive values, got {bad:g}")
+_non_negative = partial(finite_positive, allow_zero=True, not_finite=_NOT_FINITE,
+                        not_positive="{name}: expected values >= 0, got {bad:g}")
 
 
 def _out(value):
@@ -84,7 +83,7 @@ def hydrazine_vapour_pressure_bar(temperature_k):
 
 def tank_volume(pressure_bar, volume_1bar_m3=TANK_VOLUME_1BAR_M3, expansion_per_bar=0.0):
     """Tank volume (m^3) at ``pressure_bar``: ``V_1bar (1 + k (P - 1))`` (seed 004 §6: 0.091815 m^3 at 1 bar)."""
-    p = _finite("pressure_bar", pressure_bar, positive=True)
+    p = _positive("pressure_bar", pressure_bar)
     return _out(float(volume_1bar_m3) * (1.0 + float(expansion_per_bar) * (p - 1.0)))
 
 
@@ -95,8 +94,8 @@ def _pvt_inputs(pressure_bar, temperature_k, helium_mass_kg, helium_temperature_
             f"pressure_bar: expected a positive absolute tank pressure in bar, got {float(p[p <= 0.0].flat[0]):g} "
             "(a gauge reading? a failed transducer?)")
     t = _temperature("temperature_k", temperature_k)
-    th = t if helium_temperature_k is None else _finite("helium_temperature_k", helium_temperature_k, positive=True)
-    m_he = _finite("helium_mass_kg", helium_mass_kg, positive=True)
+    th = t if helium_temperature_k is None else _positive("helium_temperature_k", helium_temperature_k)
+    m_he = _positive("helium_mass_kg", helium_mass_kg)
     vap = hydrazine_vapour_pressure_bar(t)
     if np.any(p <= vap):
         raise AlgorithmInputError(
@@ -131,7 +130,7 @@ def pvt_propellant_mass(pressure_bar, temperature_k, helium_mass_kg, helium_temp
     float or ndarray, kg
     """
     p, t, th, m_he, vap = _pvt_inputs(pressure_bar, temperature_k, helium_mass_kg, helium_temperature_k)
-    v_gas = _finite("gas_volume_m3", gas_volume_m3, nonnegative=True)
+    v_gas = _non_negative("gas_volume_m3", gas_volume_m3)
     volume = tank_volume(p, tank_volume_1bar_m3, tank_expansion_per_bar)
     helium = m_he * R_HELIUM_J_KG_K * th / ((p - vap) * 1e5)
     liquid = volume - helium - v_gas
@@ -160,9 +159,9 @@ def thruster_mass_flow(pressure_bar, mass_flow_ref_kg_s, pressure_ref_bar, expon
     The exponent 0.5 is the injector-orifice law (flow ~ sqrt(pressure drop)); the flight model is
     the manufacturer's performance table (seed 004 §7.3), which this power law stands in for.
     """
-    p = _finite("pressure_bar", pressure_bar, positive=True)
-    ref = _finite("mass_flow_ref_kg_s", mass_flow_ref_kg_s, positive=True)
-    p_ref = float(_finite("pressure_ref_bar", pressure_ref_bar, positive=True))
+    p = _positive("pressure_bar", pressure_bar)
+    ref = _positive("mass_flow_ref_kg_s", mass_flow_ref_kg_s)
+    p_ref = float(_positive("pressure_ref_bar", pressure_ref_bar))
     return _out(ref * (p / p_ref) ** float(exponent))
 
 
@@ -197,13 +196,13 @@ def book_keeping(initial_mass_kg, on_times_s, pressures_bar, mass_flow_ref_kg_s,
     mass_flow_ref_kg_s, pressure_ref_bar, exponent
         The thruster model of :func:`thruster_mass_flow` (one thruster).
     """
-    m0 = float(_finite("initial_mass_kg", initial_mass_kg, positive=True))
-    on = _finite("on_times_s", on_times_s, nonnegative=True)
+    m0 = float(_positive("initial_mass_kg", initial_mass_kg))
+    on = _non_negative("on_times_s", on_times_s)
     if on.ndim == 1:
         on = on[:, None]
     if on.ndim != 2 or on.shape[0] == 0:
         raise AlgorithmInputError(f"on_times_s: expected shape (N, n_thrusters), got {np.shape(on_times_s)}")
-    p = np.atleast_1d(_finite("pressures_bar", pressures_bar, positive=True))
+    p = np.atleast_1d(_positive("pressures_bar", pressures_bar))
     if p.shape != (on.shape[0],):
         raise AlgorithmInputError(f"pressures_bar: expected one pressure per actuation ({on.shape[0]}), got shape {p.shape}")
     consumed = np.sum(on, axis=1) * np.asarray(thruster_mass_flow(p, mass_flow_ref_kg_s, pressure_ref_bar, exponent))
@@ -251,7 +250,7 @@ def _on_times(times_on, duration):
     d = float(_finite("duration", duration))
     if not d > 0.0:
         raise AlgorithmInputError(f"duration: expected a positive commanded manoeuvre duration in s, got {d:g}")
-    on = _finite("time_on", times_on, nonnegative=True)
+    on = _non_negative("time_on", times_on)
     if np.any(on > d * (1.0 + 1e-9)):
         raise AlgorithmInputError(
             f"time_on: expected on-times within the manoeuvre duration {d:g} s, got {float(np.max(on)):g} s "
@@ -283,7 +282,7 @@ def off_modulation_factor(times_on, duration):
 
 def corrected_mass_flow(mass_flow, c_off):
     """Mass flow corrected for the off-modulation, m_dot' = C_off * m_dot (seed 004 §7.3, Eq. 13)."""
-    flow = _finite("mass_flow", mass_flow, nonnegative=True)
+    flow = _non_negative("mass_flow", mass_flow)
     c = float(_finite("c_off", c_off))
     if not 0.0 < c <= 1.0:
         raise AlgorithmInputError(f"c_off: expected an off-modulation factor in (0, 1], got {c:g}")
@@ -330,13 +329,13 @@ def manoeuvre_duration(dv_target, sc_mass_kg, pressure_bar, thrust_ref_n, mass_f
     dv = float(_finite("dv_target", dv_target))
     if not dv > 0.0:
         raise AlgorithmInputError(f"dv_target: expected a positive dV in m/s, got {dv:g}")
-    mass = float(_finite("sc_mass_kg", sc_mass_kg, positive=True))
-    p = float(_finite("pressure_bar", pressure_bar, positive=True))
+    mass = float(_positive("sc_mass_kg", sc_mass_kg))
+    p = float(_positive("pressure_bar", pressure_bar))
     eta = float(_finite("calibration", calibration))
     if not 0.0 < eta <= 2.0:
         raise AlgorithmInputError(f"calibration: expected a calibration factor in (0, 2], got {eta:g}")
-    scale = p / float(_finite("pressure_ref_bar", pressure_ref_bar, positive=True))
-    thrust1 = eta * float(_finite("thrust_ref_n", thrust_ref_n, positive=True)) * scale ** float(thrust_exponent)
+    scale = p / float(_positive("pressure_ref_bar", pressure_ref_bar))
+    thrust1 = eta * float(_positive("thrust_ref_n", thrust_ref_n)) * scale ** float(thrust_exponent)
     flow1 = float(corrected_mass_flow(thruster_mass_flow(p, mass_flow_ref_kg_s, pressure_ref_bar, flow_exponent), c_off))
     for n in (1, 4):
         duration = _burn(dv, mass, n * thrust1, n * flow1)
@@ -461,7 +460,7 @@ def actuation_book_keeping(on_time_counters_s, pressures_bar, mass_before_kg, ma
     counters = np.asarray(_finite("on_time_counters_s", on_time_counters_s), dtype=float)
     if counters.ndim == 1:
         counters = counters[:, None]
-    p = _finite("pressures_bar", pressures_bar, positive=True).reshape(-1)
+    p = _positive("pressures_bar", pressures_bar).reshape(-1)
     if counters.ndim != 2 or counters.shape[0] != p.size or p.size < 2:
         raise AlgorithmInputError(
             f"on_time_counters_s, pressures_bar: expected (N, n) and (N,) with N >= 2, got {counters.shape} and {p.shape}")

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.inputs import finite
 from fcp.algorithms.quaternion import UNIT_TOLERANCE, axis_angle, from_axis_angle, qconj, qmul, rotate, to_matrix
 
 __all__ = [
@@ -195,15 +196,8 @@ def _wheel_inertia(x) -> float:
 
 
 def _fixed_array(x, name: str, shape: tuple[int, ...], what: str) -> np.ndarray:
-    try:
-        a = np.asarray(x, dtype=float)
-    except (TypeError, ValueError):
-        raise AlgorithmInputError(f"{name}: expected {what} of numbers, got {type(x).__name__}") from None
-    if a.shape != shape:
-        raise AlgorithmInputError(f"{name}: expected {what} of shape {shape}, got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise AlgorithmInputError(f"{name}: expected finite numbers, found NaN or infinity")
-    return a
+    return finite(name, x, shape, not_numbers="{name}: expected {what} of numbers, got {type}",
+                  wrong_shape="{name}: expected {what} of shape {expected}, got shape {shape}", what=what)
 
 
 def _unit_vector(x, name: str, what: str) -> np.ndarray:

@@ -21,11 +21,13 @@ import itertools
 import os
 import sys
 from dataclasses import dataclass
+from functools import partial
 from typing import Callable
 
 import numpy as np
 
 from .errors import AlgorithmInputError
+from .inputs import finite
 
 N_PODS = 12
 N_TILTED = 8
@@ -57,9 +59,9 @@ def select_thrusters(used_thr, thrust, thrust_pos, thrust_dir):
     Returns (thrust (12,), positions (12, 3), directions (12, 3)), zero for an empty pod.
     """
     used = _used_thr(used_thr)
-    thrust = _array(thrust, (2 * N_PODS,), "thrust")
-    pos = _array(thrust_pos, (2 * N_PODS, 3), "thrust_pos")
-    dirs = _array(thrust_dir, (2 * N_PODS, 3), "thrust_dir")
+    thrust = _array("thrust", thrust, (2 * N_PODS,))
+    pos = _array("thrust_pos", thrust_pos, (2 * N_PODS, 3))
+    dirs = _array("thrust_dir", thrust_dir, (2 * N_PODS, 3))
     out_t, out_p, out_d = np.zeros(N_PODS), np.zeros((N_PODS, 3)), np.zeros((N_PODS, 3))
     for i, branch in enumerate(used):
         if branch == "0":
@@ -86,9 +88,9 @@ def configuration_matrix(thrust, positions, directions, com) -> np.ndarray:
     if thrust.ndim != 1:
         raise AlgorithmInputError(f"thrust: expected shape (n,), got {thrust.shape}")
     n = thrust.shape[0]
-    positions = _array(positions, (n, 3), "positions")
-    directions = _array(directions, (n, 3), "directions")
-    com = _array(com, (3,), "com")
+    positions = _array("positions", positions, (n, 3))
+    directions = _array("directions", directions, (n, 3))
+    com = _array("com", com, (3,))
     if np.any(thrust < 0):
         raise AlgorithmInputError(f"thrust: expected values >= 0 N, got {thrust.tolist()}")
     norms = np.linalg.norm(directions, axis=1)
@@ -103,16 +105,9 @@ def configuration_matrix(thrust, positions, directions, com) -> np.ndarray:
     return np.vstack([force.T, torque.T])
 
 
-def _array(value, shape, name):
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise AlgorithmInputError(f"{name}: expected numbers of shape {shape}, got {value!r}") from None
-    if a.shape != tuple(shape):
-        raise AlgorithmInputError(f"{name}: expected shape {tuple(shape)}, got {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise AlgorithmInputError(f"{name}: expected finite values, got {a.tolist()}")
-    return a
+# the wording thrusters gives the shared finite check (tests/algorithms/test_thrusters.py)
+_array = partial(finite, not_numbers="{name}: expected numbers of shape {expected}, got {value!r}",
+                 not_finite="{name}: expected finite values, got {values}")
 
 
 def _config(config, name="config") -> np.ndarray:
@@ -478,7 +473,7 @@ def thrust_ratio_vector(config, direction, min_on_ratio: float = 0.0) -> ThrustR
     (non-zero) residual torque are reported with a warning.
     """
     a = _config(config)
-    d = _array(direction, (3,), "direction")
+    d = _array("direction", direction, (3,))
     if np.linalg.norm(d) == 0:
         raise AlgorithmInputError("direction: expected a non-zero thrust direction, got [0, 0, 0]")
     d = d / np.linalg.norm(d)
@@ -720,8 +715,8 @@ def rcs_orb_parameters(nom_used_thr, red_used_thr, thrust, thrust_pos, thrust_di
 
     ``efficiency_cold``/``efficiency_hot``: (alpha, beta) of the on-board pulse efficiency models, s.
     """
-    alpha_c, beta_c = _array(efficiency_cold, (2,), "efficiency_cold")
-    alpha_h, beta_h = _array(efficiency_hot, (2,), "efficiency_hot")
+    alpha_c, beta_c = _array("efficiency_cold", efficiency_cold, (2,))
+    alpha_h, beta_h = _array("efficiency_hot", efficiency_hot, (2,))
     t_cold = inverted_efficiency(min_on_time, alpha_c, beta_c)
     t_hot = inverted_efficiency(min_on_time, alpha_h, beta_h)
     out = {}
