@@ -26,6 +26,7 @@ import numpy as np
 
 from .errors import AlgorithmInputError
 from .inputs import finite
+from .ports import Port, declare
 
 
 # the wording accelerometers gives the shared finite check (tests/algorithms/test_accelerometers.py)
@@ -54,6 +55,16 @@ def size_effect_matrices_general(positions_imp, axes_imp):
     return aac, rsc, rpc
 
 
+@declare(
+    summary="Accelerometer size-effect matrices AAC, RSC, RPC of one IMP",
+    reference="seed 000 §11.2.4",
+    inputs={"acc_positions_sc": Port("m", (3, 3), "accelerometer X, Y, Z positions (rows), S/C frame"),
+            "com_sc": Port("m", (3,), "centre of mass, S/C frame"),
+            "sc_to_imp": Port("1", (3, 3), "T_SC/IMP")},
+    outputs={"aac": Port("m", (3, 3), "ang_acc_coef_mat"), "rsc": Port("m", (3, 3), "rate_square_coef_mat"),
+             "rpc": Port("m", (3, 3), "rate_product_coef_mat")},
+    extract={"aac": lambda r: r[0], "rsc": lambda r: r[1], "rpc": lambda r: r[2]},
+)
 def size_effect_matrices(acc_positions_sc, com_sc, sc_to_imp):
     """(AAC, RSC, RPC) of one IMP, seed 000 §11.2.4 (accelerometers along the IMP axes).
 

@@ -15,6 +15,7 @@ import numpy as np
 from fcp.algorithms.contingency import SAS_PYRAMID_ANGLE, hga_slew_profile
 from fcp.algorithms.errors import AlgorithmInputError
 from fcp.algorithms.hga_signal import beam_loss_db
+from fcp.algorithms.ports import OBT_CHANNEL, Port, channel, simulator
 from fcp.algorithms.quaternion import from_axis_angle, qmul, to_matrix
 
 
@@ -73,6 +74,28 @@ def _small_rotations(rng, n: int, sigma: float) -> np.ndarray:
     return from_axis_angle(axis, angle)
 
 
+@simulator(
+    summary="TM of the HGA slews about X then Y and the SAS: estimated attitude with control noise, ground station "
+            "signal of the true (drifted) boresight, SAS currents",
+    reference="seed 003 §3, §4",
+    inputs={"q_nominal": Port("1", (4,), "nominal attitude"),
+            "earth_direction": Port("1", (3,), "S/C-to-Earth, J2000"),
+            "sun_direction": Port("1", (3,), "S/C-to-Sun, J2000"),
+            "boresight": Port("1", (3,), "true HGA boresight, S/C frame"),
+            "drift": Port("rad", (3,), "true drift (estimated wrt true frame), rotation vector"),
+            "sas_to_sc": Port("1", (3, 3), "SAS axes in the S/C frame"),
+            "half_power_angle": Port("rad", (), "3 dB half cone"),
+            "amplitude": Port("rad", (), "slew amplitude"), "slew_duration": Port("s", (), "duration of one slew"),
+            "dt": Port("s", (), "sampling period"), "gap": Port("s", (), "hold between the slews"),
+            "hold": Port("s", (), "hold after the slews"),
+            "t_start": Port("s", (), "OBT of the X slew start", kind="time"),
+            "noise_db": Port("1", (), "signal noise (dB)"),
+            "seed": Port("1", (), "random seed")},
+    channels={**OBT_CHANNEL, **{f"q{i}": channel("1", f"estimated attitude q{i}") for i in range(4)},
+              "agc": channel("1", "ground station signal strength (dB)"),
+              "sas_xp": channel("A", "SAS cell +x current"), "sas_xm": channel("A", "SAS cell -x current"),
+              "sas_yp": channel("A", "SAS cell +y current"), "sas_ym": channel("A", "SAS cell -y current")},
+)
 def simulate_blinding_tm(q_nominal, earth_direction, sun_direction, boresight, drift, sas_to_sc,
                          half_power_angle=math.radians(0.5), amplitude=math.radians(1.0), slew_duration=1800.0,
                          dt=10.0, gap=600.0, hold=300.0, t_start=0.0, peak_db=-120.0, noise_db=0.05,
@@ -111,6 +134,21 @@ def simulate_blinding_tm(q_nominal, earth_direction, sun_direction, boresight, d
             "sas_xp": v[:, 0], "sas_xm": v[:, 1], "sas_yp": v[:, 2], "sas_ym": v[:, 3]}
 
 
+@simulator(
+    summary="TM of Rosetta's Earth Strobing Mode: MGA signal at the ground station and on-board phase",
+    reference="seed 003 §6",
+    inputs={"commanded_period": Port("s", (), "commanded rotation period"),
+            "residual_bias": Port("rad/s", (), "true b_true - b_onboard about the Sun line"),
+            "strobing_angle": Port("rad", (), "Earth strobing angle (Sun-Earth separation)"),
+            "half_power_angle": Port("rad", (), "MGA 3 dB half cone"),
+            "duration": Port("s", (), "record length"), "dt": Port("s", (), "sampling period"),
+            "t_start": Port("s", (), "OBT of the first sample", kind="time"),
+            "first_peak": Port("s", (), "time of the first Earth passage from t_start"),
+            "phase_error": Port("rad", (), "on-board phase at the first passage"),
+            "seed": Port("1", (), "random seed")},
+    channels={**OBT_CHANNEL, "mga_agc": channel("1", "MGA signal strength at the ground station (dB)"),
+              "phase": channel("rad", "on-board guidance phase angle")},
+)
 def simulate_esm_tm(commanded_period=7200.0, residual_bias=0.0, strobing_angle=math.radians(60.0),
                     half_power_angle=math.radians(5.0), duration=4 * 7200.0, dt=10.0, t_start=0.0,
                     first_peak=1800.0, phase_error=0.3, peak_db=-130.0, floor_db=-160.0, noise_db=0.1,

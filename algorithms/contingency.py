@@ -29,9 +29,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
-from fcp.algorithms.hga_signal import (BoresightCalibration, SymmetryFit, angles_from_direction, beam_loss_db,
-                                       boresight_calibration, direction_from_angles, symmetry_axis)
+from fcp.algorithms.hga_signal import (SIGNAL_PORT, BoresightCalibration, SymmetryFit, angles_from_direction,
+                                       beam_loss_db, boresight_calibration, direction_from_angles, symmetry_axis)
 from fcp.algorithms.inputs import direction, finite
+from fcp.algorithms.ports import Port, declare
 from fcp.algorithms.quaternion import axis_angle, from_axis_angle, mat2qua, to_matrix
 
 __all__ = ["SAS_PYRAMID_ANGLE", "residual_gyro_bias", "direction_from_angles", "angles_from_direction",
@@ -61,6 +62,14 @@ def _minimal_rotation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 # ------------------------------------------------------------------------ Eq. 1, §3.2, Eq. 2
 
+@declare(
+    summary="Average residual gyro bias: drift angle times drift axis over the elapsed time (Eq. 1)",
+    reference="seed 003 §2, Eq. 1",
+    inputs={"drift_angle": Port("rad", (), "drift of the estimated wrt the true attitude"),
+            "drift_axis": Port("1", (3,), "drift axis, S/C frame"),
+            "elapsed": Port("s", (), "time since the bias estimation was frozen")},
+    outputs={"bias": Port("rad/s", (3,), "residual bias b_true - b_frozen, S/C frame")},
+)
 def residual_gyro_bias(drift_angle, drift_axis, elapsed) -> np.ndarray:
     """Average residual gyro bias, Eq. 1: ``bias = drift_angle * drift_axis / elapsed``.
 
@@ -90,6 +99,13 @@ def residual_gyro_bias(drift_angle, drift_axis, elapsed) -> np.ndarray:
     return angle * direction("drift_axis", drift_axis) / dt
 
 
+@declare(
+    summary="Direction uncertainty from the orbit uncertainty: 1/r (Eq. 2)",
+    reference="seed 003 §2.2, Eq. 2",
+    inputs={"position_sigma": Port("km", (), "orbit determination uncertainty"),
+            "distance": Port("km", (), "distance to the body")},
+    outputs={"sigma": Port("rad", (), "direction uncertainty")},
+)
 def direction_uncertainty(position_sigma, distance) -> float:
     """Direction uncertainty (rad) of a body seen from the S/C from its orbit uncertainty, Eq. 2.
 
@@ -141,6 +157,26 @@ class EarthDirectionFit:
     fit_y: SymmetryFit
 
 
+_Q_SERIES = Port("1", (None, 4), "estimated attitude TM (wrt J2000, scalar first)")
+_DIR = "direction (normalised here)"
+
+
+@declare(
+    summary="x_det, y_det: Earth direction relative to the true HGA boresight from the signal during the X and Y slews "
+            "(mirror-symmetry fit)",
+    reference="seed 003 §3.2, §3.3",
+    inputs={"q_x_slew": _Q_SERIES, "signal_x": SIGNAL_PORT, "q_y_slew": _Q_SERIES, "signal_y": SIGNAL_PORT,
+            "boresight": Port("1", (3,), "calibrated HGA boresight, HGA = S/C frame"),
+            "q_reference": Port("1", (4,), "nominal attitude the slews are made about", also_shapes=((None, 4),)),
+            "min_counterparts": Port("1", (), "fewest usable samples per slew")},
+    outputs={"x_det": Port("rad", (), "Earth minus boresight, x/z plane (from the Y slew)"),
+             "y_det": Port("rad", (), "Earth minus boresight, y/z plane (from the X slew)"),
+             "sigma_x": Port("rad", (), "1 sigma of x_det"), "sigma_y": Port("rad", (), "1 sigma of y_det"),
+             "used_x": Port("1", (), "samples with a mirror counterpart (Y slew)"),
+             "used_y": Port("1", (), "samples with a mirror counterpart (X slew)"),
+             "earth_direction": Port("1", (3,), "Earth in the HGA frame (rotation about Z not yet known)"),
+             "depointing": Port("rad", (), "nominal boresight (+Z) to the Earth")},
+)
 def earth_direction_from_slews(q_x_slew, signal_x, q_y_slew, signal_y, boresight, q_reference,
                                min_counterparts=10) -> EarthDirectionFit:
     """x_det and y_det from the signal strength recorded at the ground station during the slew
@@ -215,6 +251,17 @@ class SlewProfile:
     max_rate: float  # rad/s
 
 
+@declare(
+    summary="Attitude profile of one HGA slew: amplitude sin(2 pi t / T) about a transversal axis",
+    reference="seed 003 §3.1, Fig. 2",
+    inputs={"q_nominal": Port("1", (4,), "nominal attitude (HGA on the Earth), wrt J2000"),
+            "axis": Port("1", (3,), "slew axis, S/C frame"), "amplitude": Port("rad", (), "slew amplitude (1 deg)"),
+            "duration": Port("s", (), "slew duration"), "dt": Port("s", (), "profile step")},
+    outputs={"times": Port("s", (None,), "time from the slew start"),
+             "quaternions": Port("1", (None, 4), "attitude profile"),
+             "rates": Port("rad/s", (None, 3), "body rates"), "angles": Port("rad", (None,), "slew angle"),
+             "max_rate": Port("rad/s", (), "largest rate")},
+)
 def hga_slew_profile(q_nominal, axis, amplitude, duration, dt) -> SlewProfile:
     """Attitude profile of one HGA slew about the S/C ``axis`` (§3.1, Fig. 2).
 
@@ -255,6 +302,15 @@ def sas_normalised_difference(v1, v2) -> np.ndarray:
     return (v1 - v2) / total
 
 
+@declare(
+    summary="SAS Sun angle from two opposite cell currents: exact Lambert inversion atan(V_n tan alpha), or linear",
+    reference="seed 003 §4.1, Eq. 3-4",
+    inputs={"v1": Port("A", (), "current of the cell facing +x (or +y)"),
+            "v2": Port("A", (), "current of the opposite cell"),
+            "pyramid_angle": Port("rad", (), "pyramid angle alpha (22 deg)"),
+            "method": Port("1", (), "'exact' or 'linear'", kind="string")},
+    outputs={"theta": Port("rad", (), "Sun angle in the SAS x/z (y/z) plane from z, |theta| <= alpha")},
+)
 def sas_sun_angle(v1, v2, pyramid_angle=SAS_PYRAMID_ANGLE, method="exact"):
     """Sun angle theta (rad) in the SAS x/z (or y/z) plane from two opposite cell currents (§4.1).
 
@@ -292,6 +348,14 @@ def sas_sun_angle(v1, v2, pyramid_angle=SAS_PYRAMID_ANGLE, method="exact"):
     return float(theta) if np.ndim(theta) == 0 else theta
 
 
+@declare(
+    summary="Venus Express SAS calibration: theta = c0 + c1 V_n fitted per solar aspect angle",
+    reference="seed 003 §5.3",
+    inputs={"aspect_angles": Port("rad", (None,), "solar aspect angle of the S/C x axis per sample"),
+            "v_n": Port("1", (None,), "normalised current difference per sample"),
+            "theta": Port("rad", (None,), "true angle per sample (STR attitude)")},
+    outputs={"table": Port("rad", (None, 3), "aspect angle, c0, c1 per calibrated aspect angle")},
+)
 def sas_calibration(aspect_angles, v_n, theta):
     """Venus Express style SAS calibration (§5.3): ``theta = c0 + c1 V_n`` fitted per solar aspect.
 
@@ -316,6 +380,14 @@ def sas_calibration(aspect_angles, v_n, theta):
     return np.array(rows)
 
 
+@declare(
+    summary="SAS angle from the per-aspect calibration, coefficients interpolated in the aspect angle",
+    reference="seed 003 §5.3",
+    inputs={"v1": Port("A", (), "current of the cell facing +y"), "v2": Port("A", (), "current of the opposite cell"),
+            "aspect_angle": Port("rad", (), "current solar aspect angle"),
+            "table": Port("rad", (None, 3), "contingency.sas_calibration table")},
+    outputs={"theta": Port("rad", (), "calibrated Sun angle")},
+)
 def sas_calibrated_angle(v1, v2, aspect_angle, table) -> float:
     """theta (rad) from the calibration ``table`` of :func:`sas_calibration`, its coefficients
     interpolated linearly in the solar aspect angle (rad) within the calibrated range."""
@@ -348,6 +420,30 @@ def _sas_angles(sun_sas: np.ndarray) -> tuple[float, float]:
     return math.atan2(sun_sas[0], sun_sas[2]), math.atan2(sun_sas[1], sun_sas[2])
 
 
+@declare(
+    summary="True attitude, drift and residual bias from x_det, y_det and the SAS theta_y (rotation about the Earth "
+            "solved jointly with the Earth direction)",
+    reference="seed 003 §4.3",
+    inputs={"x_det": Port("rad", (), "from the slews"), "y_det": Port("rad", (), "from the slews"),
+            "boresight": Port("1", (3,), "calibrated HGA boresight, S/C frame"),
+            "q_estimated": Port("1", (4,), "estimated attitude at the SAS reading"),
+            "earth_direction": Port("1", (3,), "S/C-to-Earth " + _DIR + ", J2000"),
+            "sun_direction": Port("1", (3,), "S/C-to-Sun " + _DIR + ", J2000"),
+            "theta_y": Port("rad", (), "measured SAS angle, y/z plane"),
+            "sas_to_sc": Port("1", (3, 3), "SAS axes (columns) in the S/C frame"),
+            "elapsed": Port("s", (), "time since the gyro bias was frozen"),
+            "min_separation": Port("rad", (), "smallest Sun-Earth separation accepted"),
+            "q_reference": Port("1", (4,), "attitude the slew excursions were measured from (default q_estimated)")},
+    outputs={"q_true": Port("1", (4,), "true attitude wrt J2000"),
+             "earth_direction": Port("1", (3,), "Earth in the true S/C frame"),
+             "z_rotation": Port("rad", (), "drift about the HGA boresight (Z)"),
+             "rotation_about_earth": Port("rad", (), "rotation about the Earth direction"),
+             "drift_angle": Port("rad", (), "estimated wrt true attitude"),
+             "drift_axis": Port("1", (3,), "its axis"),
+             "residual_bias": Port("rad/s", (3,), "Eq. 1, S/C frame"),
+             "separation": Port("rad", (), "Sun-Earth angle from the S/C"),
+             "amplification": Port("1", (), "1/sin(separation): theta_y error to rotation error")},
+)
 def self_consistent_attitude(x_det, y_det, boresight, q_estimated, earth_direction, sun_direction, theta_y,
                              sas_to_sc, elapsed, min_separation=math.radians(10.0), q_reference=None) -> AttitudeSolution:
     """True attitude from x_det, y_det and the measured SAS angle theta_y (seed 003 §4.3).
@@ -454,6 +550,17 @@ class BiasUpdate:
     drift_back_duration: float  # s
 
 
+@declare(
+    summary="Gyro bias TCs per gyro axis: drift back over T, then cancel the residual bias",
+    reference="seed 003 §3.5",
+    inputs={"frozen_bias": Port("rad/s", (3,), "on-board bias frozen at the STR loss, S/C frame"),
+            "residual_bias": Port("rad/s", (3,), "Eq. 1, S/C frame"),
+            "elapsed": Port("s", (), "time since the bias was frozen"),
+            "drift_back_duration": Port("s", (), "time given to drift back"),
+            "gyro_axes": Port("1", (3, 3), "gyro input axes (rows), S/C frame")},
+    outputs={"drift_back_bias": Port("rad/s", (3,), "bias per gyro axis while drifting back"),
+             "final_bias": Port("rad/s", (3,), "bias per gyro axis afterwards")},
+)
 def bias_update(frozen_bias, residual_bias, elapsed, drift_back_duration, gyro_axes=np.eye(3)) -> BiasUpdate:
     """Gyro bias TCs after the attitude determination (§3.5).
 
@@ -562,6 +669,25 @@ def esm_gyro_bias(times, signal, phase, commanded_period, t_update, depth_db=15.
     return EsmBias(peaks, sig, period, sp, bias, 2 * math.pi * sp / period**2, earth, float(peaks[-1]))
 
 
+@declare(
+    summary="Rosetta ESM: signal-peak times and period, gyro bias about the Sun line, on-board Earth phase after the update",
+    reference="seed 003 §6",
+    inputs={"t_start": Port("s", (), "OBT of the first sample of the window", kind="time"),
+            "sample_period": Port("s", (), "TM sampling period"),
+            "signal": Port("1", (None,), "MGA signal strength at the ground station (dB)"),
+            "phase": Port("rad", (None,), "on-board guidance phase angle TM"),
+            "commanded_period": Port("s", (), "commanded rotation period (2 h)"),
+            "t_update": Port("s", (), "OBT of the gyro bias update", kind="time"),
+            "depth_db": Port("1", (), "dB below each peak used for its timing")},
+    outputs={"period": Port("s", (), "measured signal-peak period"),
+             "period_sigma": Port("s", (), "1 sigma"),
+             "bias": Port("rad/s", (), "residual bias about the Sun line (add to the on-board bias)"),
+             "bias_sigma": Port("rad/s", (), "1 sigma"),
+             "earth_phase": Port("rad", (), "on-board phase of the Earth after the update"),
+             "last_peak": Port("s", (), "OBT of the last peak", kind="time"),
+             "peak_count": Port("1", (), "peaks timed")},
+    extract={"peak_count": lambda r: int(r.peak_times.size)},
+)
 def esm_gyro_bias_uniform(t_start, sample_period, signal, phase, commanded_period, t_update,
                           depth_db=15.0) -> EsmBias:
     """:func:`esm_gyro_bias` for a TM window without gaps: sample times ``t_start + k sample_period``."""

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.ports import Port, declare
 
 __all__ = ["DampedSinusoidBound", "damped_sinusoid_crlb", "damped_sinusoid_jacobian"]
 
@@ -74,6 +75,20 @@ def damped_sinusoid_jacobian(frequency: float, damping: float, amplitude: float,
     return np.column_stack(columns)
 
 
+@declare(
+    summary="Cramér–Rao lower bound of frequency and damping of a damped sinusoid in white Gaussian noise",
+    reference="Kay (1993) §3.7; model of seed 000 §14.3-14.4",
+    inputs={"frequency": Port("Hz", (), "natural frequency fn"),
+            "damping": Port("1", (), "damping ratio xi"),
+            "amplitude": Port("1", (), "amplitude at the first sample (unit of the signal)"),
+            "noise_std": Port("1", (), "standard deviation of the white noise (unit of the signal)"),
+            "n_samples": Port("1", (), "number of samples"),
+            "f_s": Port("Hz", (), "sampling frequency"),
+            "phase": Port("rad", (), "phase at the first sample"),
+            "offset": Port("1", (), "a constant offset is estimated too", kind="bool")},
+    outputs={"sigma_frequency": Port("Hz", (), "bound on the standard deviation of fn"),
+             "sigma_damping": Port("1", (), "bound on the standard deviation of xi")},
+)
 def damped_sinusoid_crlb(frequency: float, damping: float, amplitude: float, noise_std: float,
                          n_samples: int, f_s: float, phase: float = 0.0,
                          offset: bool = True) -> DampedSinusoidBound:

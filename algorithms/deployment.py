@@ -24,6 +24,7 @@ from typing import NamedTuple
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.ports import Port, declare
 
 __all__ = [
     "STATUSES", "angular_momentum_estimators", "predicted_rate_after_deployment", "deployment_status",
@@ -82,6 +83,13 @@ def angular_momentum_estimators(rates, inertia_stowed, inertia_one_wing, inertia
     return np.column_stack([np.linalg.norm(w @ m.T, axis=1) for m in mats])
 
 
+@declare(
+    summary="Rate after a change of inertia with L conserved (Eq. 5 about a main axis)",
+    reference="seed 004 §2.1, Eq. 5",
+    inputs={"rate_before": Port("rad/s", (3,), "body rate before"),
+            "inertia_before": Port("kg.m^2", (3, 3), "inertia before"), "inertia_after": Port("kg.m^2", (3, 3), "inertia after")},
+    outputs={"rate_after": Port("rad/s", (3,), "predicted body rate after")},
+)
 def predicted_rate_after_deployment(rate_before, inertia_before, inertia_after) -> np.ndarray:
     """Rate after a change of inertia with L conserved: ``w_aft = I_aft^-1 I_bef w_bef``.
 
@@ -138,6 +146,30 @@ def _running_median(values: np.ndarray, window: int) -> np.ndarray:
     return np.median(sliding_window_view(padded, window, axis=0), axis=-1)
 
 
+INERTIA_PORTS = {
+    "inertia_stowed": Port("kg.m^2", (3, 3), "inertia, solar arrays stowed"),
+    "inertia_one_wing": Port("kg.m^2", (3, 3), "inertia, one wing deployed"),
+    "inertia_deployed": Port("kg.m^2", (3, 3), "inertia, both wings deployed"),
+}
+
+
+@declare(
+    summary="Deployment status over time from L = I w for the stowed, one-wing and deployed inertias",
+    reference="seed 004 §2 (Eq. 1, 6)",
+    inputs={"rates": Port("rad/s", (None, 3), "gyro rates, from before the deployment"), **INERTIA_PORTS,
+            "reference_samples": Port("1", (), "samples at the start with the arrays stowed"),
+            "tolerance": Port("1", (), "relative tolerance of the matching estimator (nutation, noise)"),
+            "window": Port("1", (), "running-median length, samples"),
+            "sample_period_s": Port("s", (), "TM sampling period (output times)")},
+    outputs={"estimators": Port("N.m.s", (None, 3), "|L_est| stowed, one wing, deployed (running medians)"),
+             "reference": Port("N.m.s", (), "L before the deployment"),
+             "relative_errors": Port("1", (None, 3), "relative error of each estimator"),
+             "status": Port("1", (None,), "0 stowed, 1 one wing, 2 both, 3 inconsistent"),
+             "final_status": Port("1", (), "status at the end of the window (code)"),
+             "final_status_name": Port("1", (), "stowed, one_wing, both or inconsistent", kind="string"),
+             "max_rate_reference": Port("rad/s", (), "largest |w| before the deployment"),
+             "times": Port("s", (None,), "time from the first sample")},
+)
 def deployment_status(rates, inertia_stowed, inertia_one_wing, inertia_deployed, reference_samples, tolerance=0.05,
                       window=9, sample_period_s=1.0) -> DeploymentStatus:
     """Decision over time: stowed / one wing / both deployed / inconsistent (seed 004 §2).
@@ -195,6 +227,16 @@ class RecoverySlews(NamedTuple):
     sun_after: np.ndarray
 
 
+@declare(
+    summary="X-axis slews lighting the stowed wing, in steps of at most max_step",
+    reference="seed 004 §2.3",
+    inputs={"sun_body": Port("1", (3,), "S/C-to-Sun direction, body frame"),
+            "stowed_side": Port("1", (), "+1: +Y wing stowed, -1: -Y wing"),
+            "elevation": Port("rad", (), "Sun elevation wanted on the stowed wing's face"),
+            "max_step": Port("rad", (), "largest slew")},
+    outputs={"total_angle": Port("rad", (), "rotation about +X"), "angles": Port("rad", (None,), "the slews"),
+             "sun_after": Port("1", (3,), "Sun direction in the body frame after the slews")},
+)
 def recovery_slews(sun_body, stowed_side, elevation, max_step) -> RecoverySlews:
     """Smallest rotation about X lighting the stowed wing, split into slews of at most ``max_step``.
 
@@ -258,6 +300,16 @@ class SamMonitoring(NamedTuple):
     z_rate_deviation: float
 
 
+@declare(
+    summary="SAM quantities over a TM window: rate magnitude, Sun deviation from -Z (instantaneous, 1000 s mean), Z rate deviation",
+    reference="seed 004 §2.1, §3",
+    inputs={"rates": Port("rad/s", (None, 3), "gyro rates"), "sun_body": Port("1", (None, 3), "Sun direction, body frame (CSS/GYR)"),
+            "target_z_rate": Port("rad/s", (), "SAM spin rate target about Z"),
+            "sample_period_s": Port("s", (), "TM sampling period"), "average_s": Port("s", (), "Sun deviation averaging time")},
+    outputs={"max_rate": Port("rad/s", (), "largest |w|"), "mean_sun_deviation": Port("rad", (), "largest running mean of the Sun deviation"),
+             "max_sun_deviation": Port("rad", (), "largest Sun deviation"),
+             "z_rate_deviation": Port("1", (), "largest |w_z / target - 1|")},
+)
 def sam_monitoring(rates, sun_body, target_z_rate, sample_period_s=1.0, average_s=1000.0) -> SamMonitoring:
     """Quantities the SAM thresholds of seed 004 §3 apply to, over a TM window.
 
@@ -302,6 +354,16 @@ class ConsumptionTrend(NamedTuple):
     residual_kg: float
 
 
+@declare(
+    summary="Linear propellant consumption trend over book-keeping points (g/day)",
+    reference="seed 004 §3",
+    inputs={"times_s": Port("s", (None,), "dates of the book-keeping points"),
+            "masses_kg": Port("kg", (None,), "propellant masses")},
+    outputs={"rate_g_per_day": Port("g/day", (), "fitted consumption rate"),
+             "consumed_kg": Port("kg", (), "first minus last mass"),
+             "mean_rate_g_per_day": Port("g/day", (), "consumed / elapsed days"),
+             "residual_kg": Port("kg", (), "RMS about the line")},
+)
 def consumption_trend(times_s, masses_kg) -> ConsumptionTrend:
     """Least-squares line through the book-keeping masses after each autonomous actuation."""
     t = np.asarray(times_s, dtype=float)

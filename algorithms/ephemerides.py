@@ -47,6 +47,7 @@ from jplephem.spk import SPK
 
 from fcp.algorithms import oem_trajectory, timescales
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.ports import Port, declare
 from fcp.algorithms.trajectory_files import (DEFAULT_MAX_TRAJECTORY_BYTES, MAX_TRAJECTORY_SIZE_ENV,  # noqa: F401 (public here)
                                              max_trajectory_bytes, open_trajectory, too_large)
 
@@ -626,6 +627,30 @@ def _arc(offsets, tdb, sc_helio) -> EphemerisArc:
                         float(np.min(np.linalg.norm(values[:, 3:], axis=1))))
 
 
+_ARC_OUTPUTS = {
+    "offsets": Port("s", (None,), "time from the arc start"),
+    "values": Port("km", (None, 6), "Earth->S/C then Sun->S/C positions, J2000"),
+    "earth_distance_km": Port("km", (), "smallest Earth-S/C distance over the arc"),
+    "sun_distance_km": Port("km", (), "smallest Sun-S/C distance over the arc"),
+}
+_ARC_GRID = {
+    "start_utc": Port("s", (), "arc start (UTC)", kind="utc"),
+    "duration_s": Port("s", (), "arc duration"),
+    "step_s": Port("s", (), "sampling step of the arc"),
+}
+
+
+@declare(
+    summary="Earth->S/C and Sun->S/C positions for a heliocentric Keplerian orbit (Sun, Earth: DE421)",
+    reference="seed 000 §5.2.2.1",
+    inputs={"a_km": Port("km", (), "semi-major axis"), "e": Port("1", (), "eccentricity (< 1)"),
+            "i_rad": Port("rad", (), "inclination on the J2000 ecliptic"),
+            "raan_rad": Port("rad", (), "longitude of the ascending node"),
+            "argp_rad": Port("rad", (), "argument of perihelion"),
+            "mean_anomaly_rad": Port("rad", (), "mean anomaly at the epoch"),
+            "epoch_utc": Port("s", (), "epoch of the elements (UTC)", kind="utc"), **_ARC_GRID},
+    outputs=_ARC_OUTPUTS,
+)
 def keplerian_arc(a_km, e, i_rad, raan_rad, argp_rad, mean_anomaly_rad, epoch_utc, start_utc,
                   duration_s, step_s) -> EphemerisArc:
     """Arc for a S/C on a heliocentric Keplerian orbit (elements at ``epoch_utc``, ecliptic J2000),
@@ -644,6 +669,12 @@ OEM_FRAMES = ("EME2000", "ICRF", "GCRF")
 OEM_CENTERS = ("SUN", "EARTH", "SOLAR SYSTEM BARYCENTER")
 
 
+@declare(
+    summary="Earth->S/C and Sun->S/C positions for a S/C trajectory file (heliocentric J2000 CSV, or CCSDS OEM)",
+    reference="seed 000 §5.2.2.1",
+    inputs={"path": Port("1", (), "trajectory file: CSV (utc or tdb_s, x_km, y_km, z_km) on the grid, or CCSDS OEM (KVN/XML), interpolated", kind="string"), **_ARC_GRID},
+    outputs=_ARC_OUTPUTS,
+)
 def trajectory_arc(path, start_utc, duration_s, step_s) -> EphemerisArc:
     """Arc for a S/C trajectory file on the grid ``start_utc + k step_s``.
 

@@ -34,6 +34,7 @@ import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
 from fcp.algorithms.inputs import finite, positive_number
+from fcp.algorithms.ports import Port, declare
 
 __all__ = [
     "MODE_AXES",
@@ -137,6 +138,17 @@ def free_free_ratio(participation, inertia_without_sa):
     return float(lam) if lam.ndim == 0 else lam
 
 
+@declare(
+    summary="Modal participation factors of the Y+ SA at the S/C centre of mass, S/C frame (Table 14.2-2)",
+    reference="seed 000 §14.2.1",
+    inputs={
+        "participation_sa": Port("1", (4, 6), "L_A/SA, SA frame, wrt the attachment point (Table 14.2-1)"),
+        "attachment_point": Port("m", (3,), "SA attachment point A, mechanical frame"),
+        "com": Port("m", (3,), "S/C centre of mass G, mechanical frame"),
+        "sa_to_sc": Port("1", (3, 3), "M_SA->SC (default: Y+ wing, canonical position)"),
+    },
+    outputs={"l_g_sc": Port("1", (4, 6), "L_G/SC: rows 1st OOP, 2nd OOP, 1st IP, 1st torsion; columns M X,Y,Z then I X,Y,Z")},
+)
 def modal_participation_at_com(participation_sa, attachment_point, com, sa_to_sc=None):
     """Modal participation factors in the S/C frame wrt the S/C centre of mass (§14.2.1).
 
@@ -181,6 +193,15 @@ def modal_participation_at_com(participation_sa, attachment_point, com, sa_to_sc
     return lsa @ m_6x6 @ delta
 
 
+@declare(
+    summary="Wheel momentum variation in the RW frame for a momentum variation in the S/C frame",
+    reference="seed 000 §14.3.1",
+    inputs={
+        "delta_h_sc": Port("N.m.s", (3,), "momentum variation in the S/C frame"),
+        "sc_to_rw": Port("1", (3, 3), "M_SC->RW, S/C frame to wheel frame (RWA A, B, C)"),
+    },
+    outputs={"delta_h_rw": Port("N.m.s", (3,), "momentum variation per wheel (RWA A, B, C)")},
+)
 def wheel_momentum_variation(delta_h_sc, sc_to_rw):
     """Wheel angular momentum variation ``dH_RW = M_SC->RW . dH_SC`` (§14.3.1).
 
@@ -224,6 +245,32 @@ class PredictedCharacteristics:
     damping_nominal: np.ndarray  # Table 14.2-8
 
 
+@declare(
+    summary="Predicted free-free frequencies, their min/max ranges and damping ratios (Tables 14.2-3 to 14.2-8)",
+    reference="seed 000 §14.2",
+    inputs={
+        "participation_at_com": Port("1", (4, 6), "L_G/SC (Table 14.2-2)"),
+        "inertia_mean": Port("kg.m^2", (3,), "inertia without SA, mean"),
+        "inertia_min": Port("kg.m^2", (3,), "inertia without SA, minimum"),
+        "inertia_max": Port("kg.m^2", (3,), "inertia without SA, maximum"),
+        "f_cantilever": Port("Hz", (4,), "nominal cantilever frequencies"),
+        "f_cantilever_min": Port("Hz", (4,), "minimum cantilever frequencies (Table 14.2-4)"),
+        "f_cantilever_max": Port("Hz", (4,), "maximum cantilever frequencies (Table 14.2-4)"),
+        "xi_cantilever": Port("1", (), "cantilever damping ratio"),
+        "wing_difference": Port("1", (4,), "max cantilever frequency difference between wings (Table 14.2-7)"),
+    },
+    outputs={
+        "ratio_nominal": Port("1", (4,), "lambda with the mean inertias"),
+        "ratio_min": Port("1", (4,), "lambda min (max inertias, Table 14.2-5)"),
+        "ratio_max": Port("1", (4,), "lambda max (min inertias, Table 14.2-5)"),
+        "f_nominal": Port("Hz", (4,), "nominal free-free frequencies (Table 14.2-3)"),
+        "f_min": Port("Hz", (4,), "minimum free-free frequencies (Table 14.2-6)"),
+        "f_max": Port("Hz", (4,), "maximum free-free frequencies (Table 14.2-6)"),
+        "f_min_wings": Port("Hz", (4,), "minimum with different wing frequencies (Table 14.2-7)"),
+        "f_max_wings": Port("Hz", (4,), "maximum with different wing frequencies (Table 14.2-7)"),
+        "damping_nominal": Port("1", (4,), "free-free damping ratios (Table 14.2-8)"),
+    },
+)
 def predicted_characteristics(participation_at_com, inertia_mean, inertia_min, inertia_max,
                               f_cantilever, f_cantilever_min, f_cantilever_max, xi_cantilever,
                               wing_difference, mode_axes=MODE_AXES) -> PredictedCharacteristics:
@@ -276,6 +323,12 @@ def predicted_characteristics(participation_at_com, inertia_mean, inertia_min, i
         damping_nominal=_readonly(ratio * float(xi_cantilever)))
 
 
+@declare(
+    summary="Time for the amplitude to halve, dT = ln 2 / (2 pi xi f)",
+    reference="seed 000 §14.4.1",
+    inputs={"xi_th": Port("1", (), "expected damping ratio"), "f_est": Port("Hz", (), "estimated frequency")},
+    outputs={"delta_t": Port("s", (), "time domain of the damping estimation")},
+)
 def damping_time_window(xi_th, f_est):
     """Time for the amplitude to halve, ``dT = ln 2 / (2 pi xi f)`` (s) (§14.4.1).
 
@@ -326,6 +379,27 @@ def fit_damped_modes(rate, f_tm: float) -> tuple[DampedMode, ...]:
     return tuple(sorted(out, key=lambda m: -m.rms_rad_s))
 
 
+_RATE = Port("rad/s", (None,), "S/C angular rate about the excited axis, uniformly sampled from t_start")
+_F_TM = Port("Hz", (), "TM sampling frequency (8 Hz in seed 000 §14.3.1)")
+
+
+@declare(
+    summary="Free-free frequencies (and damping ratios) of the SA flexible modes from the rate TM",
+    reference="seed 000 §14.3.4 (method seed); damped-sinusoid fit (default)",
+    inputs={
+        "rate": _RATE,
+        "f_tm": _F_TM,
+        "t_calib": Port("s", (), "calibration duration T_calib (frequency resolution 1/T_calib)"),
+        "second_mode": Port("1", (), "also estimate the 2nd out-of-plane mode", kind="bool"),
+        "method": Port("1", (), "'pencil' (default) or 'seed'", kind="string"),
+    },
+    outputs={
+        "frequencies": Port("Hz", (None,), "estimated free-free frequencies (1st [, 2nd])"),
+        "damping_ratios": Port("1", (None,), "damping ratios the fit gives with them", kind="any"),
+        "freq": Port("Hz", (None,), "frequency axis of the spectrum"),
+        "spectrum": Port("rad/s", (None,), "spectrum of the rate, for the plot"),
+    },
+)
 def free_free_frequencies(rate, f_tm: float, t_calib: float, second_mode: bool = False,
                           method: str = "pencil", second_mode_min_ratio: float | None = None,
                           ) -> FrequencyEstimate:
@@ -389,6 +463,18 @@ def free_free_frequencies(rate, f_tm: float, t_calib: float, second_mode: bool =
         method=method, modes=tuple(cands))
 
 
+@declare(
+    summary="Free-free damping ratio of the 1st mode of the family from the rate TM",
+    reference="seed 000 §14.4.4 (method seed); damped-sinusoid fit (default)",
+    inputs={
+        "rate": _RATE,
+        "f_tm": _F_TM,
+        "f_est": Port("Hz", (), "estimated free-free frequency"),
+        "xi_th": Port("1", (), "expected (theoretical) damping ratio"),
+        "method": Port("1", (), "'pencil' (default) or 'seed'", kind="string"),
+    },
+    outputs={"xi": Port("1", (), "estimated damping ratio")},
+)
 def damping_ratio(rate, f_tm: float, f_est: float, xi_th: float, method: str = "pencil",
                   f_tolerance: float = 0.2) -> float:
     """Free-free damping ratio of the mode at ``f_est`` from the rate TM (§14.4.4).

@@ -31,6 +31,7 @@ import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
 from fcp.algorithms.inputs import at, direction, positive_number
+from fcp.algorithms.ports import Port, declare
 from fcp.algorithms.quaternion import mat2qua, qconj, qmul
 
 __all__ = ["MAX_INCLINATION_RAD", "rast_quaternion", "flyby_plane_quaternion", "tracking_angle",
@@ -77,6 +78,12 @@ def _quaternion(name: str, q) -> np.ndarray:
     return a
 
 
+@declare(
+    summary="Q_SC/Rast: the asteroid-pointing frame (payload bore-sight Z_ast) wrt the S/C frame",
+    reference="seed 000 §6.2.4 (axes as columns: the seed's rows are a slip, see fcp.algorithms.flyby)",
+    inputs={"z_ast": Port("1", (3,), "payload bore-sight to point at the asteroid, S/C frame")},
+    outputs={"q_sc_rast": Port("1", (4,), "Q_SC/Rast, scalar first")},
+)
 def rast_quaternion(z_ast) -> np.ndarray:
     """``Q_SC/Rast``: the asteroid-pointing frame Rast with respect to the S/C frame (seed 000 §6.2.4).
 
@@ -100,6 +107,15 @@ def rast_quaternion(z_ast) -> np.ndarray:
     return mat2qua(np.column_stack([x, y, z]))
 
 
+@declare(
+    summary="Q_Ri/J2000: the fly-by plane frame (X along V_rel, Y = eps LOS x V_rel)",
+    reference="seed 000 §6.3.4",
+    inputs={"v_rel": Port("m/s", (3,), "S/C velocity minus the asteroid's, J2000"),
+            "los": Port("1", (3,), "S/C -> asteroid line of sight, J2000 (navigation camera)"),
+            "eps_geom": Port("1", (), "fly-by geometry, +1 or -1"),
+            "date": Port("s", (), "date of the LOS measurement (UTC), for messages", kind="utc")},
+    outputs={"q_ri_j2000": Port("1", (4,), "Q_Ri/J2000, scalar first")},
+)
 def flyby_plane_quaternion(v_rel, los, eps_geom, date=None) -> np.ndarray:
     """``Q_Ri/J2000``: the fly-by plane frame Ri (seed 000 §6.3.4).
 
@@ -234,12 +250,42 @@ class AfmAttitude:
     t_ca: float  # s, OBT of the closest approach, as the AFM guidance parameters carry it
 
 
+_AFM_INPUTS = {
+    "q_sc_rast": Port("1", (4,), "Q_SC/Rast (flyby.rast_quaternion)"),
+    "q_ri_j2000": Port("1", (4,), "Q_Ri/J2000 (flyby.flyby_plane_quaternion)"),
+    "d_min": Port("m", (), "|D_min|, closest-approach distance"),
+    "v_rel": Port("m/s", (), "|V_rel|, S/C - asteroid relative speed"),
+}
+
+
+@declare(
+    summary="Q_AFM_init: attitude the AFM guidance commands at entry, wrt J2000",
+    reference="seed 000 §6.4.4",
+    inputs={**_AFM_INPUTS, "t_entry": Port("s", (), "AFM entry (OBT)", kind="time"),
+            "t_ca": Port("s", (), "closest approach (OBT)", kind="time"),
+            "eps_geom": Port("1", (), "fly-by geometry, +1 or -1")},
+    outputs={"q_afm_init": Port("1", (4,), "Q_AFM_init, S/C wrt J2000, scalar first"),
+             "alpha_0": Port("rad", (), "in-plane tracking angle at entry"),
+             "t_ca": Port("s", (), "closest approach (OBT s, for the AFM parameters TC)")},
+    result_fields={"q_afm_init": "q", "alpha_0": "alpha", "t_ca": "t_ca"},
+)
 def afm_entry(q_sc_rast, q_ri_j2000, d_min, v_rel, t_entry, t_ca, eps_geom) -> AfmAttitude:
     """:func:`afm_entry_quaternion` with its tracking angle alpha_0 and dates (OBT, s)."""
     q = afm_entry_quaternion(q_sc_rast, q_ri_j2000, d_min, v_rel, t_entry, t_ca, eps_geom)
     return AfmAttitude(q, tracking_angle(d_min, v_rel, t_entry, t_ca, eps_geom), float(t_entry), float(t_ca))
 
 
+@declare(
+    summary="Q_AFM_exit: attitude at AFM exit wrt J2000 (NM/WDP entry), with the on-board inclination error",
+    reference="seed 000 §6.5.4",
+    inputs={**_AFM_INPUTS, "t_exit": Port("s", (), "AFM exit (OBT)", kind="time"),
+            "t_ca": Port("s", (), "closest approach (OBT)", kind="time"),
+            "eps_geom": Port("1", (), "fly-by geometry, +1 or -1"),
+            "inclination": Port("rad", (), "on-board estimated fly-by plane inclination error (|i| <= 4 deg)")},
+    outputs={"q_afm_exit": Port("1", (4,), "Q_AFM_exit, S/C wrt J2000, scalar first"),
+             "alpha_n": Port("rad", (), "in-plane tracking angle at exit")},
+    result_fields={"q_afm_exit": "q", "alpha_n": "alpha"},
+)
 def afm_exit(q_sc_rast, q_ri_j2000, d_min, v_rel, t_exit, t_ca, eps_geom, inclination=0.0) -> AfmAttitude:
     """:func:`afm_exit_quaternion` with its tracking angle alpha_n and dates (OBT, s)."""
     q = afm_exit_quaternion(q_sc_rast, q_ri_j2000, d_min, v_rel, t_exit, t_ca, eps_geom, inclination)

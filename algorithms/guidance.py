@@ -27,11 +27,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import partial
+from typing import Any, Callable
 
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
 from fcp.algorithms.inputs import at, direction
+from fcp.algorithms.ports import Port, declare
 from fcp.algorithms.quaternion import mat2qua, to_matrix
 
 __all__ = ["SSCE_MIN_ANGLE_RAD", "SSCE_MIN_EARTH_DISTANCE_KM", "SUN_OUT_OF_XZ_LIMIT_RAD",
@@ -87,6 +89,53 @@ def _normalised(name: str, v: np.ndarray, what: str, date) -> np.ndarray:
 
 # ---------------------------------------------------------------- §3.3.3.1
 
+def _option_field(x_option: str, y_option: str, field_name: str) -> Callable[[Any], Any]:
+    return lambda result: getattr(result.option(x_option, y_option), field_name)
+
+
+def _restriction(name: str, field_name: str = "margin") -> Callable[[Any], Any]:
+    def select(result):
+        for option in result.options:
+            for restriction in option.restrictions:
+                if restriction.name == name:
+                    return getattr(restriction, field_name)
+        raise KeyError(name)
+
+    return select
+
+
+def _option_reasons(result) -> str:
+    def margin(r) -> str:
+        scale, unit = (57.29577951308232, "deg") if r.unit == "rad" else (1.0, r.unit)
+        text = f"margin {r.margin * scale:.3f} {unit}"
+        return text + (f", hard margin {r.hard_margin * scale:.3f} {unit}" if r.hard_margin is not None else "")
+
+    return " | ".join(
+        f"{o.x_axis_option}+{o.y_axis_option}: {'ALLOWED' if o.allowed else 'FORBIDDEN'} ("
+        + ("; ".join(f"{r.reason}, {margin(r)}" for r in o.restrictions) or "no restriction") + ")"
+        for o in result.options)
+
+
+_GEOMETRY = {
+    "earth_to_sc": Port("km", (3,), "Earth->S/C position (or direction), J2000"),
+    "sun_to_sc": Port("km", (3,), "Sun->S/C position (or direction), J2000"),
+    "ecliptic_normal": Port("1", (3,), "ecliptic North, J2000"),
+}
+_OPTION_PORTS = {
+    "pointed_axis": Port("1", (3,), "S/C axis pointed at the Earth or the Sun, S/C frame (nominally [1, 0, 0])"),
+    "x_axis_option": Port("1", (), "'Earth' or 'Sun'", kind="string"),
+    "y_axis_option": Port("1", (), "'ecliptic' or 'SSCE'", kind="string"),
+    "y_axis_north": Port("1", (), "Y towards the North (SSCE: E x S) side", kind="bool"),
+}
+_COMBINATIONS = (("Earth", "ecliptic"), ("Earth", "SSCE"), ("Sun", "ecliptic"), ("Sun", "SSCE"))
+
+
+@declare(
+    summary="Attitude the autonomous guidance holds for a choice of guiding options (on-board formula)",
+    reference="seed 000 §3.3.3.1",
+    inputs={**_OPTION_PORTS, **_GEOMETRY, "date": Port("s", (), "date of the geometry (UTC), for messages", kind="utc")},
+    outputs={"q_att": Port("1", (4,), "Q_att, S/C frame wrt J2000, scalar first")},
+)
 def reference_attitude(pointed_axis, x_axis_option, y_axis_option, y_axis_north, earth_to_sc, sun_to_sc,
                        ecliptic_normal, date=None) -> np.ndarray:
     """Attitude held by the autonomous guidance for the selected guiding options (seed 000 §3.3.3.1).
@@ -278,6 +327,38 @@ class GuidingOptionRestrictions:
         return rows
 
 
+@declare(
+    summary="Allowed / forbidden guiding-option combinations at a date, with reasons and margins",
+    reference="seed 000 §3.2",
+    inputs={"earth_to_sc_km": Port("km", (3,), "Earth->S/C position, J2000"),
+            "sun_to_sc": Port("km", (3,), "Sun->S/C position (or direction), J2000"),
+            "ecliptic_normal": Port("1", (3,), "ecliptic North, J2000"),
+            "pointed_axis": _OPTION_PORTS["pointed_axis"], "y_axis_north": _OPTION_PORTS["y_axis_north"],
+            "min_ssce_angle": Port("rad", (), "smallest Sun-S/C-Earth angle for SSCE (2 deg)"),
+            "min_ssce_earth_distance_km": Port("km", (), "smallest Earth distance for SSCE (40,000 km)"),
+            "max_sun_out_of_xz": Port("rad", (), "largest Sun angle out of the XZ plane, Earth+ecliptic (5 deg)"),
+            "sun_surveillance_limit": Port("rad", (), "Sun aspect angle surveillance (10 deg)"),
+            "date": Port("s", (), "date of the geometry (UTC), for messages", kind="utc")},
+    outputs={
+        "ssce_angle": Port("rad", (), "Sun-S/C-Earth angle"),
+        "earth_distance_km": Port("km", (), "S/C-Earth distance"),
+        "sun_out_of_xz": Port("rad", (), "Sun angle out of the S/C XZ plane with Earth+ecliptic"),
+        **{f"{x.lower()}_{y.lower()}_allowed": Port("1", (), f"{x} pointed + {y}: allowed", kind="bool")
+           for x, y in _COMBINATIONS},
+        "ssce_angle_margin": Port("rad", (), "SSCE angle (from 0/180 deg) minus its minimum"),
+        "earth_distance_margin": Port("km", (), "Earth distance minus the SSCE minimum"),
+        "sun_out_of_xz_margin": Port("rad", (), "5 deg minus the out-of-XZ Sun angle"),
+        "sun_out_of_xz_hard_margin": Port("rad", (), "10 deg (surveillance) minus the out-of-XZ Sun angle"),
+        "reasons": Port("1", (), "every combination with its verdict and reason", kind="string"),
+    },
+    extract={
+        **{f"{x.lower()}_{y.lower()}_allowed": _option_field(x, y, "allowed") for x, y in _COMBINATIONS},
+        "ssce_angle_margin": _restriction("ssce_angle"), "earth_distance_margin": _restriction("earth_distance"),
+        "sun_out_of_xz_margin": _restriction("sun_out_of_xz"),
+        "sun_out_of_xz_hard_margin": _restriction("sun_out_of_xz", "hard_margin"),
+        "reasons": _option_reasons,
+    },
+)
 def guiding_option_restrictions(earth_to_sc_km, sun_to_sc, ecliptic_normal, pointed_axis=(1.0, 0.0, 0.0),
                                 y_axis_north=True, min_ssce_angle=SSCE_MIN_ANGLE_RAD,
                                 min_ssce_earth_distance_km=SSCE_MIN_EARTH_DISTANCE_KM,
@@ -376,6 +457,24 @@ class ShmEarthDistance:
     limiting_times: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (0,) or (1,): ``times`` of the limiting date, when given
 
 
+@declare(
+    summary="Minimum S/C-Earth distance for Earth pointing in SHM over an arc (Sun within 5 deg of XZ)",
+    reference="seed 000 §2.2",
+    inputs={"earth_to_sc_km": Port("km", (None, 3), "Earth->S/C positions over the arc, J2000"),
+            "sun_to_sc": Port("km", (None, 3), "Sun->S/C positions over the arc, J2000"),
+            "ecliptic_normal": Port("1", (3,), "ecliptic North, J2000"),
+            "pointed_axis": _OPTION_PORTS["pointed_axis"], "y_axis_north": _OPTION_PORTS["y_axis_north"],
+            "max_sun_out_of_xz": Port("rad", (), "largest Sun angle out of the XZ plane (5 deg)"),
+            "default_au": Port("au", (), "on-board default threshold (0.9 AU)"),
+            "times": Port("s", (None,), "dates of the samples (s from the arc start), for the marker")},
+    outputs={"threshold_km": Port("km", (), "smallest distance beyond which the Sun stays within the limit"),
+             "threshold_au": Port("au", (), "the same in AU"),
+             "distance_km": Port("km", (None,), "Earth-S/C distance at each date"),
+             "sun_out_of_xz": Port("rad", (None,), "Sun angle out of the S/C XZ plane at each date"),
+             "worst_beyond_threshold": Port("rad", (), "largest out-of-XZ angle beyond the threshold"),
+             "covered_by_default": Port("1", (), "threshold within the on-board default", kind="bool"),
+             "limiting_times": Port("s", (None,), "date setting the threshold (none when no date violates)")},
+)
 def shm_min_earth_distance(earth_to_sc_km, sun_to_sc, ecliptic_normal, pointed_axis=(1.0, 0.0, 0.0),
                            y_axis_north=True, max_sun_out_of_xz=SUN_OUT_OF_XZ_LIMIT_RAD,
                            default_au=SHM_DEFAULT_MIN_EARTH_DISTANCE_AU, dates=None, times=None) -> ShmEarthDistance:
@@ -456,6 +555,15 @@ def shm_default_threshold(arc_thresholds_au, margin_au=0.1, resolution_au=0.1) -
 
 # ---------------------------------------------------------------- §8
 
+@declare(
+    summary="Attitude at SpM entry: max-inertia axis on the spin direction, Earth in the S/C XZ plane",
+    reference="seed 000 §8.2.3",
+    inputs={"max_inertia_axis": Port("1", (3,), "ground-estimated axis of maximum inertia, S/C frame"),
+            "spin_direction": Port("1", (3,), "commanded spin direction, J2000"),
+            "sc_to_earth": Port("1", (3,), "S/C->Earth unit direction, J2000"),
+            "date": Port("s", (), "date of the geometry (UTC), for messages", kind="utc")},
+    outputs={"q_att": Port("1", (4,), "attitude to command at SpM entry, wrt J2000, scalar first")},
+)
 def spm_entry_attitude(max_inertia_axis, spin_direction, sc_to_earth, date=None) -> np.ndarray:
     """Attitude to command at SpM entry (seed 000 §8.2.3).
 
@@ -500,6 +608,12 @@ def spm_entry_attitude(max_inertia_axis, spin_direction, sc_to_earth, date=None)
     return _first_order_frame("max_inertia_axis", p, d, y_sc, "seed 000 §8.2.3")
 
 
+@declare(
+    summary="Principal axis of maximum inertia of an inertia matrix, S/C frame",
+    reference="seed 000 §8.2.2",
+    inputs={"inertia": Port("kg.m^2", (3, 3), "S/C inertia matrix (ground estimate)")},
+    outputs={"axis": Port("1", (3,), "unit axis of maximum inertia, towards +X")},
+)
 def max_inertia_axis(inertia) -> np.ndarray:
     """Principal axis of maximum inertia (S/C frame, unit) of a symmetric inertia matrix (kg.m^2),
     the input ``[x, y, z]`` of :func:`spm_entry_attitude` (seed 000 §8.2.2), signed towards +X (+Z if

@@ -14,6 +14,7 @@ import numpy as np
 
 from fcp.algorithms import chebyshev
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.ports import Port, declare
 from fcp.algorithms.quaternion import angle_between, qconj, qmul
 
 #: Coefficients per component in the TCs: degree <= 7, the flight software limit (§5.2.2).
@@ -125,6 +126,39 @@ def commanded_rate(segments, t) -> np.ndarray:
     return out
 
 
+@declare(
+    summary="Guidance segments of an attitude profile: the fields of TC(172,100)",
+    reference="seed 000 §5",
+    inputs={
+        "times": Port("s", (None,), "profile times from its start"),
+        "quaternions": Port("1", (None, 4), "attitude profile, scalar first"),
+        "t_start": Port("s", (), "OBT of the first sample", kind="time"),
+        "tc_date": Port("s", (), "OBT at which the TC is sent", kind="time"),
+        "thd_angle": Port("rad", (), "pointing error threshold (0.01 deg nominal)"),
+        "thd_rate": Port("rad/s", (), "rate error threshold (1e-4 deg/s nominal)"),
+        "acc_limit": Port("rad/s^2", (), "feed-forward torque acceleration limit"),
+        "max_order": Port("1", (), "highest degree (<= 7)"),
+        "nb_max": Port("1", (), "most dichotomy iterations"),
+        "rates": Port("rad/s", (None, 3), "profile body rates, to report the derivative rate error"),
+    },
+    outputs={
+        "count": Port("1", (), "nb_segments"),
+        "tc_date": Port("s", (None,), "tc_date per segment (OBT)"),
+        "start": Port("s", (None,), "segment_start_time (OBT)"),
+        "end": Port("s", (None,), "segment_end_time (OBT)"),
+        "degree": Port("1", (None,), "deg_poly"),
+        "max_derivative_rate_error": Port("rad/s", (), "rate from the polynomials' derivative vs the profile (information)"),
+        "coeff_q0": Port("1", (None, 8), "coeff_scal, 1750A-representable, zero-padded"),
+        "coeff_q1": Port("1", (None, 8), "coeff_vect_X"),
+        "coeff_q2": Port("1", (None, 8), "coeff_vect_Y"),
+        "coeff_q3": Port("1", (None, 8), "coeff_vect_Z"),
+        "accel_flag": Port("1", (None,), "is_acceleration_computed (1/0)"),
+        "max_pointing_error": Port("rad", (), "largest pointing error of the segments"),
+        "max_rate_error": Port("rad/s", (), "largest rate error of the segments"),
+        "start_error": Port("rad", (), "commanded vs profile attitude at the first sample"),
+        "end_error": Port("rad", (), "commanded vs profile attitude at the last sample"),
+    },
+)
 def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.THD_ANGLE_DEFAULT,
                       thd_rate=chebyshev.THD_RATE_DEFAULT, acc_limit=chebyshev.ACC_LIMIT_DEFAULT,
                       max_order=chebyshev.MAX_ORDER_LIMIT, nb_max=chebyshev.NB_MAX_DEFAULT,
@@ -184,6 +218,29 @@ def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.
         max_derivative_rate_error=derivative_error, segments=tuple(segments))
 
 
+@declare(
+    summary="Ephemerides segments of an arc: the fields of TC(172,97)",
+    reference="seed 000 §5",
+    inputs={"times": Port("s", (None,), "time of each sample from the arc start"),
+            "values": Port("km", (None, 6), "Earth->S/C then Sun->S/C positions"),
+            "t_start": Port("s", (), "OBT of the arc start", kind="time"),
+            "tc_date": Port("s", (), "OBT at which the TC is sent", kind="time"),
+            "thd_earth": Port("rad", (), "Earth->S/C direction threshold"),
+            "thd_sun": Port("rad", (), "Sun->S/C direction threshold"),
+            "max_order": Port("1", (), "highest degree (<= 7)"),
+            "nb_max": Port("1", (), "most dichotomy iterations")},
+    outputs={
+        "count": Port("1", (), "nb_segments"),
+        "tc_date": Port("s", (None,), "tc_date per segment (OBT)"),
+        "start": Port("s", (None,), "segment_start_time (OBT)"),
+        "end": Port("s", (None,), "segment_end_time (OBT)"),
+        "degree": Port("1", (None,), "deg_earth = deg_sun"),
+        **{f"coeff_{body}_{axis}": Port("km", (None, 8), f"{body}->S/C {axis.upper()} coefficients, 1750A")
+           for body in ("earth", "sun") for axis in "xyz"},
+        "max_earth_error": Port("rad", (), "largest Earth->S/C direction error"),
+        "max_sun_error": Port("rad", (), "largest Sun->S/C direction error"),
+    },
+)
 def ephemeris_segments(times, values, t_start, tc_date, thd_earth=chebyshev.THD_EARTH_DEFAULT,
                        thd_sun=chebyshev.THD_SUN_DEFAULT, max_order=chebyshev.MAX_ORDER_LIMIT,
                        nb_max=chebyshev.NB_MAX_DEFAULT, progress=None) -> EphemerisSegments:

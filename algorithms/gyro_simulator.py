@@ -18,6 +18,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.ports import GYRO_CHANNELS, OBT_CHANNEL, Port, channel, simulator
 
 __all__ = [
     "simulate_pointing_tm",
@@ -232,6 +233,17 @@ def simulate_flexible_rate(t, modes, gyro: GyroModel = REF13_GYRO,
     return np.diff(counts) * (gyro.lsb_rad / dt)
 
 
+@simulator(
+    summary="TM of an inertial pointing: commanded attitude, wheel speeds, gyro noise",
+    reference="seed 000 §4.2.2.2",
+    inputs={"q_attitude": Port("1", (4,), "commanded attitude, scalar first"),
+            "wheel_speeds": Port("rad/s", (3,), "wheel speeds, wheel frame"),
+            "t_end": Port("s", (), "OBT of the last sample", kind="time"),
+            "seed": Port("1", (), "random seed of the gyro noise")},
+    channels={**OBT_CHANNEL, **{f"q{i}": channel("1", f"commanded attitude q{i} (scalar first)") for i in range(4)},
+              **{f"w_{w}": channel("rad/s", f"speed of RWA {w.upper()}, wheel frame") for w in "abc"},
+              **GYRO_CHANNELS, "aocms_phase": channel("1", "AOCMS phase: WDP", "string")},
+)
 def simulate_pointing_tm(q_attitude, wheel_speeds, t_end: float = 100000.0, duration: float = 60.0,
                          f_tm: float = 8.0, seed: int = 0) -> dict[str, np.ndarray]:
     """TM of an inertial pointing before a slew: commanded attitude, wheel speeds, gyro noise.
@@ -259,6 +271,19 @@ def simulate_pointing_tm(q_attitude, wheel_speeds, t_end: float = 100000.0, dura
     return tm
 
 
+_WHEEL_MOMENTA = {f"h_rw_{w}": channel("N.m.s", f"angular momentum of RWA {w.upper()}") for w in "abc"}
+_CALIBRATION_CHANNELS = {**OBT_CHANNEL, **GYRO_CHANNELS, **_WHEEL_MOMENTA,
+                         "aocms_phase": channel("1", "AOCMS phase: GSEP, WOLP", "string"),
+                         "rcs_orb": channel("1", "RCS ORB status: ON, OFF", "string")}
+
+
+@simulator(
+    summary="TM before the pass: steady wheel momenta, NM/GSEP, gyro noise",
+    reference="seed 000 §14.5.1",
+    inputs={"h_rw_init": Port("N.m.s", (3,), "wheel angular momenta (RWA A, B, C)"),
+            "seed": Port("1", (), "random seed of the gyro noise")},
+    channels=_CALIBRATION_CHANNELS,
+)
 def simulate_pre_pass_tm(h_rw_init, t_end: float = 1190.0, duration: float = 60.0,
                          f_tm: float = 8.0, seed: int = 0) -> dict[str, np.ndarray]:
     """TM before a calibration pass: NM/GSEP, steady wheel momenta, gyro noise only.
@@ -284,6 +309,22 @@ def simulate_pre_pass_tm(h_rw_init, t_end: float = 1190.0, duration: float = 60.
     return tm
 
 
+@simulator(
+    summary="TM of the calibration pass: WOL, wheel momenta to H_ref, flexible modes in the gyro rate",
+    reference="seed 000 §14.3.1, §14.5",
+    inputs={"mode": Port("1", (), "out_of_plane, in_plane or torsion", kind="string"),
+            "h_rw_init": Port("N.m.s", (3,), "wheel angular momenta before the WOL"),
+            "delta_h_rw": Port("N.m.s", (3,), "commanded momentum variation"),
+            "rcs_orb_on": Port("1", (), "RCS ORB on before the WOL", kind="bool"),
+            "seed": Port("1", (), "random seed of the gyro noise"),
+            # issue 11 (campaigns): the true modes and the gyro noise, varied by fcp campaign
+            "modes": Port("1", (None, 4), "true modes on the excited axis, rows [fn Hz, xi, A rad/s, phase rad] "
+                          "(default: Table 14.2-3 frequencies)"),
+            "gyro_read_out_noise": Port("rad", (), "gyro read-out noise on the angle (default ref. [13])"),
+            "gyro_arw": Port("deg/h^0.5", (), "gyro angular random walk (default ref. [13])"),
+            "gyro_lsb": Port("rad", (), "gyro angle quantisation step, 0: none (default ref. [13])")},
+    channels=_CALIBRATION_CHANNELS,
+)
 def simulate_calibration_tm(mode: str, h_rw_init, delta_h_rw, t_wol: float = 1200.0,
                             t_before: float = 10.0, duration: float = 160.0, f_tm: float = 8.0,
                             modes=None, rcs_orb_on: bool = True,

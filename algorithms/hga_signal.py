@@ -13,11 +13,18 @@ import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
 from fcp.algorithms.inputs import direction, finite
+from fcp.algorithms.ports import Port, declare
 
 #: u of the uniformly illuminated circular aperture where (2 J1(u) / u)^2 = 1/2.
 _AIRY_HALF_POWER_U = 1.616339948
 
 
+@declare(
+    summary="Unit direction from its x/z and y/z projection angles (tan formula)",
+    reference="seed 003 §3.2",
+    inputs={"x": Port("rad", (), "angle of the x/z projection from z"), "y": Port("rad", (), "angle of the y/z projection from z")},
+    outputs={"direction": Port("1", (3,), "unit direction")},
+)
 def direction_from_angles(x, y) -> np.ndarray:
     """Unit direction whose x/z and y/z projections make the angles ``x`` and ``y`` with z (§3.2).
 
@@ -215,6 +222,20 @@ class BoresightCalibration:
     used: int
 
 
+SIGNAL_PORT = Port("1", (None,), "ground station signal strength (AGC), dB as a number, time-correlated with the attitude TM")
+
+
+@declare(
+    summary="HGA electrical boresight from a raster or spiral scan (rotationally symmetric pattern, least squares)",
+    reference="seed 003 §3.1, §5.2",
+    inputs={"earth_directions": Port("1", (None, 3), "Earth direction in the HGA frame per sample"),
+            "signal": SIGNAL_PORT, "pattern": Port("1", (), "'gaussian' or 'airy'", kind="string"),
+            "depth_db": Port("1", (), "samples within this many dB of the strongest are fitted")},
+    outputs={"boresight": Port("1", (3,), "boresight, HGA frame"),
+             "separation": Port("rad", (), "from the nominal boresight"),
+             "sigma_x": Port("rad", (), "1 sigma, x angle"), "sigma_y": Port("rad", (), "1 sigma, y angle"),
+             "half_power_angle": Port("rad", (), "fitted 3 dB half cone"), "rms_db": Port("1", (), "residual rms (dB)")},
+)
 def boresight_calibration(earth_directions, signal, pattern="gaussian", depth_db=12.0) -> BoresightCalibration:
     """Electrical boresight in the HGA frame from a raster or spiral scan (seed 003 §3.1, §5.2).
 

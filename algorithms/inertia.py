@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.ports import Port, declare
 from fcp.algorithms.quaternion import UNIT_TOLERANCE, qconj, qmul
 
 __all__ = ["MIN_SAMPLES", "MAX_CONDITION", "EXCITATION_Z", "InertiaEstimate", "InertiaErrors",
@@ -164,6 +165,27 @@ def _noise_level(w: np.ndarray) -> np.ndarray:
     return 1.4826 * mad / np.sqrt(2.0)
 
 
+@declare(
+    summary="S/C inertia matrix from the calibration slew TM: 6-parameter least squares on the momentum (E1-E3)",
+    reference="seed 000 §13.3",
+    inputs={"q_est": Port("1", (None, 4), "estimated attitude, S/C wrt inertial, scalar first (sample 0 at rest)"),
+            "rate": Port("rad/s", (None, 3), "measured body rates, S/C axes"),
+            "h_rw": Port("N.m.s", (None, 3), "wheel angular momentum, S/C axes"),
+            "f_tm": Port("Hz", (), "sampling rate of the series (for the times output)")},
+    outputs={"inertia": Port("kg.m^2", (3, 3), "estimated inertia matrix (estim_inertia_matrix)"),
+             "j": Port("kg.m^2", (6,), "[J11, J22, J33, J12, J13, J23]"),
+             "sigma": Port("kg.m^2", (6,), "formal 1-sigma of j from the residuals"),
+             "sigma_matrix": Port("kg.m^2", (3, 3), "formal 1-sigma laid out as J"),
+             "diagonal_sigma_percent": Port("%", (3,), "formal 1-sigma of J11, J22, J33 relative to them"),
+             "cross_sigma": Port("kg.m^2", (3,), "formal 1-sigma of J12, J13, J23"),
+             "residuals": Port("N.m.s", (None, 3), "Omega j - h per sample"),
+             "residual_rms": Port("N.m.s", (3,), "rms residual per axis"),
+             "times": Port("s", (None,), "sample times from the reference"),
+             "condition_number": Port("1", (), "condition number of Omega"),
+             "reference_rate": Port("rad/s", (3,), "rate at the reference sample (assumed 0)"),
+             "excitation": Port("1", (3,), "energy z-score of each axis' rate over the noise"),
+             "samples": Port("1", (), "number of samples N")},
+)
 def estimate_inertia(q_est, rate, h_rw, f_tm: float = 8.0) -> InertiaEstimate:
     """S/C inertia matrix from the TM of a calibration slew (seed 000 §13.3, E1-E3).
 
@@ -284,6 +306,16 @@ class InertiaErrors:
 _CROSS = ((0, 1), (0, 2), (1, 2))
 
 
+@declare(
+    summary="Percent error per diagonal term, absolute error per cross term, of an inertia vs a reference",
+    reference="seed 000 §13.4.2",
+    inputs={"inertia": Port("kg.m^2", (3, 3), "inertia matrix"),
+            "reference": Port("kg.m^2", (3, 3), "reference inertia matrix")},
+    outputs={"diagonal_percent": Port("%", (3,), "J11, J22, J33 relative differences (signed)"),
+             "cross": Port("kg.m^2", (3,), "J12, J13, J23 differences (signed)"),
+             "max_diagonal_percent": Port("%", (), "largest |diagonal_percent|"),
+             "max_cross": Port("kg.m^2", (), "largest |cross|")},
+)
 def inertia_errors(inertia, reference) -> InertiaErrors:
     """Percent error per diagonal term and absolute error per cross term of ``inertia`` w.r.t.
     ``reference`` (seed 000 §13.4.2: "the absolute error values are assessed for the off-diagonal

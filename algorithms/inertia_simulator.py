@@ -31,6 +31,7 @@ import numpy as np
 from fcp.algorithms.errors import AlgorithmInputError
 from fcp.algorithms.inputs import finite, positive_number
 from fcp.algorithms.gyro_simulator import REF13_GYRO, GyroModel
+from fcp.algorithms.ports import GYRO_CHANNELS, OBT_CHANNEL, Port, channel, simulator
 from fcp.algorithms.quaternion import qconj, qmul
 
 __all__ = ["REFERENCE_RATE_MAX", "REFERENCE_STARTS", "REFERENCE_DURATIONS", "REPRESENTATIVE_TRUE_INERTIA",
@@ -389,6 +390,42 @@ def measure_slew(truth: SlewTruth, sc_to_rw, wheel_inertia: float, noise: SlewNo
     return {"t": truth.t.copy(), "rate": rate, "q_est": q_est, "h_sc": h_sc, "wheel_speeds": speeds}
 
 
+_SLEW_TM_CHANNELS = {
+    **OBT_CHANNEL, **{f"q{i}": channel("1", f"commanded attitude q{i} (scalar first)") for i in range(4)},
+    **{f"w_{w}": channel("rad/s", f"measured speed of RWA {w.upper()}, wheel frame") for w in "abc"},
+    **GYRO_CHANNELS, **{f"q_est{i}": channel("1", f"gyro-stellar estimated attitude q{i}") for i in range(4)},
+    **{f"h_sc_{a}": channel("N.m.s", f"on-board wheel momentum estimate, S/C {a.upper()}") for a in "xyz"},
+    "aocms_phase": channel("1", "AOCMS phase: WDP, GSP", "string")}
+_SLEW_TM_SETTINGS = {
+    "true_inertia": Port("kg.m^2", (3, 3), "true S/C inertia at the slew start"),
+    "onboard_inertia": Port("kg.m^2", (3, 3), "inertia of the controller's feed-forward"),
+    "inertia_change": Port("kg.m^2", (3, 3), "true inertia change over the TM span (solar arrays)"),
+    "sade": Port("1", (), "SADE speed limitation: off, limited (level 4), unlimited", kind="string"),
+    "gyro_factor": Port("1", (), "noise amplification factor of the gyro configuration (on sigma)"),
+    "gyro_read_out_noise": Port("rad", (), "gyro read-out noise on the accumulated angle, 1 sigma"),
+    "gyro_arw": Port("deg/h^0.5", (), "gyro angular random walk"),
+    "gyro_lsb": Port("rad", (), "gyro angle quantisation step"),
+    "tacho_noise": Port("rad/s", (), "wheel tachometer noise, 1 sigma"),
+    "attitude_noise": Port("rad", (), "attitude estimation noise per axis, 1 sigma"),
+    "t_before": Port("s", (), "inertial pointing at rest before the slew"),
+    "t_after": Port("s", (), "attitude hold after the slew"),
+    "seed": Port("1", (), "random seed of every noise")}
+
+
+@simulator(
+    summary="TM of the inertia calibration slew: rigid body, wheels and arrays following the profile, gyro, "
+            "tachometer and attitude estimation noise",
+    reference="seed 000 §13.2, §13.4",
+    inputs={"times": Port("s", (None,), "profile times from the slew start"),
+            "quaternions": Port("1", (None, 4), "attitude profile, scalar first"),
+            "rates": Port("rad/s", (None, 3), "profile body rates"),
+            "t_start": Port("s", (), "OBT of the GSP entry (slew start)", kind="time"),
+            "wheel_speeds": Port("rad/s", (3,), "wheel speeds before the slew, wheel frame"),
+            "sc_to_rw": Port("1", (3, 3), "S/C to wheel frame matrix"),
+            "wheel_inertia": Port("kg.m^2", (), "inertia of each wheel"),
+            **_SLEW_TM_SETTINGS},
+    channels=_SLEW_TM_CHANNELS,
+)
 def simulate_calibration_slew_tm(times, quaternions, rates, t_start: float, wheel_speeds,
                                  sc_to_rw, wheel_inertia: float, true_inertia=REPRESENTATIVE_TRUE_INERTIA,
                                  onboard_inertia=None, inertia_change=None, sade: str = "limited",
@@ -445,6 +482,17 @@ def simulate_calibration_slew_tm(times, quaternions, rates, t_start: float, whee
     return out
 
 
+@simulator(
+    summary="TM of the inertial pointing before the inertia calibration slew (NM/WDP)",
+    reference="seed 000 §13.4.1",
+    inputs={"q_attitude": Port("1", (4,), "attitude, scalar first"),
+            "wheel_speeds": Port("rad/s", (3,), "wheel speeds, wheel frame"),
+            "sc_to_rw": Port("1", (3, 3), "S/C to wheel frame matrix"),
+            "wheel_inertia": Port("kg.m^2", (), "inertia of each wheel"),
+            "t_end": Port("s", (), "OBT of the last sample", kind="time"),
+            "seed": Port("1", (), "random seed of the gyro noise")},
+    channels=_SLEW_TM_CHANNELS,
+)
 def simulate_pre_slew_tm(q_attitude, wheel_speeds, sc_to_rw, wheel_inertia: float, t_end: float = 100000.0,
                          duration: float = 60.0, f_tm: float = 8.0, seed: int = 0) -> dict[str, np.ndarray]:
     """TM of the inertial pointing before the slew (NM/WDP): the channels of

@@ -7,10 +7,29 @@ from __future__ import annotations
 
 import numpy as np
 
+from fcp.algorithms.deployment import INERTIA_PORTS
 from fcp.algorithms import propulsion as pr
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.ports import GYRO_CHANNELS, OBT_CHANNEL, Port, channel, simulator
 
 
+_PROPELLANT = {"propellant_mass_kg": Port("kg", (), "true propellant mass before"),
+               "helium_mass_kg": Port("kg", (), "true pressurant mass")}
+_PROPULSION_TM = {**OBT_CHANNEL, "tank_pressure": channel("bar", "tank pressure"),
+                  "tank_temperature": channel("K", "tank temperature"),
+                  **{f"thr_on_{i}": channel("s", f"accumulated on-time of thruster {i}") for i in range(1, 5)},
+                  "ocm_status": channel("1", "OCM status: IDLE, FIRING", "string")}
+
+
+@simulator(
+    summary="TM of a four-thruster manoeuvre in blow-down: tank pressure/temperature, on-time counters, OCM status",
+    reference="seed 004 §6-7",
+    inputs={"duration": Port("s", (), "burn duration"), **_PROPELLANT,
+            "off_modulation": Port("1", (4,), "true off-modulation fraction per thruster"),
+            "t_start": Port("s", (), "OBT of the burn start", kind="time"),
+            "seed": Port("1", (), "random seed of the pressure noise")},
+    channels=_PROPULSION_TM,
+)
 def simulate_manoeuvre_tm(duration, propellant_mass_kg, helium_mass_kg, off_modulation, temperature_k=293.15,
                           mass_flow_ref_kg_s=0.45e-3, pressure_ref_bar=22.0, flow_exponent=0.5, t_start=10_000.0,
                           margin=60.0, pressure_noise_bar=0.002, seed=1) -> dict:
@@ -55,6 +74,13 @@ def simulate_manoeuvre_tm(duration, propellant_mass_kg, helium_mass_kg, off_modu
     return channels
 
 
+@simulator(
+    summary="TM of the propulsion system at rest (before a manoeuvre): tank pressure/temperature, counters",
+    reference="seed 004 §6-7",
+    inputs={**_PROPELLANT, "t_start": Port("s", (), "OBT of the burn start", kind="time"),
+            "seed": Port("1", (), "random seed of the pressure noise")},
+    channels=_PROPULSION_TM,
+)
 def simulate_tank_tm(propellant_mass_kg, helium_mass_kg, t_start=10_000.0, seed=1, **kwargs) -> dict:
     """The propulsion TM at rest up to ``t_start`` (no burn): what the preparation of a manoeuvre reads."""
     tm = simulate_manoeuvre_tm(0.0, propellant_mass_kg, helium_mass_kg, [0.0] * 4, t_start=t_start, seed=seed, **kwargs)
@@ -62,6 +88,16 @@ def simulate_tank_tm(propellant_mass_kg, helium_mass_kg, t_start=10_000.0, seed=
     return {k: v[keep] for k, v in tm.items()}
 
 
+@simulator(
+    summary="Gyro TM through a solar array deployment (torque-free, inertia ramps), one wing possibly stowed",
+    reference="seed 004 §2",
+    inputs={"rate_initial": Port("rad/s", (3,), "body rate at the start"), **INERTIA_PORTS,
+            "t_first": Port("s", (), "start of the first wing's deployment, from the TM start"),
+            "t_second": Port("s", (), "start of the second wing's (negative: it stays stowed)"),
+            "t_start": Port("s", (), "OBT of the first sample", kind="time"),
+            "seed": Port("1", (), "random seed of the gyro noise")},
+    channels={**OBT_CHANNEL, **GYRO_CHANNELS},
+)
 def simulate_deployment_tm(rate_initial, inertia_stowed, inertia_one_wing, inertia_deployed, t_first=200.0,
                            t_second=-1.0, deploy_duration=60.0, duration=900.0, rate_hz=2.0, noise=2e-4,
                            t_start=1000.0, seed=1) -> dict:
@@ -96,6 +132,15 @@ def simulate_deployment_tm(rate_initial, inertia_stowed, inertia_one_wing, inert
     return {"obt": t_start + times, "rate_x": rates[:, 0], "rate_y": rates[:, 1], "rate_z": rates[:, 2]}
 
 
+@simulator(
+    summary="TM of SAM Sun maintenance with autonomous Sun acquisitions (dead-band 5/25 deg, thruster pair pulses)",
+    reference="seed 004 §3",
+    inputs={"days": Port("day", (), "window length"), "t_start": Port("s", (), "OBT of the first sample", kind="time"),
+            "seed": Port("1", (), "random seed")},
+    channels={**OBT_CHANNEL, **GYRO_CHANNELS, **{f"sun_{a}": channel("1", f"Sun direction {a.upper()}, body frame") for a in "xyz"},
+              **{f"thr_on_{i}": channel("s", f"accumulated on-time of thruster {i}") for i in range(1, 5)},
+              "tank_pressure": channel("bar", "tank pressure"), "tank_temperature": channel("K", "tank temperature")},
+)
 def simulate_sam_tm(days=2.0, sample_period=10.0, spin_rate=-0.4 * np.pi / 180.0, drift_deg_per_h=3.0,
                     on_time_per_actuation=2.5, propellant_mass_kg=30.0, helium_mass_kg=0.084366,
                     temperature_k=293.15, t_start=100_000.0, seed=1) -> dict:

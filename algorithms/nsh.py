@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.ports import Port, declare
 
 __all__ = ["G4_MAX_RAD", "RECOMMENDED_DEAD_BAND_WIDTH_RAD", "reorientation_step", "DeadBand",
            "dead_band_admissibility", "ssce_angles", "ReorientationPlan", "sa_reorientation_plan"]
@@ -65,6 +66,19 @@ class DeadBand:
     step: float  # rad, SSCE variation between re-orientations (reorientation_step)
 
 
+@declare(
+    summary="NSH Earth-pointing dead-band: admissible (< sqrt(2) theta_G4), recommended (<= +-5 deg), SA step",
+    reference="seed 000 §7.2.1, §7.2.2",
+    inputs={"dead_band_width": Port("rad", (), "full width of the dead-band (+-5 deg: 10 deg)"),
+            "g4_max": Port("rad", (), "G4 surveillance limit (15 deg)"),
+            "recommended_width": Port("rad", (), "recommended full width (10 deg)")},
+    outputs={"max_excursion": Port("rad", (), "sqrt(2) width / 2"),
+             "limit_width": Port("rad", (), "sqrt(2) theta_G4max"),
+             "admissible": Port("1", (), "width below the limit", kind="bool"),
+             "recommended": Port("1", (), "width within +-5 deg", kind="bool"),
+             "margin": Port("rad", (), "theta_G4max - max_excursion"),
+             "step": Port("rad", (), "SSCE variation between re-orientations")},
+)
 def dead_band_admissibility(dead_band_width, g4_max=G4_MAX_RAD,
                             recommended_width=RECOMMENDED_DEAD_BAND_WIDTH_RAD) -> DeadBand:
     """Is the dead-band admissible (``sqrt(2) dtheta / 2 < theta_G4max``, i.e. ``dtheta < sqrt(2)
@@ -76,6 +90,13 @@ def dead_band_admissibility(dead_band_width, g4_max=G4_MAX_RAD,
                     w <= float(recommended_width) + 1e-12, g4 - excursion, reorientation_step(w, g4))
 
 
+@declare(
+    summary="Sun - S/C - Earth angle at each date",
+    reference="seed 000 §7.2.2",
+    inputs={"earth_to_sc": Port("km", (None, 3), "Earth->S/C positions"),
+            "sun_to_sc": Port("km", (None, 3), "Sun->S/C positions")},
+    outputs={"ssce": Port("rad", (None,), "Sun - S/C - Earth angle")},
+)
 def ssce_angles(earth_to_sc, sun_to_sc) -> np.ndarray:
     """Sun - S/C - Earth angle (rad, [0, pi]) at each date from Earth->S/C and Sun->S/C positions
     (N, 3) (any length unit)."""
@@ -115,6 +136,29 @@ def _lookahead(angle: np.ndarray, k: int, first: float, window: float) -> float:
     return (lo + hi) / 2.0
 
 
+@declare(
+    summary="Dates of the SA re-orientations in NSH (X Earth pointed) and the SA angle each time",
+    reference="seed 000 §7.2.2",
+    inputs={"times": Port("s", (None,), "dates of the SSCE samples (s from the arc start)"),
+            "ssce": Port("rad", (None,), "Sun - S/C - Earth angle"),
+            "dead_band_width": Port("rad", (), "full width of the dead-band"),
+            "g4_max": Port("rad", (), "G4 surveillance limit (15 deg)"),
+            "y_axis_north": Port("1", (), "Y on the North (E x S) side: sign of the SADM angle", kind="bool"),
+            "initial_sa_angle": Port("rad", (), "SA angle already set at the first date"),
+            "start_utc": Port("s", (), "UTC of times = 0, for the table", kind="utc"),
+            "strategy": Port("1", (), "'seed' (seed 000 §7.2.2 rule) or 'lookahead' (fewest re-orientations)", kind="string")},
+    outputs={"initial_sa_angle": Port("rad", (), "SA angle at NSH entry (from +X towards the Sun)"),
+             "initial_sadm_angle": Port("rad", (), "the same as a SADM angle"),
+             "times": Port("s", (None,), "dates of the re-orientations"),
+             "ssce": Port("rad", (None,), "SSCE at the re-orientations"),
+             "sa_angles": Port("rad", (None,), "target SA angles"),
+             "sadm_angles": Port("rad", (None,), "target SADM angles"),
+             "count": Port("1", (), "number of re-orientations after NSH entry"),
+             "half_window": Port("rad", (), "|SSCE - SA angle| allowed"),
+             "step": Port("rad", (), "SA angle change per re-orientation"),
+             "table": Port("1", (), "dates, SSCE and SA angles, one line each", kind="string"),
+             "sa_angle_series": Port("rad", (None,), "SA angle held at each date of the series")},
+)
 def sa_reorientation_plan(times, ssce, dead_band_width, g4_max=G4_MAX_RAD, y_axis_north=True, initial_sa_angle=None,
                           start_utc=None, strategy="seed") -> ReorientationPlan:
     """Dates at which the SA must be re-oriented in NSH, and the SA angle each time (seed 000 §7.2.2).

@@ -30,11 +30,12 @@ RTN errors
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Any, Callable, NamedTuple
 
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.ports import Port, declare
 
 __all__ = [
     "MU_EARTH_KM3_S2", "true_anomaly", "onboard_true_anomaly", "anomaly_error_over_orbit",
@@ -150,6 +151,18 @@ class AnomalyError(NamedTuple):
     true_anomaly_at_max: np.ndarray
 
 
+@declare(
+    summary="Exact minus on-board (Eq. 7) true anomaly over one revolution, and the along-track arc",
+    reference="seed 004 §4 (Eq. 7, Fig. 10-11)",
+    inputs={"a_km": Port("km", (), "semi-major axis"), "e": Port("1", (), "eccentricity (< 1)"),
+            "samples": Port("1", (), "mean anomalies over the revolution")},
+    outputs={"true_anomaly": Port("rad", (None,), "exact true anomaly"),
+             "difference": Port("rad", (None,), "exact minus Eq. 7"),
+             "along_track_km": Port("km", (None,), "r times the difference"),
+             "max_difference": Port("rad", (), "largest |difference|"),
+             "max_along_track_km": Port("km", (), "largest |arc|"),
+             "true_anomaly_at_max": Port("rad", (2,), "true anomaly of the largest difference, each half orbit")},
+)
 def anomaly_error_over_orbit(a_km, e, samples=3601) -> AnomalyError:
     """The seed's on-the-fly script: exact vs on-board true anomaly over one revolution.
 
@@ -293,6 +306,16 @@ class FdOrbit(NamedTuple):
     velocities: np.ndarray
 
 
+@declare(
+    summary="FD reference orbit from osculating elements (numerical propagation with J2)",
+    reference="seed 004 §4 (the FD orbit file the command is made from and checked against)",
+    inputs={"a_km": Port("km", (), "semi-major axis"), "e": Port("1", (), "eccentricity (< 1)"),
+            "i_rad": Port("rad", (), "inclination, ECI J2000"), "raan_rad": Port("rad", (), "right ascension of the ascending node"),
+            "argp_rad": Port("rad", (), "argument of perigee"), "mean_anomaly_rad": Port("rad", (), "mean anomaly at the epoch"),
+            "duration_s": Port("s", (), "orbit duration"), "step_s": Port("s", (), "sampling step")},
+    outputs={"times": Port("s", (None,), "time from the epoch"), "positions": Port("km", (None, 3), "ECI J2000"),
+             "velocities": Port("km/s", (None, 3), "ECI J2000")},
+)
 def fd_orbit(a_km, e, i_rad, raan_rad, argp_rad, mean_anomaly_rad, duration_s, step_s) -> FdOrbit:
     """FD orbit from osculating elements at the epoch: numerical propagation with Earth's J2.
 
@@ -583,17 +606,85 @@ def _tdb(utc, name: str) -> float:
         raise AlgorithmInputError(f"{name}: {exc}") from None
 
 
+_ELEMENT_PORTS = (("a", "km", "semi-major axis"), ("e", "1", "eccentricity"), ("i", "rad", "inclination"),
+                  ("raan", "rad", "right ascension of the ascending node"), ("argp", "rad", "argument of perigee"),
+                  ("mean_anomaly", "rad", "mean anomaly"))
+_ORBIT_BODIES = (("sc", "elements", "rates", "S/C"), ("sun", "sun_elements", "sun_rates", "Sun (geocentric, DE421)"),
+                 ("moon", "moon_elements", "moon_rates", "Moon (geocentric, DE421)"))
+
+
+def _item(attribute: str, index: int) -> Callable[[Any], float]:
+    return lambda result: float(getattr(result, attribute)[index])
+
+
+def _rate_unit(unit: str) -> str:
+    return "1/s" if unit == "1" else f"{unit}/s"
+
+
+_COMMAND_OUTPUTS = {"command": Port("1", (), "the command (for the check steps)", kind="any")}
+_COMMAND_OUTPUTS["t0"] = Port("s", (), "t0, TDB seconds since J2000 (the TC's time scale, representative)")
+_COMMAND_EXTRACT: dict[str, Callable[[Any], Any]] = {"command": lambda result: result,
+                                                     "t0": lambda result: result.epoch_tdb_s}
+for _body, _els, _rts, _what in _ORBIT_BODIES:
+    for _k, (_name, _unit, _desc) in enumerate(_ELEMENT_PORTS):
+        _COMMAND_OUTPUTS[f"{_body}_{_name}"] = Port(_unit, (), f"{_what} {_desc} at t0, angles in [0, 2 pi)")
+        _COMMAND_EXTRACT[f"{_body}_{_name}"] = _item(_els, _k)
+        _COMMAND_OUTPUTS[f"{_body}_{_name}_rate"] = Port(_rate_unit(_unit), (), f"{_what} {_desc} rate, t0 to t1")
+        _COMMAND_EXTRACT[f"{_body}_{_name}_rate"] = _item(_rts, _k)
+_FD_ORBIT_INPUTS = {
+    "times": Port("s", (None,), "FD orbit times from t0"),
+    "positions": Port("km", (None, 3), "FD orbit positions, ECI J2000"),
+    "velocities": Port("km/s", (None, 3), "FD orbit velocities, ECI J2000"),
+}
+
+
+@declare(
+    summary="On-board orbit calculator command: osculating elements at t0 and decay rates t0 -> t1 (S/C, Sun, Moon)",
+    reference="seed 004 §4",
+    inputs={**_FD_ORBIT_INPUTS, "epoch_utc": Port("s", (), "t0, the FD orbit's first sample (UTC)", kind="utc"),
+            "interval_s": Port("s", (), "t1 - t0 (7 days)")},
+    outputs=_COMMAND_OUTPUTS,
+    extract=_COMMAND_EXTRACT,
+)
 def command_from_fd_orbit(times, positions, velocities, epoch_utc, interval_s=7 * _DAY_S) -> OrbitCommand:
     """:func:`generate_command` with t0 as a UTC date (ISO 8601 with Z), the FD orbit's first sample."""
     return generate_command(times, positions, velocities, _tdb(epoch_utc, "epoch_utc"), interval_s)
 
 
+@declare(
+    summary="Command check: on-board emulation (Eq. 7) vs the FD orbit, RTN errors, Sun and Moon depointing",
+    reference="seed 004 §4-5",
+    inputs={"command": Port("1", (), "the command (orbit_calculator.command)", kind="any"), **_FD_ORBIT_INPUTS,
+            "epoch_utc": Port("s", (), "t0 (UTC)", kind="utc"),
+            "uplink_utc": Port("s", (), "execution time of the command (UTC)", kind="utc")},
+    outputs={"offsets": Port("s", (None,), "time from t0"),
+             "rtn_errors": Port("km", (None, 3), "on-board minus FD: radial, along-track, cross-track"),
+             "along_track_at_uplink": Port("km", (), "along-track error at the uplink time"),
+             "max_along_track": Port("km", (), "largest |along-track error| over the interval"),
+             "max_radial": Port("km", (), "largest |radial error|"),
+             "max_cross_track": Port("km", (), "largest |cross-track error|"),
+             "max_position_error": Port("km", (), "largest position error"),
+             "sun_depointing": Port("rad", (None,), "on-board vs DE421 Earth-Sun direction"),
+             "moon_depointing": Port("rad", (None,), "on-board vs DE421 Earth-Moon direction"),
+             "max_sun_depointing": Port("rad", (), "largest Sun depointing"),
+             "max_moon_depointing": Port("rad", (), "largest Moon depointing")},
+)
 def check_fd_orbit_command(command: OrbitCommand, times, positions, velocities, epoch_utc, uplink_utc) -> CommandCheck:
     """:func:`check_command` with t0 and the uplink (execution) time as UTC dates."""
     t0 = _tdb(epoch_utc, "epoch_utc")
     return check_command(command, times, positions, velocities, t0, _tdb(uplink_utc, "uplink_utc") - t0)
 
 
+@declare(
+    summary="Jump of the on-board S/C position at the uplink from the previous command to the new one",
+    reference="seed 004 §4",
+    inputs={"command": Port("1", (), "the new command", kind="any"),
+            "previous_command": Port("1", (2, 6), "previous command: elements [a km, e, i, raan, argp, M rad], rates per s"),
+            "epoch_utc": Port("s", (), "t0 of the new command (UTC)", kind="utc"),
+            "previous_epoch_utc": Port("s", (), "t0 of the previous command (UTC)", kind="utc"),
+            "uplink_utc": Port("s", (), "execution time (UTC)", kind="utc")},
+    outputs={"jump": Port("km", (), "distance between the two on-board positions at the uplink")},
+)
 def command_jump(command: OrbitCommand, previous_command, epoch_utc, previous_epoch_utc, uplink_utc) -> float:
     """Distance (km) between the on-board positions of the new and of the previous command at the uplink.
 

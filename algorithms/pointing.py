@@ -27,6 +27,7 @@ import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
 from fcp.algorithms.inputs import direction
+from fcp.algorithms.ports import Port, declare
 from fcp.algorithms.quaternion import to_matrix
 
 
@@ -60,6 +61,16 @@ def body_direction(q_attitude, direction_j2000) -> np.ndarray:
     return to_matrix(q_attitude).T @ _unit("direction", direction_j2000)
 
 
+_ATTITUDE = Port("1", (4,), "attitude quaternion of the S/C body frame wrt J2000, scalar first")
+
+
+@declare(
+    summary="SA rotation angle facing the Sun at an attitude, and the remaining solar aspect angle",
+    reference="seed 000 §4.2.2.5 (FCP-AC0410); SADM frame representative",
+    inputs={"q_attitude": _ATTITUDE, "sun_direction": Port("1", (3,), "S/C-to-Sun direction, J2000")},
+    outputs={"angle": Port("rad", (), "SA rotation about +Y (0: SA normal along +X)"),
+             "solar_aspect_angle": Port("rad", (), "Sun angle out of the SA rotation plane")},
+)
 def solar_array_angle(q_attitude, sun_direction) -> SolarArrayPointing:
     """SA rotation angle facing the Sun at attitude ``q_attitude`` (see the module conventions).
 
@@ -73,12 +84,27 @@ def solar_array_angle(q_attitude, sun_direction) -> SolarArrayPointing:
     return SolarArrayPointing(math.atan2(-s[2], s[0]), math.asin(min(1.0, abs(s[1]))))
 
 
+@declare(
+    summary="HGA azimuth and elevation pointing at the Earth at an attitude",
+    reference="seed 000 §4.2.2.5 (FCP-AC0450), §8.2.1; APME frame representative",
+    inputs={"q_attitude": _ATTITUDE, "earth_direction": Port("1", (3,), "S/C-to-Earth direction, J2000")},
+    outputs={"azimuth": Port("rad", (), "about +Z from +X towards +Y"),
+             "elevation": Port("rad", (), "from the XY plane towards +Z")},
+)
 def antenna_angles(q_attitude, earth_direction) -> AntennaPointing:
     """HGA azimuth and elevation pointing at the Earth at attitude ``q_attitude``."""
     d = body_direction(q_attitude, _unit("earth_direction", earth_direction))
     return AntennaPointing(math.atan2(d[1], d[0]), math.asin(max(-1.0, min(1.0, d[2]))))
 
 
+@declare(
+    summary="Margin of an angle to prohibited zones (modulo 2 pi)",
+    reference="seed 000 §4.2.2.5",
+    inputs={"angle": Port("rad", (), "mechanism angle"),
+            "zones": Port("rad", (None, 2), "prohibited zones [low, high]")},
+    outputs={"inside": Port("1", (), "inside a prohibited zone", kind="bool"),
+             "margin": Port("rad", (), "distance to the nearest zone edge, negative inside")},
+)
 def zone_margin(angle: float, zones) -> ZoneMargin:
     """Margin of ``angle`` (rad) to prohibited zones ``[[low, high], ...]`` (rad, low < high).
 

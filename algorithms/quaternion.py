@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.ports import Port, declare
 
 __all__ = ["UNIT_TOLERANCE", "ORTHONORMAL_TOLERANCE", "mat2qua", "to_matrix", "qmul", "qconj",
            "rotate", "axis_angle", "from_axis_angle", "canonical", "angle_between"]
@@ -317,6 +318,12 @@ def canonical(q) -> np.ndarray:
     return np.where((first < 0.0)[..., None], -a, a)
 
 
+@declare(
+    summary="Rotation angle between two attitudes",
+    reference="ARCHITECTURE §4 conventions",
+    inputs={"p": Port("1", (4,), "attitude, scalar first"), "q": Port("1", (4,), "attitude, scalar first")},
+    outputs={"angle": Port("rad", (), "angle of the rotation from p to q, in [0, pi]")},
+)
 def angle_between(p, q) -> float:
     """Angle (rad, in [0, pi]) of the rotation taking attitude ``p`` to attitude ``q``.
 

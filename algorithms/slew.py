@@ -22,11 +22,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any, Callable
 
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
 from fcp.algorithms.inputs import finite
+from fcp.algorithms.ports import Port, declare
 from fcp.algorithms.quaternion import UNIT_TOLERANCE, axis_angle, from_axis_angle, qconj, qmul, rotate, to_matrix
 
 __all__ = [
@@ -453,6 +455,68 @@ def _sample_times(t_slew: float, dt: float) -> np.ndarray:
 
 # ---------------------------------------------------------------- the whole processing
 
+def _max_abs(attribute: str, axis: int | None = None) -> Callable[[Any], float]:
+    def select(result) -> float:
+        values = np.abs(getattr(result, attribute))
+        return float(np.max(values if axis is None else values[:, axis]))
+
+    return select
+
+
+def _constraint(name: str) -> Callable[[Any], float]:
+    return lambda result: result.constraint(name).value
+
+
+_SLEW_INPUTS = {
+    "q_initial": Port("1", (4,), "attitude at the slew start, wrt J2000, scalar first"),
+    "q_final": Port("1", (4,), "attitude at the slew end"),
+    "sc_inertia": Port("kg.m^2", (3, 3), "S/C inertia I_SC"),
+    "wheel_inertia": Port("kg.m^2", (), "reaction wheel inertia I_W: a number, or the seed's diag(I_W, I_W, I_W)",
+                          also_shapes=((3, 3),)),
+    "sc_to_wheel": Port("1", (3, 3), "B, S/C frame to wheel frame"),
+    "h_w_max": Port("N.m.s", (), "largest wheel angular momentum allowed (with margin)"),
+    "omega_w0": Port("rad/s", (3,), "wheel speeds at the slew start, wheel frame (TM)"),
+    "t_w_max": Port("N.m", (), "largest wheel torque allowed (with margin)"),
+    "t_ramp": Port("s", (), "torque ramp time t_R (0: GSP bang-coast-bang; 15 s typical in FPAP)"),
+    "dt_s": Port("s", (), "slew time search step"),
+    "dt": Port("s", (), "profile time step"),
+    "sun_direction": Port("1", (3,), "S/C-to-Sun direction, J2000, for the SA solar aspect angle"),
+}
+_SLEW_OUTPUTS = {
+    "times": Port("s", (None,), "time from the slew start"),
+    "quaternions": Port("1", (None, 4), "attitude profile (TabQ)"),
+    "angles": Port("rad", (None,), "Euler angle phi(t)"),
+    "rates": Port("rad/s", (None, 3), "S/C body rates"),
+    "wheel_rates": Port("rad/s", (None, 3), "predicted wheel speeds, wheel frame"),
+    "t_slew": Port("s", (), "slew time t_S (smallest on the dt_S grid meeting the wheel bound)"),
+    "t_on": Port("s", (), "on-time t_on"),
+    "euler_axis": Port("1", (3,), "Euler axis E, S/C frame"),
+    "euler_angle": Port("rad", (), "Euler angle phi_f"),
+    "alpha": Port("rad/s^2", (), "largest Euler acceleration"),
+    "wheel_rate_limit": Port("rad/s", (), "Omega_Wmax = H_Wmax / I_W"),
+    "max_wheel_rate": Port("rad/s", (), "largest |wheel speed| along the profile"),
+    "max_rate_x": Port("rad/s", (), "largest |rate| about S/C X"),
+    "max_rate_y": Port("rad/s", (), "largest |rate| about S/C Y (SADE level 6: 0.5 deg/s)"),
+    "max_rate_z": Port("rad/s", (), "largest |rate| about S/C Z"),
+    "max_rate": Port("rad/s", (), "largest rate about any S/C axis (APME: 0.5 deg/s)"),
+    "max_acceleration": Port("rad/s^2", (), "largest angular acceleration (APME: 0.1 deg/s/min)"),
+    "solar_aspect_angle": Port("rad", (), "largest SA solar aspect angle along the profile (10 deg)"),
+}
+_SLEW_EXTRACT = {
+    "max_wheel_rate": _max_abs("wheel_rates"),
+    "max_rate_x": _max_abs("rates", 0), "max_rate_y": _max_abs("rates", 1), "max_rate_z": _max_abs("rates", 2),
+    "max_rate": _constraint("apme_rate"), "max_acceleration": _constraint("apme_acceleration"),
+    "solar_aspect_angle": _constraint("sas_aspect_angle"),
+}
+
+
+@declare(
+    summary="Single-axis slew profile (GSP or FPAP) within the wheel momentum and torque limits",
+    reference="seed 000 §4",
+    inputs=_SLEW_INPUTS,
+    outputs=_SLEW_OUTPUTS,
+    extract=_SLEW_EXTRACT,
+)
 def slew_profile(q_initial, q_final, sc_inertia, wheel_inertia, sc_to_wheel, h_w_max, omega_w0,
                  t_w_max, t_ramp=0.0, dt_s=1.0, dt=1.0, sun_direction=None) -> SlewProfile:
     """Ground-commanded single-axis slew from ``q_initial`` to ``q_final`` (seed 000 §4.2.4).
@@ -772,6 +836,15 @@ class SlewSequence(_ProfileTables):
     constraint = SlewProfile.constraint
 
 
+@declare(
+    summary="Single-axis slews in sequence (e.g. about X, Y then Z for the inertia calibration)",
+    reference="seed 000 §4, §13.2",
+    inputs={**{k: v for k, v in _SLEW_INPUTS.items() if k != "q_final"},
+            "axes": Port("1", (None, 3), "rotation axis of each slew, S/C frame"),
+            "angles": Port("rad", (None,), "rotation angle of each slew")},
+    outputs={k: v for k, v in _SLEW_OUTPUTS.items() if k not in ("t_on", "euler_axis", "euler_angle", "alpha")},
+    extract=_SLEW_EXTRACT,
+)
 def slew_sequence(q_initial, axes, angles, sc_inertia, wheel_inertia, sc_to_wheel, h_w_max, omega_w0,
                   t_w_max, t_ramp=0.0, dt_s=1.0, dt=1.0, sun_direction=None) -> SlewSequence:
     """Slews about ``axes[k]`` (S/C frame) by ``angles[k]`` (rad) in sequence (see SlewSequence).

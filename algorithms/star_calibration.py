@@ -45,6 +45,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.ports import Port, declare
 from fcp.algorithms.quaternion import _unit_quaternion, canonical, mat2qua, qmul, to_matrix
 from fcp.algorithms.star_catalogue import StarCatalogue, declination_band
 
@@ -124,6 +125,32 @@ class AttitudePlan:
     """From the first hold start to the end of the last hold (s): the TM window of the evaluation"""
 
 
+QUATERNION_PORT = Port("1", (4,), "quaternion, scalar first")
+COMMANDED_ATTITUDES_PORT = Port("1", (None, 4), "commanded S/C attitude wrt J2000 per hold (ref_cmd_qua), scalar first")
+_PAIR_OUTPUTS = {
+    "delta": Port("rad", (3,), "Delta delta = delta_a - delta_b, S/C axes"),
+    "sigma": Port("rad", (3,), "formal 1-sigma of delta"),
+    "q_new": Port("1", (4,), "corrected quaternion of sensor a (sensor frame wrt S/C)"),
+    "max_abs_delta": Port("rad", (), "largest component of delta"),
+    "rms_residual": Port("1", (), "RMS of the least-squares residuals (tangent CCD units)"),
+    "n_rows": Port("1", (), "rows of the stacked least squares"),
+    "condition": Port("1", (), "condition number of the stacked observation matrix"),
+    "convergence": Port("rad", (None, 3), "estimate with the first n attitudes"),
+    "convergence_attitudes": Port("1", (None,), "n of each convergence row"),
+}
+
+
+@declare(
+    summary="Inertial attitudes of the STR/CAM calibration (CAM bore-sights over the sky) and their hold dates",
+    reference="seed 000 §12.2.1",
+    inputs={"n_attitudes": Port("1", (), "number of inertial attitudes (100 in the seed)"),
+            "q_cam": Port("1", (4,), "cam_to_sat_qua of CAM A"),
+            "t_start": Port("s", (), "OBT of the first hold start", kind="time"),
+            "hold_duration": Port("s", (), "inertial hold (100 s)"),
+            "transition_duration": Port("s", (), "slew between two holds")},
+    outputs={"q_cmd": COMMANDED_ATTITUDES_PORT, "hold_start": Port("s", (None,), "OBT of each hold start"),
+             "window_duration": Port("s", (), "first hold start to last hold end")},
+)
 def attitude_plan(n_attitudes, q_cam, t_start: float, hold_duration: float = 100.0,
                   transition_duration: float = 200.0, roll_step_deg: float = 137.5) -> AttitudePlan:
     """Attitude sequence (:func:`attitude_sequence`) and hold dates: hold n starts at
@@ -569,6 +596,12 @@ def estimate_misalignment(obs_a: SensorObservations, obs_b: SensorObservations, 
                                 np.array(ok, dtype=int) + 1)
 
 
+@declare(
+    summary="Q_new = Q_old . [sqrt(1 - |dd|^2/4), dd/2] in fcp's convention",
+    reference="seed 000 §12.2.4.3",
+    inputs={"q_old": QUATERNION_PORT, "delta": Port("rad", (3,), "relative misalignment, S/C axes")},
+    outputs={"q_new": QUATERNION_PORT},
+)
 def correct_alignment(q_old, delta) -> np.ndarray:
     """Corrected sensor quaternion ``Q_new = Q_old . [sqrt(1 - |dd|^2 / 4), dd / 2]`` (§12.2.4.3).
 
@@ -612,6 +645,24 @@ STR_SLOTS = 9
 CAM_PACKET_FIELDS = ("x", "y")
 
 
+@declare(
+    summary="CAM pre-processing: stars of the 4.9 deg field (Hipparcos 2), the five farthest, predicted CCD coordinates",
+    reference="seed 000 §12.2.4.1",
+    inputs={"q_cmd": COMMANDED_ATTITUDES_PORT, "q_cam": Port("1", (4,), "cam_to_sat_qua of the CAM"),
+            "fov": Port("rad", (), "field used for the selection (4.9 deg)"),
+            "mag_max": Port("1", (), "faintest magnitude (11, the CAM sensitivity)"),
+            "epoch_jyear": Port("1", (), "epoch of the star positions (Julian year)"),
+            "sensor": Port("1", (), "name of the CAM in messages, e.g. 'CAM A'", kind="string")},
+    outputs={"x": Port("1", (None, 5), "predicted Xp per attitude and window"),
+             "y": Port("1", (None, 5), "predicted Yp per attitude and window"),
+             "mag": Port("1", (None, 5), "star magnitudes"),
+             "n_stars": Port("1", (None,), "stars per attitude"),
+             "star_ids": Port("1", (None, 5), "HIP numbers (0: empty window)"),
+             "u": Port("1", (None, 5, 3), "star directions, J2000"),
+             "valid": Port("1", (None, 5), "1 where the window holds a star"),
+             "declination": Port("rad", (None,), "CAM bore-sight declination")},
+    extract={"valid": lambda r: r.valid.astype(float), "n_stars": lambda r: r.n_stars.astype(float)},
+)
 def cam_star_windows(q_cmd, q_cam, fov: float = np.radians(CAM_FOV_DEG), mag_max: float = 11.0,
                      epoch_jyear: float = 2000.0, sensor: str = "CAM") -> CamStarWindows:
     """:func:`cam_preprocessing` on the Hipparcos catalogue at ``epoch_jyear``, field ``fov`` in rad."""
@@ -677,6 +728,29 @@ class PairCalibration:
     """n of each convergence row, shape (K,)"""
 
 
+@declare(
+    summary="Misalignment of a STR (or CAM B) wrt CAM A from the packet TM: innovations, H, §12.4, least squares, Q_new",
+    reference="seed 000 §12.2.4.2, §12.2.4.3, §12.4",
+    inputs={"q_cmd": COMMANDED_ATTITUDES_PORT, "hold_start": Port("s", (None,), "OBT of each hold start"),
+            "window_start": Port("s", (), "OBT of the first sample of the TM windows", kind="time"),
+            "q_a": Port("1", (4,), "str_to_sat_qua (or cam_to_sat_qua_B) to calibrate"),
+            "packet_a": Port("1", (None, None), "sensor a packet TM: STR 9 x (ux, uy, uz, x, y) or CAM 5 x (x, y)"),
+            "rate_a": Port("Hz", (), "sensor a packet rate"),
+            "samples_a": Port("1", (), "sensor a samples per hold (100 STR, 10 CAM)"),
+            "q_b": Port("1", (4,), "cam_to_sat_qua_A (the reference)"),
+            "packet_b": Port("1", (None, 10), "CAM A packet TM: 5 x (x, y)"),
+            "rate_b": Port("Hz", (), "CAM A packet rate"),
+            "samples_b": Port("1", (), "CAM A samples per hold"),
+            "u_b": Port("1", (None, 5, 3), "CAM A star windows: directions, J2000"),
+            "valid_b": Port("1", (None, 5), "CAM A star windows: 1 where a star"),
+            "kind_a": Port("1", (), "'str' or 'cam'", kind="string"),
+            "u_a": Port("1", (None, 5, 3), "CAM B star windows (kind_a 'cam')"),
+            "valid_a": Port("1", (None, 5), "CAM B windows: 1 where a star (kind_a 'cam')"),
+            "pair": Port("1", (), "name of the pair in messages, e.g. 'STR A/CAM A'", kind="string"),
+            "method": Port("1", (), "'attitude' (default: attitude deviation eliminated per attitude) or "
+                                   "'pairs' (the seed's per star pair)", kind="string")},
+    outputs=_PAIR_OUTPUTS,
+)
 def calibrate_pair(q_cmd, hold_start, window_start: float, q_a, packet_a, rate_a: float, samples_a: int,
                    q_b, packet_b, rate_b: float, samples_b: int, u_b, valid_b, kind_a: str = "str",
                    u_a=None, valid_a=None, pair: str = "STR A/CAM A", method: str = "attitude") -> PairCalibration:

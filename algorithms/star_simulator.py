@@ -25,7 +25,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.ports import OBT_CHANNEL, Port, channel, simulator
 from fcp.algorithms.quaternion import from_axis_angle, qmul, to_matrix
+from fcp.algorithms.star_calibration import COMMANDED_ATTITUDES_PORT, QUATERNION_PORT
 from fcp.algorithms.star_catalogue import StarCatalogue
 
 __all__ = ["ARCSEC", "from_rotvec", "misaligned", "str_tracked_stars", "measure", "StarMeasurements",
@@ -126,6 +128,42 @@ def calibration_channels() -> dict[str, tuple[str, str]]:
     return out
 
 
+def _star_tm_channels() -> dict[str, Port]:
+    """The packet channels of :func:`simulate_calibration_tm` as procedures see them: the names of
+    :func:`calibration_channels` (tests/procedures/test_star_calibration_procedure.py), shorter descriptions."""
+    out = {}
+    for sensor in ("str_a", "str_b"):
+        for j in range(1, 10):
+            for name in ("ux", "uy", "uz", "x", "y"):
+                out[f"{sensor}_s{j}_{name}"] = channel("1", f"{sensor.upper()} star {j} {name}")
+    for sensor in ("cam_a", "cam_b"):
+        for j in range(1, 6):
+            for name in ("x", "y"):
+                out[f"{sensor}_w{j}_{name}"] = channel("1", f"{sensor.upper()} window {j} {name}")
+    return out
+
+
+@simulator(
+    summary="STR A/B (1 Hz) and CAM A/B (0.1 Hz) packet TM of the holds: true misalignments, 17 arcsec noise, "
+            "+-17 arcsec per-star bias",
+    reference="seed 000 §12.3.1",
+    inputs={"q_cmd": COMMANDED_ATTITUDES_PORT, "hold_start": Port("s", (None,), "OBT of each hold start"),
+            "t_start": Port("s", (), "OBT of the first sample", kind="time"),
+            "window_duration": Port("s", (), "TM span"),
+            "q_str_a": QUATERNION_PORT, "q_str_b": QUATERNION_PORT, "q_cam_a": QUATERNION_PORT, "q_cam_b": QUATERNION_PORT,
+            "cam_u_a": Port("1", (None, 5, 3), "CAM A windows directions"),
+            "cam_valid_a": Port("1", (None, 5), "CAM A windows used"),
+            "cam_u_b": Port("1", (None, 5, 3), "CAM B windows directions"),
+            "cam_valid_b": Port("1", (None, 5), "CAM B windows used"),
+            "epoch_jyear": Port("1", (), "epoch of the star positions"),
+            "delta_str_a": Port("rad", (3,), "true STR A misalignment"),
+            "delta_str_b": Port("rad", (3,), "true STR B misalignment"),
+            "delta_cam_b": Port("rad", (3,), "true CAM B misalignment"),
+            "noise": Port("rad", (), "measurement noise, 1 sigma"),
+            "bias": Port("rad", (), "per-star bias bound"),
+            "seed": Port("1", (), "random seed")},
+    channels={**OBT_CHANNEL, **_star_tm_channels()},
+)
 def simulate_calibration_tm(q_cmd, hold_start, t_start: float, window_duration: float, q_str_a, q_str_b, q_cam_a,
                             q_cam_b, cam_u_a, cam_valid_a, cam_u_b, cam_valid_b, catalogue_mag_max: float = 11.0,
                             epoch_jyear: float = 2000.0, delta_str_a=(0.0, -0.1 * np.pi / 180, 0.2 * np.pi / 180),

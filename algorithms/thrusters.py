@@ -28,6 +28,7 @@ import numpy as np
 
 from .errors import AlgorithmInputError
 from .inputs import finite
+from .ports import OBT_CHANNEL, Port, channel, declare, simulator
 
 N_PODS = 12
 N_TILTED = 8
@@ -255,6 +256,15 @@ def inverted_efficiency(min_on_time: float, alpha: float, beta: float) -> float:
     return float((delta + np.sqrt(delta * delta + 4.0 * beta * min_on_time)) / 2.0)
 
 
+@declare(
+    summary="Minimum commandable on-time ratio (inverted cold efficiency model)",
+    reference="seed 000 §10.3.4",
+    inputs={"min_on_time": Port("s", (), "thruster minimum on-time"),
+            "alpha": Port("s", (), "alpha_cold"), "beta": Port("s", (), "beta_cold"),
+            "min_frc_ratio": Port("1", (), "force ratio (1 NM-WDP/SKM-EAH, 0.05 OCM)"),
+            "ctrl_period": Port("s", (), "RCS_ORB.ctrl_period")},
+    outputs={"ratio": Port("1", (), "min_on_ratio")},
+)
 def min_on_ratio(min_on_time: float, alpha: float, beta: float, min_frc_ratio: float,
                  ctrl_period: float) -> float:
     """Minimum commandable on-time ratio (seed 000 §10.3.4 / §10.4.4), closed form.
@@ -667,6 +677,59 @@ def bfp_deadband_factor(nom_max_neg_trq, nom_max_pos_trq) -> float:
     return float(min(neg[1, 2] / neg[0, 2], pos[1, 2] / pos[0, 2]))
 
 
+_USED_THR = Port("1", (), "nom/red_used_thr: 12 characters A, B or 0 (one a pod, seed 000 §9.2.2)", kind="string")
+_CONFIG = Port("1", (6, 12), "A_config: force (N) then torque about the CoM (N.m) of each pod (§9.2.4.1)")
+_THRUSTER_DB = {
+    "thrust": Port("N", (24,), "nominal thrust, A branch then B"),
+    "thrust_pos": Port("m", (24, 3), "thruster positions, S/C geometrical frame"),
+    "thrust_dir": Port("1", (24, 3), "thrust direction cosines, S/C geometrical frame"),
+}
+
+
+def _rcs(config: str, key: str, row=None):
+    def pick(result):
+        value = getattr(result, config)[key]
+        return value if row is None else value[row]
+    return pick
+
+
+_RCS_OUTPUTS = {}
+_RCS_EXTRACT = {}
+for _c in ("nom", "red"):
+    for _key, _port in {
+        "numb_thr": Port("1", (), "number of tilted thrusters"),
+        "thr_frc_conf_mat": Port("N", (3, 12), "force participation matrix"),
+        "thr_trq_conf_mat": Port("N.m", (3, 12), "torque participation matrix"),
+        "optim_1st_vect": Port("1", (8,), "steepest descent vector, tilted thrusters (empty pods last)"),
+        "act_table": Port("1", (8, 6), "actuation table -X -Y -Z +X +Y +Z (empty pods last)"),
+        "burn_act_table_xy": Port("1", (4, 4), "burn off-modulation table -X +X -Y +Y"),
+        "burn_act_table_z": Port("1", (8, 2), "burn Z table -Z +Z (empty pods last)"),
+        "optim_2nd_mat": Port("1", (3, 4), "steepest descent matrix, -Z thrusters"),
+        "max_neg_trq": Port("N.m", (2, 3), "max negative torques (tilted; burn)"),
+        "max_pos_trq": Port("N.m", (2, 3), "max positive torques (tilted; burn)"),
+        "min_neg_imp": Port("N.m.s", (2, 3), "min negative torque impulses (cold; hot)"),
+        "min_pos_imp": Port("N.m.s", (2, 3), "min positive torque impulses (cold; hot)"),
+    }.items():
+        _RCS_OUTPUTS[f"{_c}_{_key}"] = _port
+        _RCS_EXTRACT[f"{_c}_{_key}"] = _rcs(_c, _key)
+    _RCS_OUTPUTS[f"{_c}_torque_only_count"] = Port("1", (), "actuation table columns from the torque-only LP")
+    _RCS_EXTRACT[f"{_c}_torque_only_count"] = (lambda c: lambda r: len(getattr(r, c)["act_table_torque_only"]))(_c)
+_RCS_OUTPUTS.update({
+    "bfp_deadband_factor": Port("1", (), "Ocm_mgr.BFP_deadband_factor(3)"),
+    "warning_count": Port("1", (), "number of configuration warnings (shared thruster or TDC)"),
+    "warnings": Port("1", (), "configuration warnings", kind="any"),
+})
+_RCS_EXTRACT.update({"bfp_deadband_factor": lambda r: r.bfp_deadband_factor,
+                     "warning_count": lambda r: len(r.warnings),
+                     "warnings": lambda r: "; ".join(r.warnings) if r.warnings else "none"})
+
+
+@declare(
+    summary="Disturbing torque of the four -Z thrusters in a burn, times the blow-down factor",
+    reference="seed 000 §10.2",
+    inputs={"config": _CONFIG, "blow_down_factor": Port("1", (), "blow-down factor (1 = 10 N)")},
+    outputs={"torque": Port("N.m", (3,), "disturb_trq, S/C axes (uplinked with the same sign)")},
+)
 def burn_disturbing_torque(config, blow_down_factor: float = 1.0) -> np.ndarray:
     """Disturbing torque of the four -Z thrusters fired together (seed 000 §10.2.4), N.m, S/C axes:
     A_config(4:6, :) [0 x 8, 1 x 4] times the blow-down factor, uplinked with the same sign."""
@@ -708,6 +771,18 @@ def configuration_warnings(nom_used_thr, red_used_thr, tdc=None) -> tuple[str, .
     return tuple(out)
 
 
+@declare(
+    summary="RCS_ORB parameters of the nominal and redundant configurations (§9.2.3 outputs)",
+    reference="seed 000 §9.2.4",
+    inputs={"nom_used_thr": _USED_THR, "red_used_thr": _USED_THR, **_THRUSTER_DB,
+            "com": Port("m", (3,), "centre of mass, S/C frame"),
+            "min_on_time": Port("s", (), "thruster minimum on-time"),
+            "efficiency_cold": Port("s", (2,), "alpha, beta of the cold efficiency model"),
+            "efficiency_hot": Port("s", (2,), "alpha, beta of the hot efficiency model"),
+            "tdc": Port("1", (12,), "TDC module of each pod")},
+    outputs=_RCS_OUTPUTS,
+    extract=_RCS_EXTRACT,
+)
 def rcs_orb_parameters(nom_used_thr, red_used_thr, thrust, thrust_pos, thrust_dir, com,
                        min_on_time: float, efficiency_cold, efficiency_hot, tdc=None,
                        burn_z_thrusters=(3, 4, 5, 6)) -> RcsOrbParameters:
@@ -734,6 +809,13 @@ def rcs_orb_parameters(nom_used_thr, red_used_thr, thrust, thrust_pos, thrust_di
 
 # --- procedure-level wrappers (the registry's steps; angles in rad) -------------------------------
 
+@declare(
+    summary="Thruster configuration matrix A_config of nom/red_used_thr about the CoM",
+    reference="seed 000 §9.2.4.1",
+    inputs={"used_thr": _USED_THR, **_THRUSTER_DB, "com": Port("m", (3,), "centre of mass, S/C frame"),
+            "blow_down_factor": Port("1", (), "blow-down factor (1 = 10 N)")},
+    outputs={"matrix": _CONFIG},
+)
 def configuration_for(used_thr, thrust, thrust_pos, thrust_dir, com,
                       blow_down_factor: float = 1.0) -> np.ndarray:
     """A_config (6 x 12) of one configuration (§9.2.4.1) from nom/red_used_thr and the database,
@@ -757,6 +839,22 @@ class EfficiencyAnalysis:
     min_on_ratio: float
 
 
+@declare(
+    summary="Thrust efficiency map over azimuth/elevation and its refined local optimum directions",
+    reference="seed 000 §10.3.4",
+    inputs={"config": _CONFIG, "use_z_thrusters": Port("1", (), "are_Z_thrusters_used", kind="bool"),
+            "min_on_ratio": Port("1", (), "minimum commandable on-time ratio"),
+            "step": Port("rad", (), "grid step (1 deg in the seed; a divisor of 180 deg)"),
+            "max_optima": Port("1", (), "most optimum directions reported")},
+    outputs={"efficiency": Port("N", (None, None), "efficiency 1/sum(x), [azimuth, elevation]"),
+             "azimuth": Port("rad", (None,), "azimuths of the map"),
+             "elevation": Port("rad", (None,), "elevations of the map"),
+             "optimum_azimuth": Port("rad", (None,), "azimuth of each optimum direction"),
+             "optimum_elevation": Port("rad", (None,), "elevation of each optimum direction"),
+             "optimum_efficiency": Port("N", (None,), "efficiency of each optimum direction"),
+             "optimum_direction": Port("1", (None, 3), "optimum directions, S/C axes"),
+             "count": Port("1", (), "number of optimum directions")},
+)
 def efficiency_analysis(config, use_z_thrusters: bool = False, min_on_ratio: float = 0.0,
                         step: float = np.radians(1.0), max_optima: int = 8,
                         progress=None) -> EfficiencyAnalysis:
@@ -778,6 +876,20 @@ def efficiency_analysis(config, use_z_thrusters: bool = False, min_on_ratio: flo
         np.array([o.direction for o in optima]).reshape(-1, 3), len(optima), float(min_on_ratio))
 
 
+@declare(
+    summary="Thrust ratio vector frc_thr_ratio for a thrust direction (zero torque, max ratio 1)",
+    reference="seed 000 §10.4.4",
+    inputs={"config": _CONFIG, "direction": Port("1", (3,), "thrust direction, S/C axes"),
+            "use_z_thrusters": Port("1", (), "are_Z_thrusters_used", kind="bool"),
+            "min_on_ratio": Port("1", (), "minimum commandable on-time ratio")},
+    outputs={"ratios": Port("1", (12,), "frc_thr_ratio (max 1)"),
+             "achievable": Port("1", (), "no ratio in (0, min_on_ratio)", kind="bool"),
+             "forced_count": Port("1", (), "ratios forced by the seed's rule"),
+             "residual_torque": Port("N.m", (3,), "torque of the ratio vector"),
+             "force": Port("N", (3,), "force of the ratio vector"),
+             "efficiency": Port("N", (), "force per unit summed ratio")},
+    extract={"forced_count": lambda r: len(r.forced)},
+)
 def vectored_thrust_ratios(config, direction, use_z_thrusters: bool = False,
                            min_on_ratio: float = 0.0) -> ThrustRatio:
     """§10.4 for one configuration: the 1 x 12 frc_thr_ratio (zeros for the -Z thrusters unless
@@ -798,6 +910,15 @@ class TorqueCapability:
     numb_thr: int
 
 
+@declare(
+    summary="Torques (axis and sign) the tilted thrusters of a configuration cannot give",
+    reference="seed 000 §9.2.1, §9.2.4.3",
+    inputs={"used_thr": _USED_THR, **_THRUSTER_DB, "com": Port("m", (3,), "centre of mass, S/C frame")},
+    outputs={"missing": Port("1", (), "missing torques, e.g. '-Z, +Z', or 'none'", kind="any"),
+             "missing_count": Port("1", (), "number of missing torques (of 6)"),
+             "used_thr_code": Port("1", (12,), "used_thr coded 0 empty, 1 A, 2 B"),
+             "numb_thr": Port("1", (), "number of tilted thrusters")},
+)
 def torque_capability(used_thr, thrust, thrust_pos, thrust_dir, com) -> TorqueCapability:
     """Whether the tilted thrusters of a configuration give a torque of each sign about each axis
     (torque-only LP, seed 000 §9.2.1/§9.2.4.3), naming the missing axes and signs."""
@@ -812,6 +933,12 @@ def torque_capability(used_thr, thrust, thrust_pos, thrust_dir, com) -> TorqueCa
     return TorqueCapability(", ".join(missing) if missing else "none", len(missing), code, numb_thr(used))
 
 
+@simulator(
+    summary="TM of RCS_ORB.ctrl_period (constant) for dry runs",
+    reference="seed 000 §10.3.2",
+    inputs={"ctrl_period": Port("s", (), "thruster actuation period")},
+    channels={**OBT_CHANNEL, "ctrl_period": channel("s", "RCS_ORB.ctrl_period")},
+)
 def simulate_rcs_orb_tm(ctrl_period: float, t_end: float = 1000.0, duration: float = 10.0,
                         f_tm: float = 1.0) -> dict[str, np.ndarray]:
     """Simulated TM of RCS_ORB.ctrl_period (s) for dry runs: constant over [t_end - duration, t_end]."""
