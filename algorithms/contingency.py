@@ -4,8 +4,10 @@ The public face of the subject: Eq. 1 (residual gyro bias), the §3.2 direction 
 projected angles, Eq. 2 (orbit to direction uncertainty), the Earth direction in the S/C frame
 from HGA slews (the mirror-symmetry fit of §3.3), the HGA boresight calibration (§3.1, §5.2), the
 SAS Sun angle (§4.1, §5.3), the self-consistent rotation about the Earth direction (§4.3) and
-Rosetta's Earth Strobing Mode (§6).  The §3.2 angles, the symmetry fit and the boresight
-calibration are :mod:`fcp.algorithms.hga_signal`'s (the antenna's subject), importable from here.
+Rosetta's Earth Strobing Mode (§6).  Every name is importable from here; the parts: the §3.2
+angles, the symmetry fit and the boresight calibration are :mod:`fcp.algorithms.hga_signal`'s (the
+antenna's subject), the SAS is :mod:`fcp.algorithms._contingency_sas` and the ESM
+:mod:`fcp.algorithms._contingency_esm`.
 
 Conventions (stated once here, again where they matter):
 
@@ -28,6 +30,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fcp.algorithms._contingency_esm import EsmBias, esm_gyro_bias, esm_gyro_bias_uniform, esm_peak_times
+from fcp.algorithms._contingency_sas import (SAS_PYRAMID_ANGLE, sas_calibrated_angle, sas_calibration,
+                                             sas_normalised_difference, sas_sun_angle)
 from fcp.algorithms.errors import AlgorithmInputError
 from fcp.algorithms.hga_signal import (SIGNAL_PORT, BoresightCalibration, SymmetryFit, angles_from_direction,
                                        beam_loss_db, boresight_calibration, direction_from_angles, symmetry_axis)
@@ -42,9 +47,6 @@ __all__ = ["SAS_PYRAMID_ANGLE", "residual_gyro_bias", "direction_from_angles", "
            "AttitudeSolution", "self_consistent_attitude", "hga_slew_profile", "SlewProfile",
            "bias_update", "BiasUpdate", "esm_peak_times", "esm_gyro_bias", "esm_gyro_bias_uniform", "EsmBias",
            "earth_direction_in_sc"]
-
-#: Pyramid angle alpha of the SAS tetrahedron of Mars Express, Venus Express and Rosetta (§4.1).
-SAS_PYRAMID_ANGLE = math.radians(22.0)
 
 
 def _rotation(axis: np.ndarray, angle: float) -> np.ndarray:
@@ -289,117 +291,6 @@ def hga_slew_profile(q_nominal, axis, amplitude, duration, dt) -> SlewProfile:
     return SlewProfile(times, quats, rates, angles, float(abs(a) * w))
 
 
-# ------------------------------------------------------------------------ §4.1 and §5.3: Sun acquisition sensor
-
-def sas_normalised_difference(v1, v2) -> np.ndarray:
-    """Eq. 4: ``V_n = (V1 - V2) / (V1 + V2)`` of the currents of two opposite cells."""
-    v1 = finite("v1", v1)
-    v2 = finite("v2", v2)
-    total = v1 + v2
-    if np.any(total <= 0.0) or np.any(v1 < 0.0) or np.any(v2 < 0.0):
-        raise AlgorithmInputError("v1, v2: expected non-negative cell currents with a positive sum (the Sun on the SAS), "
-                                  f"got v1={np.ravel(v1)[:3].tolist()}, v2={np.ravel(v2)[:3].tolist()}")
-    return (v1 - v2) / total
-
-
-@declare(
-    summary="SAS Sun angle from two opposite cell currents: exact Lambert inversion atan(V_n tan alpha), or linear",
-    reference="seed 003 §4.1, Eq. 3-4",
-    inputs={"v1": Port("A", (), "current of the cell facing +x (or +y)"),
-            "v2": Port("A", (), "current of the opposite cell"),
-            "pyramid_angle": Port("rad", (), "pyramid angle alpha (22 deg)"),
-            "method": Port("1", (), "'exact' or 'linear'", kind="string")},
-    outputs={"theta": Port("rad", (), "Sun angle in the SAS x/z (y/z) plane from z, |theta| <= alpha")},
-)
-def sas_sun_angle(v1, v2, pyramid_angle=SAS_PYRAMID_ANGLE, method="exact"):
-    """Sun angle theta (rad) in the SAS x/z (or y/z) plane from two opposite cell currents (§4.1).
-
-    Geometry (Fig. 5): the cells' normals make the pyramid angle alpha with the zenith z's
-    perpendicular plane, ``n_1,2 = (+-cos alpha, 0, sin alpha)``.  Under Lambert's law
-    ``V_i ~ s . n_i``, so ``V_n = tan(theta) / tan(alpha)`` whatever the out-of-plane angle and the
-    distance to the Sun, and the exact inversion is ``theta = atan(V_n tan alpha)``; its Taylor
-    expansion at ``V_n = 0`` is ``theta = tan(alpha) V_n`` (``method="linear"``), the seed's
-    coefficient.  Cell 2 is lit only while ``theta < alpha`` (``s . n_2 = sin(alpha - theta)``), hence
-    the validity range Eq. 3, ``|theta| <= alpha``, i.e. ``|V_n| < 1``: at the border one cell gives
-    no current and the angle is unknown beyond it.
-
-    Parameters
-    ----------
-    v1, v2 : float or array_like
-        Currents of the cells facing +x and -x (any unit, same for both).
-    pyramid_angle : float, rad
-        alpha (22 deg for Mars Express, Venus Express and Rosetta).
-    method : "exact" or "linear"
-    """
-    alpha = float(finite("pyramid_angle", pyramid_angle, ()))
-    if not 0.0 < alpha < math.pi / 2:
-        raise AlgorithmInputError(f"pyramid_angle: expected 0 < alpha < 90 deg, got {math.degrees(alpha):.3f} deg")
-    if method not in ("exact", "linear"):
-        raise AlgorithmInputError(f"method: expected 'exact' or 'linear', got {method!r}")
-    vn = sas_normalised_difference(v1, v2)
-    outside = np.abs(vn) >= 1.0 - 1e-9
-    if np.any(outside):
-        vmin = np.ravel(np.minimum(np.asarray(v1, float), np.asarray(v2, float)))[np.ravel(outside)][0]
-        raise AlgorithmInputError(
-            f"SAS: Sun outside the validity range |theta| <= alpha = {math.degrees(alpha):.1f} deg (Eq. 3): one cell current "
-            f"is {vmin:g} (unlit), V_n = {np.ravel(vn)[np.ravel(outside)][0]:+.4f}; use the other angle of the SAS or "
-            "slew the Sun towards its zenith")
-    theta = np.arctan(vn * math.tan(alpha)) if method == "exact" else vn * math.tan(alpha)
-    return float(theta) if np.ndim(theta) == 0 else theta
-
-
-@declare(
-    summary="Venus Express SAS calibration: theta = c0 + c1 V_n fitted per solar aspect angle",
-    reference="seed 003 §5.3",
-    inputs={"aspect_angles": Port("rad", (None,), "solar aspect angle of the S/C x axis per sample"),
-            "v_n": Port("1", (None,), "normalised current difference per sample"),
-            "theta": Port("rad", (None,), "true angle per sample (STR attitude)")},
-    outputs={"table": Port("rad", (None, 3), "aspect angle, c0, c1 per calibrated aspect angle")},
-)
-def sas_calibration(aspect_angles, v_n, theta):
-    """Venus Express style SAS calibration (§5.3): ``theta = c0 + c1 V_n`` fitted per solar aspect.
-
-    The antisymmetry of theta(V_n) is dropped: a constant and a linear coefficient per aspect angle
-    absorb the SAS misalignment and the cell dispersion.  ``aspect_angles`` (n,) rad (the solar
-    aspect angle of the S/C x axis at each sample; samples of one aspect share the same value),
-    ``v_n`` (n,) normalised differences, ``theta`` (n,) rad true angles (from the STR attitude).
-    Returns (m, 3): aspect angle, c0 (rad), c1 (rad) per distinct aspect angle, ascending.
-    """
-    asp = finite("aspect_angles", aspect_angles, (None,))
-    vn = finite("v_n", v_n, (asp.size,))
-    th = finite("theta", theta, (asp.size,))
-    keys = np.unique(np.round(asp, 9))
-    rows = []
-    for k in keys:
-        m = np.abs(asp - k) < 1e-8
-        if m.sum() < 3 or np.ptp(vn[m]) < 1e-6:
-            raise AlgorithmInputError(f"aspect angle {math.degrees(k):.2f} deg: expected at least 3 samples spanning V_n, "
-                                      f"got {int(m.sum())} (elongate the Sun along the calibrated axis)")
-        c1, c0 = np.polyfit(vn[m], th[m], 1)
-        rows.append((k, c0, c1))
-    return np.array(rows)
-
-
-@declare(
-    summary="SAS angle from the per-aspect calibration, coefficients interpolated in the aspect angle",
-    reference="seed 003 §5.3",
-    inputs={"v1": Port("A", (), "current of the cell facing +y"), "v2": Port("A", (), "current of the opposite cell"),
-            "aspect_angle": Port("rad", (), "current solar aspect angle"),
-            "table": Port("rad", (None, 3), "contingency.sas_calibration table")},
-    outputs={"theta": Port("rad", (), "calibrated Sun angle")},
-)
-def sas_calibrated_angle(v1, v2, aspect_angle, table) -> float:
-    """theta (rad) from the calibration ``table`` of :func:`sas_calibration`, its coefficients
-    interpolated linearly in the solar aspect angle (rad) within the calibrated range."""
-    t = finite("table", table, (None, 3))
-    a = float(finite("aspect_angle", aspect_angle, ()))
-    if not t[0, 0] - 1e-9 <= a <= t[-1, 0] + 1e-9:
-        raise AlgorithmInputError(f"aspect_angle: {math.degrees(a):.2f} deg outside the calibrated range "
-                                  f"{math.degrees(t[0, 0]):.1f} to {math.degrees(t[-1, 0]):.1f} deg")
-    vn = float(sas_normalised_difference(v1, v2))
-    return float(np.interp(a, t[:, 0], t[:, 1]) + np.interp(a, t[:, 0], t[:, 2]) * vn)
-
-
 # ------------------------------------------------------------------------ §4.3 self-consistent attitude
 
 @dataclass(frozen=True)
@@ -579,120 +470,3 @@ def bias_update(frozen_bias, residual_bias, elapsed, drift_back_duration, gyro_a
     if dt <= 0 or t <= 0:
         raise AlgorithmInputError(f"elapsed, drift_back_duration: expected positive times, got {dt} s, {t} s")
     return BiasUpdate(g @ (b0 + r * (1.0 + dt / t)), g @ (b0 + r), t)
-
-
-# ------------------------------------------------------------------------ §6 Rosetta Earth Strobing Mode
-
-@dataclass(frozen=True)
-class EsmBias:
-    peak_times: np.ndarray  # (k,) s
-    peak_sigmas: np.ndarray  # (k,) s
-    period: float  # s, measured signal-peak period
-    period_sigma: float  # s
-    bias: float  # rad/s, residual bias about the Sun line (add to the on-board bias)
-    bias_sigma: float  # rad/s
-    earth_phase: float  # rad, on-board phase angle of the Earth once the bias is corrected
-    last_peak: float  # s
-
-
-def esm_peak_times(times, signal, commanded_period, depth_db=15.0, min_counterparts=5, min_prominence_db=10.0):
-    """Times of the MGA signal peaks in ESM (§6), each the symmetry axis of its peak.
-
-    The MGA boresight turns on a cone about the Sun line through the Earth at a constant rate, so
-    the angle to the Earth, hence the signal, is symmetric in time about each passage: the peak
-    time is found by :func:`symmetry_axis` on the samples within ``depth_db`` of the peak (below,
-    the ground station sees noise) and half a commanded period of it.  A stretch of one commanded
-    period whose strongest sample stands less than ``min_prominence_db`` above its median holds
-    no peak (noise only).  Returns (times, sigmas).
-    """
-    t = finite("times", times, (None,))
-    s = finite("signal", signal, (t.size,))
-    p = float(finite("commanded_period", commanded_period, ()))
-    if p <= 0:
-        raise AlgorithmInputError(f"commanded_period: expected > 0, got {p} s")
-    if t.size < 2 or np.any(np.diff(t) <= 0):
-        raise AlgorithmInputError("times: expected increasing sample times")
-    peaks, sigmas = [], []
-    start = t[0]
-    while start < t[-1]:
-        w = (t >= start) & (t < start + p)
-        if w.sum() >= 3:
-            i = np.flatnonzero(w)[np.argmax(s[w])]
-            near = (np.abs(t - t[i]) <= p / 2) & (s >= s[i] - depth_db)
-            interior = t[i] - t[0] > p / 4 and t[-1] - t[i] > p / 4
-            if interior and s[i] - np.median(s[w]) >= min_prominence_db:
-                try:
-                    fit = symmetry_axis(t[near], s[near], min_counterparts=min_counterparts,
-                                        what=f"ESM peak near t = {t[i]:.0f} s", unit="s")
-                except AlgorithmInputError:
-                    fit = None
-                if fit is not None and (not peaks or fit.center - peaks[-1] > p / 2):
-                    peaks.append(fit.center)
-                    sigmas.append(fit.sigma)
-            start = t[i] + p / 2
-        else:
-            start += p
-    return np.array(peaks), np.array(sigmas)
-
-
-def esm_gyro_bias(times, signal, phase, commanded_period, t_update, depth_db=15.0) -> EsmBias:
-    """Gyro bias about the Sun line from the signal-peak period in ESM (seed 003 §6).
-
-    The seed has the ground "increase the rotation period to 2 hours" from the 6 h of the ESM
-    entry: it is the rate that increases (the period goes *down* to 2 h, a sharp peak every 2 h).
-
-    The AOCMS holds the estimated rotation rate at ``2 pi / P_cmd``; the true rate is lower by
-    the residual bias ``r = b_true - b_onboard``, so the peaks recur every ``P = 2 pi / (2 pi / P_cmd - r)``:
-    ``r = 2 pi / P_cmd - 2 pi / P`` (``P`` from a straight line through the peak times).  The on-board
-    phase at a peak is the Earth's; it gains ``r`` per second on the truth until the bias update at
-    ``t_update``, after which the Earth is at ``phase(last peak) + r (t_update - last peak)`` (mod 2 pi),
-    where the rotation is stopped.  ``phase`` (n,) rad is the on-board guidance phase TM.
-    """
-    t = finite("times", times, (None,))
-    ph = finite("phase", phase, (t.size,))
-    p_cmd = float(finite("commanded_period", commanded_period, ()))
-    peaks, sig = esm_peak_times(t, signal, p_cmd, depth_db)
-    if peaks.size < 3:
-        raise AlgorithmInputError(
-            f"ESM: expected at least 3 signal peaks to time the period, found {peaks.size} in {t[-1] - t[0]:.0f} s of "
-            f"signal (record at least {3 * p_cmd:.0f} s at the commanded period)")
-    k = np.round((peaks - peaks[0]) / p_cmd)
-    A = np.column_stack([np.ones_like(k), k])
-    coef, *_ = np.linalg.lstsq(A, peaks, rcond=None)
-    resid = peaks - A @ coef
-    cov = np.linalg.inv(A.T @ A) * max(float(resid @ resid) / max(peaks.size - 2, 1), float(np.mean(sig**2)))
-    period, sp = float(coef[1]), math.sqrt(cov[1, 1])
-    bias = 2 * math.pi / p_cmd - 2 * math.pi / period
-    unwrapped = np.unwrap(ph)
-    phase_at_peak = float(np.interp(peaks[-1], t, unwrapped))
-    earth = (phase_at_peak + bias * (float(t_update) - peaks[-1])) % (2 * math.pi)
-    return EsmBias(peaks, sig, period, sp, bias, 2 * math.pi * sp / period**2, earth, float(peaks[-1]))
-
-
-@declare(
-    summary="Rosetta ESM: signal-peak times and period, gyro bias about the Sun line, on-board Earth phase after the update",
-    reference="seed 003 §6",
-    inputs={"t_start": Port("s", (), "OBT of the first sample of the window", kind="time"),
-            "sample_period": Port("s", (), "TM sampling period"),
-            "signal": Port("1", (None,), "MGA signal strength at the ground station (dB)"),
-            "phase": Port("rad", (None,), "on-board guidance phase angle TM"),
-            "commanded_period": Port("s", (), "commanded rotation period (2 h)"),
-            "t_update": Port("s", (), "OBT of the gyro bias update", kind="time"),
-            "depth_db": Port("1", (), "dB below each peak used for its timing")},
-    outputs={"period": Port("s", (), "measured signal-peak period"),
-             "period_sigma": Port("s", (), "1 sigma"),
-             "bias": Port("rad/s", (), "residual bias about the Sun line (add to the on-board bias)"),
-             "bias_sigma": Port("rad/s", (), "1 sigma"),
-             "earth_phase": Port("rad", (), "on-board phase of the Earth after the update"),
-             "last_peak": Port("s", (), "OBT of the last peak", kind="time"),
-             "peak_count": Port("1", (), "peaks timed")},
-    extract={"peak_count": lambda r: int(r.peak_times.size)},
-)
-def esm_gyro_bias_uniform(t_start, sample_period, signal, phase, commanded_period, t_update,
-                          depth_db=15.0) -> EsmBias:
-    """:func:`esm_gyro_bias` for a TM window without gaps: sample times ``t_start + k sample_period``."""
-    s = finite("signal", signal, (None,))
-    dt = float(finite("sample_period", sample_period, ()))
-    if dt <= 0:
-        raise AlgorithmInputError(f"sample_period: expected > 0, got {dt} s")
-    return esm_gyro_bias(float(t_start) + dt * np.arange(s.size), s, phase, commanded_period, t_update, depth_db)

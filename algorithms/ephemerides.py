@@ -27,17 +27,19 @@ Spacecraft trajectory
     Heliocentric: the S/C position w.r.t. the centre of the Sun (not the solar system barycentre),
     J2000 equatorial, km, from a CSV file (:func:`read_trajectory_csv`) or from heliocentric
     Keplerian elements (:func:`keplerian_positions`).
+
+This module is the subject's entry point (DE421, Keplerian orbits, the relative directions and the
+arcs of the procedure steps); its parts, importable from here: :mod:`fcp.algorithms._ephemerides_time`
+(UTC to TDB) and :mod:`fcp.algorithms.trajectory_files` (the CSV trajectories and the size bound of
+trajectory files, shared with :mod:`fcp.algorithms.oem_trajectory`).
 """
 from __future__ import annotations
 
 import atexit
-import csv
-import datetime as _dt
 import functools
 import importlib.resources
 import math
-from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from collections.abc import Mapping
 from pathlib import Path
 from typing import NamedTuple
 
@@ -46,10 +48,11 @@ from jplephem.exceptions import OutOfRangeError
 from jplephem.spk import SPK
 
 from fcp.algorithms import oem_trajectory, timescales
+from fcp.algorithms._ephemerides_time import _DAY_S, _utc_date, tai_minus_utc_s, utc_to_tdb_seconds
 from fcp.algorithms.errors import AlgorithmInputError
 from fcp.algorithms.ports import Port, declare
-from fcp.algorithms.trajectory_files import (DEFAULT_MAX_TRAJECTORY_BYTES, MAX_TRAJECTORY_SIZE_ENV,  # noqa: F401 (public here)
-                                             max_trajectory_bytes, open_trajectory, too_large)
+from fcp.algorithms.trajectory_files import (DEFAULT_MAX_TRAJECTORY_BYTES, MAX_TRAJECTORY_SIZE_ENV,  # noqa: F401
+                                             Trajectory, max_trajectory_bytes, open_trajectory, read_trajectory_csv)
 
 __all__ = [
     "MU_SUN_KM3_S2", "OBLIQUITY_J2000_RAD", "SSB", "SUN", "EMB", "EARTH", "MOON",
@@ -68,9 +71,6 @@ OBLIQUITY_J2000_RAD = math.radians(84381.448 / 3600.0)
 SSB, EMB, SUN, MOON, EARTH = 0, 3, 10, 301, 399
 
 _J2000_JD = 2451545.0
-_DAY_S = 86400.0
-_TT_MINUS_TAI_S = 32.184
-_J2000_ORDINAL = _dt.date(2000, 1, 1).toordinal()
 
 # --------------------------------------------------------------------------------------------
 # DE421
@@ -170,225 +170,6 @@ def sun_earth_positions(tdb_seconds_from_j2000) -> SunEarthPositions:
     sun = de.position_km(SSB, SUN, tdb)
     earth = de.position_km(SSB, EMB, tdb) + de.position_km(EMB, EARTH, tdb)
     return SunEarthPositions(sun, earth)
-
-
-# --------------------------------------------------------------------------------------------
-# Time
-# --------------------------------------------------------------------------------------------
-
-def _utc_date(value, name: str) -> timescales.UtcDate:
-    """The UTC date of an ISO string or an aware datetime, by the program's one UTC parser."""
-    try:
-        if isinstance(value, _dt.datetime):
-            return timescales.from_datetime(value)
-        return timescales.parse_utc(value)
-    except timescales.UtcError as exc:
-        raise AlgorithmInputError(f"{name}: {exc}") from None
-
-
-def _tai_minus_utc(date: timescales.UtcDate, name: str) -> float:
-    try:
-        return timescales.tai_minus_utc_s(date)
-    except timescales.UtcError as exc:
-        raise AlgorithmInputError(f"{name}: {exc}; give TDB seconds directly") from None
-
-
-def _as_list(values) -> tuple[list, bool]:
-    if isinstance(values, (str, _dt.datetime)):
-        return [values], True
-    if isinstance(values, np.ndarray):
-        return list(values.ravel()), values.ndim == 0
-    if isinstance(values, Iterable):
-        return list(values), False
-    return [values], True
-
-
-def tai_minus_utc_s(utc):
-    """TAI - UTC (s) from the maintained leap-second table (fcp.algorithms.timescales: ERFA's
-    ``dat`` updated with the IERS file of astropy-iers-data; a date beyond the table's validity
-    gives a notice).
-
-    The value is that of the UTC *date*, so ``2016-12-31T23:59:59Z`` and ``2016-12-31T23:59:60Z``
-    give 36 s and ``2017-01-01T00:00:00Z`` gives 37 s.
-
-    Parameters
-    ----------
-    utc : str, datetime or sequence of them
-        ISO 8601 UTC (``...Z``) strings or timezone-aware datetimes.
-
-    Returns
-    -------
-    int for one value, ndarray of int, shape (N,), for a sequence.
-    """
-    items, scalar = _as_list(utc)
-    out = [int(_tai_minus_utc(_utc_date(v, "utc"), "utc")) for v in items]
-    return out[0] if scalar else np.array(out, dtype=int)
-
-
-def utc_to_tdb_seconds(iso_utc_strings_or_datetimes):
-    """TDB seconds since J2000 (2000-01-01T12:00:00 TDB) of UTC times.
-
-    ``TT = UTC + (TAI - UTC) + 32.184 s`` with TAI - UTC from the maintained leap-second table
-    (:func:`tai_minus_utc_s`), then ``TDB = TT + 0.001657 s * sin(g)``, with
-    ``g = 357.53 deg + 0.98560028 deg/day * d`` the Earth's mean anomaly and d the TT days from
-    J2000 (Explanatory Supplement to the Astronomical Almanac; USNO Circular 179 eq. 2.6 without
-    its 22 us term).  The neglected periodic terms reach 50 us (against ERFA's full series ``dtdb``
-    over 1995-2035, tests/algorithms/test_oem_trajectory.py; "~30 us" was said here before); the Earth moves
-    at 30 km/s, so they shift positions by < 1.5 m: irrelevant for km-level ephemerides.  A date beyond the
-    validity of the leap-second table keeps its last TAI - UTC and gives a notice
-    (fcp.algorithms.timescales): a leap second announced since would shift it by 1 s.
-
-    Parameters
-    ----------
-    iso_utc_strings_or_datetimes : str, datetime, or sequence of them
-        ISO 8601 UTC with a trailing ``Z`` (``2020-01-05T07:48:00Z``, fractional seconds and
-        ``23:59:60`` on a leap-second day allowed) or timezone-aware datetimes.  Naive datetimes
-        are refused: UTC is never assumed silently.
-
-    Returns
-    -------
-    float for one value, ndarray, shape (N,), s, for a sequence.
-
-    Raises
-    ------
-    AlgorithmInputError
-        On a malformed time, a naive datetime or a date before 1972-01-01.
-    """
-    items, scalar = _as_list(iso_utc_strings_or_datetimes)
-    name = "utc"
-    tt = np.empty(len(items))
-    for k, value in enumerate(items):
-        date = _utc_date(value, name)
-        dat = _tai_minus_utc(date, name)
-        tt[k] = ((date.ordinal - _J2000_ORDINAL) * _DAY_S - 43200.0 + date.seconds_of_day) + dat + _TT_MINUS_TAI_S
-    tdb = timescales.tt_to_tdb_seconds(tt)
-    return float(tdb[0]) if scalar else tdb
-
-
-# --------------------------------------------------------------------------------------------
-# Spacecraft trajectory from a CSV file
-# --------------------------------------------------------------------------------------------
-
-@dataclass(frozen=True)
-class Trajectory:
-    """A spacecraft trajectory, heliocentric J2000 equatorial.
-
-    Attributes
-    ----------
-    tdb_s : ndarray, shape (N,), s
-        TDB seconds since J2000, strictly increasing.
-    sc_helio_km : ndarray, shape (N, 3), km
-        S/C position w.r.t. the centre of the Sun.
-    source : str
-        Where it came from (file path), for messages and reports.
-    """
-
-    tdb_s: np.ndarray
-    sc_helio_km: np.ndarray
-    source: str = ""
-
-
-_CSV_COLUMNS = ("x_km", "y_km", "z_km")
-_CSV_TIME_COLUMNS = ("utc", "tdb_s")
-
-
-def read_trajectory_csv(path, max_bytes: int | None = None) -> Trajectory:
-    """Read a spacecraft trajectory: position w.r.t. the SUN (heliocentric), J2000 equatorial, km.
-
-    Format: a header ``utc,x_km,y_km,z_km`` (ISO 8601 UTC with Z) or ``tdb_s,x_km,y_km,z_km``
-    (TDB seconds since J2000), then one row per time.  Blank lines and lines starting with ``#``
-    are ignored.  Times must be strictly increasing (no duplicates), values finite, at least two
-    rows.  The file must be a regular file of at most ``max_bytes`` (default
-    :func:`max_trajectory_bytes`); it is read line by line.
-
-    Messages name the line and the column but never quote the file's content: the path comes from
-    a procedure parameter and could name any file readable by the operator.
-
-    Returns
-    -------
-    Trajectory
-
-    Raises
-    ------
-    AlgorithmInputError
-        With ``file:line:`` in front of what was expected, what was found and how to fix it.
-    """
-    path = Path(path)
-    limit = max_trajectory_bytes() if max_bytes is None else int(max_bytes)
-    lines, times, xyz = [], [], []
-    header = None
-    total = 0
-    with open_trajectory(path, limit) as handle:
-        for number, raw in enumerate(handle, start=1):
-            total += len(raw)
-            if total > limit:
-                raise AlgorithmInputError(too_large(path, None, limit))
-            try:
-                line = raw.decode("utf-8-sig" if number == 1 else "utf-8")
-            except UnicodeDecodeError:
-                raise AlgorithmInputError(
-                    f"{path}:{number}: expected UTF-8 text CSV, got undecodable bytes (export it as "
-                    "CSV)") from None
-            if not line.strip() or line.lstrip().startswith("#"):
-                continue
-            fields = [f.strip() for f in next(csv.reader([line]))]
-            if header is None:
-                header = tuple(fields)
-                if len(header) != 4 or header[0] not in _CSV_TIME_COLUMNS or header[1:] != _CSV_COLUMNS:
-                    raise AlgorithmInputError(
-                        f"{path}:{number}: expected the header 'utc,x_km,y_km,z_km' or "
-                        f"'tdb_s,x_km,y_km,z_km', found a first row of {len(header)} field{'s' if len(header) != 1 else ''} with other "
-                        "names (positions are heliocentric J2000 equatorial in km; rename the columns)")
-                continue
-            where = f"{path}:{number}"
-            if len(fields) != 4:
-                raise AlgorithmInputError(
-                    f"{where}: expected 4 fields ({','.join(header)}), found {len(fields)} (one time "
-                    "and three coordinates per row)")
-            if header[0] == "utc":
-                try:
-                    times.append(utc_to_tdb_seconds(fields[0]))
-                except AlgorithmInputError:
-                    raise AlgorithmInputError(
-                        f"{where}: expected an ISO 8601 UTC time with Z in column utc (such as "
-                        "2020-01-05T07:48:00Z, on or after 1972), found a cell that is not one") from None
-            else:
-                times.append(_csv_float(fields[0], "tdb_s", where))
-            xyz.append([_csv_float(f, c, where) for f, c in zip(fields[1:], _CSV_COLUMNS)])
-            lines.append(number)
-    if header is None:
-        raise AlgorithmInputError(
-            f"{path}: expected a header 'utc,x_km,y_km,z_km' or 'tdb_s,x_km,y_km,z_km', found an "
-            "empty file")
-    if len(times) < 2:
-        raise AlgorithmInputError(
-            f"{path}: expected at least 2 trajectory rows, found {len(times)} (give the "
-            "trajectory over the whole ephemerides window)")
-    tdb = np.array(times)
-    steps = np.diff(tdb)
-    for k in np.flatnonzero(steps <= 0.0):
-        previous, current = lines[k], lines[k + 1]
-        if steps[k] == 0.0:
-            raise AlgorithmInputError(
-                f"{path}:{current}: expected strictly increasing times, found the time of line "
-                f"{previous} again (remove one of the two rows)")
-        raise AlgorithmInputError(
-            f"{path}:{current}: expected strictly increasing times, found a time before that of "
-            f"line {previous} (sort the rows by time)")
-    return Trajectory(tdb, np.array(xyz, dtype=float), str(path))
-
-
-def _csv_float(text: str, column: str, where: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        found = "an empty cell" if not text else "a cell that is not a number"
-        raise AlgorithmInputError(f"{where}: expected a number in column {column}, found {found}") from None
-    if not math.isfinite(value):
-        raise AlgorithmInputError(
-            f"{where}: expected a finite number in column {column}, found NaN or infinity "
-            "(fill the gap or remove the row)")
-    return value
 
 
 # --------------------------------------------------------------------------------------------

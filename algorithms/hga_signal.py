@@ -149,7 +149,6 @@ def _iterate(e, s, c, min_counterparts, what, max_iterations, unit="rad"):
     return c, ci, iteration
 
 
-
 def symmetry_axis(excursion, signal, min_counterparts=10, what="slew", max_iterations=50, unit="rad") -> SymmetryFit:
     """Mirror axis of the signal strength against the angular excursion (seed 003 §3.3).
 

@@ -1,15 +1,24 @@
-"""Trajectory files as fcp reads them: the bound on their size and how they are opened.
+"""Spacecraft trajectory files as fcp reads them: the bound on their size, how they are opened,
+and the CSV trajectories (:func:`read_trajectory_csv`).
 
-Shared by the CSV trajectories of :mod:`fcp.algorithms.ephemerides` and the CCSDS OEM of
-:mod:`fcp.algorithms.oem_trajectory` (both importable from ephemerides as before).
+The bound and the opening are shared with the CCSDS OEM trajectories of
+:mod:`fcp.algorithms.oem_trajectory`; :mod:`fcp.algorithms.ephemerides` samples both on an arc,
+and its names for them (``read_trajectory_csv``, ``Trajectory``, ``max_trajectory_bytes``...) are
+importable from there as before.
 """
 from __future__ import annotations
 
+import csv
+import math
 import os
 import re
 import stat
+from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
+from fcp.algorithms._ephemerides_time import utc_to_tdb_seconds
 from fcp.algorithms.errors import AlgorithmInputError
 
 #: Bound on the size of a trajectory file (bytes): a year at 60 s is about 35 MB of CSV.
@@ -59,3 +68,129 @@ def too_large(path, size: int | None, max_bytes: int) -> str:
     found = f"{size} bytes" if size is not None else "more"
     return (f"{path}: expected a trajectory file of at most {max_bytes} bytes, got {found} (sample the "
             f"trajectory on the arc's grid only, or raise the bound with {MAX_TRAJECTORY_SIZE_ENV}=SIZE)")
+
+
+# --------------------------------------------------------------------------------------------
+# Spacecraft trajectory from a CSV file
+# --------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A spacecraft trajectory, heliocentric J2000 equatorial.
+
+    Attributes
+    ----------
+    tdb_s : ndarray, shape (N,), s
+        TDB seconds since J2000, strictly increasing.
+    sc_helio_km : ndarray, shape (N, 3), km
+        S/C position w.r.t. the centre of the Sun.
+    source : str
+        Where it came from (file path), for messages and reports.
+    """
+
+    tdb_s: np.ndarray
+    sc_helio_km: np.ndarray
+    source: str = ""
+
+
+_CSV_COLUMNS = ("x_km", "y_km", "z_km")
+_CSV_TIME_COLUMNS = ("utc", "tdb_s")
+
+
+def read_trajectory_csv(path, max_bytes: int | None = None) -> Trajectory:
+    """Read a spacecraft trajectory: position w.r.t. the SUN (heliocentric), J2000 equatorial, km.
+
+    Format: a header ``utc,x_km,y_km,z_km`` (ISO 8601 UTC with Z) or ``tdb_s,x_km,y_km,z_km``
+    (TDB seconds since J2000), then one row per time.  Blank lines and lines starting with ``#``
+    are ignored.  Times must be strictly increasing (no duplicates), values finite, at least two
+    rows.  The file must be a regular file of at most ``max_bytes`` (default
+    :func:`max_trajectory_bytes`); it is read line by line.
+
+    Messages name the line and the column but never quote the file's content: the path comes from
+    a procedure parameter and could name any file readable by the operator.
+
+    Returns
+    -------
+    Trajectory
+
+    Raises
+    ------
+    AlgorithmInputError
+        With ``file:line:`` in front of what was expected, what was found and how to fix it.
+    """
+    path = Path(path)
+    limit = max_trajectory_bytes() if max_bytes is None else int(max_bytes)
+    lines, times, xyz = [], [], []
+    header = None
+    total = 0
+    with open_trajectory(path, limit) as handle:
+        for number, raw in enumerate(handle, start=1):
+            total += len(raw)
+            if total > limit:
+                raise AlgorithmInputError(too_large(path, None, limit))
+            try:
+                line = raw.decode("utf-8-sig" if number == 1 else "utf-8")
+            except UnicodeDecodeError:
+                raise AlgorithmInputError(
+                    f"{path}:{number}: expected UTF-8 text CSV, got undecodable bytes (export it as "
+                    "CSV)") from None
+            if not line.strip() or line.lstrip().startswith("#"):
+                continue
+            fields = [f.strip() for f in next(csv.reader([line]))]
+            if header is None:
+                header = tuple(fields)
+                if len(header) != 4 or header[0] not in _CSV_TIME_COLUMNS or header[1:] != _CSV_COLUMNS:
+                    raise AlgorithmInputError(
+                        f"{path}:{number}: expected the header 'utc,x_km,y_km,z_km' or "
+                        f"'tdb_s,x_km,y_km,z_km', found a first row of {len(header)} field{'s' if len(header) != 1 else ''} with other "
+                        "names (positions are heliocentric J2000 equatorial in km; rename the columns)")
+                continue
+            where = f"{path}:{number}"
+            if len(fields) != 4:
+                raise AlgorithmInputError(
+                    f"{where}: expected 4 fields ({','.join(header)}), found {len(fields)} (one time "
+                    "and three coordinates per row)")
+            if header[0] == "utc":
+                try:
+                    times.append(utc_to_tdb_seconds(fields[0]))
+                except AlgorithmInputError:
+                    raise AlgorithmInputError(
+                        f"{where}: expected an ISO 8601 UTC time with Z in column utc (such as "
+                        "2020-01-05T07:48:00Z, on or after 1972), found a cell that is not one") from None
+            else:
+                times.append(_csv_float(fields[0], "tdb_s", where))
+            xyz.append([_csv_float(f, c, where) for f, c in zip(fields[1:], _CSV_COLUMNS)])
+            lines.append(number)
+    if header is None:
+        raise AlgorithmInputError(
+            f"{path}: expected a header 'utc,x_km,y_km,z_km' or 'tdb_s,x_km,y_km,z_km', found an "
+            "empty file")
+    if len(times) < 2:
+        raise AlgorithmInputError(
+            f"{path}: expected at least 2 trajectory rows, found {len(times)} (give the "
+            "trajectory over the whole ephemerides window)")
+    tdb = np.array(times)
+    steps = np.diff(tdb)
+    for k in np.flatnonzero(steps <= 0.0):
+        previous, current = lines[k], lines[k + 1]
+        if steps[k] == 0.0:
+            raise AlgorithmInputError(
+                f"{path}:{current}: expected strictly increasing times, found the time of line "
+                f"{previous} again (remove one of the two rows)")
+        raise AlgorithmInputError(
+            f"{path}:{current}: expected strictly increasing times, found a time before that of "
+            f"line {previous} (sort the rows by time)")
+    return Trajectory(tdb, np.array(xyz, dtype=float), str(path))
+
+
+def _csv_float(text: str, column: str, where: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        found = "an empty cell" if not text else "a cell that is not a number"
+        raise AlgorithmInputError(f"{where}: expected a number in column {column}, found {found}") from None
+    if not math.isfinite(value):
+        raise AlgorithmInputError(
+            f"{where}: expected a finite number in column {column}, found NaN or infinity "
+            "(fill the gap or remove the row)")
+    return value

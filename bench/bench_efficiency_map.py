@@ -20,6 +20,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from fcp.algorithms import _thrusters_efficiency, _thrusters_lp  # noqa: E402
 from fcp.algorithms import thrusters as thr  # noqa: E402
 
 SAMPLE = 600          # directions timed for each baseline (then extrapolated)
@@ -47,7 +48,7 @@ def _linprog_loop(a, forces):
 def _cvxpy_loop(a, forces):
     import cvxpy as cp
     out = np.zeros(forces.shape[1])
-    with thr._quiet_stdout():
+    with _thrusters_lp._quiet_stdout():
         for k in range(forces.shape[1]):
             x = cp.Variable(a.shape[1])
             p = cp.Problem(cp.Minimize(cp.sum(x)),
@@ -72,7 +73,7 @@ def main() -> int:
             best = min(best, time.perf_counter() - start)
         idx = rng.choice(n_map, SAMPLE, replace=False)
         i, j = np.unravel_index(idx, eff.shape)
-        forces = thr._unit_directions(az[i], el[j])
+        forces = _thrusters_efficiency._unit_directions(az[i], el[j])
         start = time.perf_counter()
         ref = _linprog_loop(a, forces)
         t_linprog = (time.perf_counter() - start) / SAMPLE * n_map

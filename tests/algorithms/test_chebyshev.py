@@ -15,8 +15,8 @@ import pytest
 from numpy.polynomial import chebyshev as npcheb
 from scipy.spatial.transform import Rotation
 
+from fcp.algorithms import _chebyshev_errors, mil1750a
 from fcp.algorithms import chebyshev as ch
-from fcp.algorithms import mil1750a
 from fcp.algorithms.errors import AlgorithmInputError
 
 from tests.synthetic_orbits import relative_positions
@@ -537,11 +537,11 @@ def test_fast_truncation_equals_fvalue1750():
         [0.0, 1.0, -1.0, 0.5, -0.5, 2.0**20, -(2.0**20), 2.0**-20, -(2.0**-20), 3.0, -3.0],
         np.nextafter(2.0 ** np.arange(-30, 30), 0), -np.nextafter(2.0 ** np.arange(-30, 30), 0),
     ])
-    assert np.array_equal(ch._truncate1750(values), mil1750a.fvalue1750(values))
+    assert np.array_equal(_chebyshev_errors._truncate1750(values), mil1750a.fvalue1750(values))
     tiny = np.array([1.0, 2.0**-125, -(2.0**-129), 0.0])  # near underflow: fvalue1750 decides
-    assert np.array_equal(ch._truncate1750(tiny), mil1750a.fvalue1750(tiny))
+    assert np.array_equal(_chebyshev_errors._truncate1750(tiny), mil1750a.fvalue1750(tiny))
     with pytest.raises(AlgorithmInputError):
-        ch._truncate1750(np.array([1.0, np.nan]))
+        _chebyshev_errors._truncate1750(np.array([1.0, np.nan]))
 
 
 # ---------------------------------------------------------------- bad input

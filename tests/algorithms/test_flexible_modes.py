@@ -550,13 +550,14 @@ def test_bounded_least_squares_reaches_scipys_optimum(mode, seed):
     on the same variable-projection problem, from the same matrix-pencil start."""
     from scipy import optimize
 
+    from fcp.algorithms import _flexible_pencil
     from fcp.algorithms import flexible_modes as fm
 
     rate = _window(mode, None, seed)
     y = rate / np.std(rate)
     start = fm._significant(fm._pencil_modes(y, F_TM))[:fm._MAX_REFINED_MODES]
-    residual, p0, lo, hi, scale = fm._refinement_problem(y, F_TM, start)
-    ours = fm._bounded_least_squares(residual, p0, lo, hi, scale)
+    residual, p0, lo, hi, scale = _flexible_pencil._refinement_problem(y, F_TM, start)
+    ours = _flexible_pencil._bounded_least_squares(residual, p0, lo, hi, scale)
     theirs = optimize.least_squares(residual, p0, bounds=(lo, hi), x_scale=scale,
                                     xtol=1e-12, ftol=1e-12, gtol=1e-12).x
     cost = lambda p: float(residual(p) @ residual(p))  # noqa: E731
@@ -568,9 +569,9 @@ def test_bounded_least_squares_reaches_scipys_optimum(mode, seed):
 
 
 def test_bounded_least_squares_stops_at_a_bound():
-    from fcp.algorithms import flexible_modes as fm
+    from fcp.algorithms import _flexible_pencil
 
     # minimum of (p - 2)^2 under p <= 1 is the bound itself
-    p = fm._bounded_least_squares(lambda p: np.array([p[0] - 2.0, 0.0]), np.array([0.0]),
-                                  np.array([-5.0]), np.array([1.0]), np.array([1.0]))
+    p = _flexible_pencil._bounded_least_squares(lambda p: np.array([p[0] - 2.0, 0.0]), np.array([0.0]),
+                                                np.array([-5.0]), np.array([1.0]), np.array([1.0]))
     assert p[0] == pytest.approx(1.0, abs=1e-12)

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from fcp.algorithms import ephemerides as eph
+from fcp.algorithms import _orbit_mechanics
 from fcp.algorithms import orbit_calculator as oc
 from fcp.algorithms.errors import AlgorithmInputError
 
@@ -85,7 +86,7 @@ def test_elements_round_trip_through_state():
     for _ in range(50):
         el = np.array([rng.uniform(8000, 40000), rng.uniform(0.001, 0.8), rng.uniform(0.1, 3.0),
                        rng.uniform(0, 2 * math.pi), rng.uniform(0, 2 * math.pi), rng.uniform(0, 2 * math.pi)])
-        r, v = oc._state_from_elements(el, oc.MU_EARTH_KM3_S2)
+        r, v = _orbit_mechanics._state_from_elements(el, oc.MU_EARTH_KM3_S2)
         back = oc.elements_from_state(r, v)
         assert back[0] == pytest.approx(el[0], rel=1e-11)
         assert back[1] == pytest.approx(el[1], abs=1e-11)

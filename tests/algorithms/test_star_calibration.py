@@ -8,6 +8,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from fcp.algorithms import _star_misalignment
 from fcp.algorithms import star_calibration as sc
 from fcp.algorithms import star_simulator as sim
 from fcp.algorithms.errors import AlgorithmInputError
@@ -183,7 +184,7 @@ def test_observation_matrix_linearises_the_exact_geometry(q_sensor):
     roll = 60 * ARCSEC * w
     m = sim.measure(q_cmd, sim.misaligned(q_sensor, roll), star[None, None], 1, 0.0, 0.0)
     dz = sc.innovations(m.xm[0, 0, 0], m.ym[0, 0, 0], xp[0, 0], yp[0, 0])
-    seed_h = sc._seed_observation_matrix(q_sensor, xp[0, 0], yp[0, 0])
+    seed_h = _star_misalignment._seed_observation_matrix(q_sensor, xp[0, 0], yp[0, 0])
     np.testing.assert_allclose(dz, -(seed_h @ roll), rtol=2e-3)
     np.testing.assert_allclose(dz, np.array([-yp[0, 0], xp[0, 0]]) * 60 * ARCSEC, rtol=2e-3)
     assert (xp[0, 0], yp[0, 0]) == pytest.approx((0.035, -0.028))
@@ -309,8 +310,8 @@ def test_round_trip_str_b(catalogue):
 
 def test_seed_observation_matrix_fails_the_round_trip(catalogue):
     q_cmd, obs_a, obs_b = campaign(catalogue, Q_STR_A, SEED_MISALIGNMENT, n_attitudes=30, noise=0.0, bias=0.0)
-    seed_a = dataclasses.replace(obs_a, h=sc._seed_observation_matrix(Q_STR_A, obs_a.xp, obs_a.yp))
-    seed_b = dataclasses.replace(obs_b, h=sc._seed_observation_matrix(Q_CAM, obs_b.xp, obs_b.yp))
+    seed_a = dataclasses.replace(obs_a, h=_star_misalignment._seed_observation_matrix(Q_STR_A, obs_a.xp, obs_a.yp))
+    seed_b = dataclasses.replace(obs_b, h=_star_misalignment._seed_observation_matrix(Q_CAM, obs_b.xp, obs_b.yp))
     wrong = sc.estimate_misalignment(seed_a, seed_b).delta
     assert np.max(np.abs(wrong - SEED_MISALIGNMENT)) > 0.1 * DEG
 

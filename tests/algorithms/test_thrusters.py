@@ -8,6 +8,7 @@ import pytest
 import yaml
 from scipy.optimize import linprog
 
+from fcp.algorithms import _thrusters_efficiency, _thrusters_lp
 from fcp.algorithms import thrusters as thr
 from fcp.algorithms.errors import AlgorithmInputError
 
@@ -138,7 +139,7 @@ def test_efficiency_map_equals_highs_on_every_direction_of_a_coarse_map(n):
     assert eff.shape == (36, 18)
     for i, azimuth in enumerate(az):
         for j, elevation in enumerate(el):
-            f = thr._unit_directions(np.array(azimuth), np.array(elevation))
+            f = _thrusters_efficiency._unit_directions(np.array(azimuth), np.array(elevation))
             res = highs(a, np.concatenate([f, np.zeros(3)]))
             if res is None:
                 assert eff[i, j] == 0.0
@@ -153,7 +154,7 @@ def test_efficiency_map_of_a_reduced_configuration_equals_highs_including_infeas
     zeros = 0
     for i, azimuth in enumerate(az):
         for j, elevation in enumerate(el):
-            f = thr._unit_directions(np.array(azimuth), np.array(elevation))
+            f = _thrusters_efficiency._unit_directions(np.array(azimuth), np.array(elevation))
             res = highs(a, np.concatenate([f, np.zeros(3)]))
             ref = 0.0 if res is None else 1.0 / res.fun
             assert eff[i, j] == pytest.approx(ref, rel=1e-9, abs=1e-12)
@@ -217,14 +218,14 @@ def test_optimum_directions_are_local_maxima_at_least_as_good_as_the_map():
         assert o.efficiency == pytest.approx(exact, rel=1e-9)
         # at least as good as the map's local maximum it was refined from (grid within 5 deg)
         az, el = np.meshgrid(*thr.grid_angles(5.0), indexing="ij")
-        grid = thr._unit_directions(az, el)
+        grid = _thrusters_efficiency._unit_directions(az, el)
         near = np.einsum("i,ijk->jk", o.direction, grid) > np.cos(np.radians(5.0))
         assert o.efficiency >= eff[near].max()
         # no better direction in a small cone around it
         rng = np.random.default_rng(0)
         around = o.direction[:, None] + 0.01 * rng.normal(size=(3, 200))
         around /= np.linalg.norm(around, axis=0)
-        assert np.all(thr._efficiency(thr._BasisSet(a), around, 0.0) <= o.efficiency * (1 + 1e-12))
+        assert np.all(_thrusters_efficiency._efficiency(_thrusters_lp._BasisSet(a), around, 0.0) <= o.efficiency * (1 + 1e-12))
 
 
 # --- thrust ratio vector ---------------------------------------------------------------------------
