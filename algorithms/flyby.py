@@ -3,7 +3,7 @@
 Frames: S/C mechanical frame (SC), the asteroid-pointing frame Rast (Z_ast the payload bore-sight,
 §6.2), the fly-by plane frame Ri (X along the relative velocity, Y the plane normal, §6.3), J2000.
 
-Conventions (ARCHITECTURE §4): ``q_A->B`` is the attitude of frame B with respect to frame A, i.e.
+Conventions (those of :mod:`fcp.algorithms.quaternion`): ``q_A->B`` is the attitude of frame B with respect to frame A, i.e.
 ``to_matrix(q_A->B)`` has B's axes, in A, as columns, and ``q_A->C = qmul(q_A->B, q_B->C)``.  The
 seed writes ``Q_X/Y = mat2qua(M_X/Y)`` with ``M_X/Y`` mapping Y-components to X-components (the
 "rotation from Y to X", e.g. ``M_Ri/J2000 = M_J2000->Ri`` has the Ri axes as rows); then

@@ -5,7 +5,7 @@ wheels is constant in the inertial frame.  With the first sample at rest (omega(
 wheels' momentum then, and every later sample gives three linear equations in the six independent
 terms of the symmetric inertia matrix (E1-E3).
 
-Conventions (ARCHITECTURE §4):
+Conventions (those of :mod:`fcp.algorithms.quaternion`):
 
 - ``q_est[n]`` is the attitude quaternion of the S/C frame with respect to the inertial frame,
   scalar first: ``to_matrix(q) @ v_sc == v_inertial`` and, in quaternions (Hamilton product),

@@ -2,7 +2,7 @@
 
 Seed 000 §5.2.4.9 "Procedure fvalue1750" truncates every float sent to the AOCMS (Chebyshev
 coefficients of §5.2.4.7, quaternions, gains...) to this format; the TC stack carries both the
-engineering value and the encoded word (ARCHITECTURE §4).
+engineering value and the encoded word.
 
 Format
 ------

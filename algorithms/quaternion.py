@@ -1,6 +1,6 @@
 """Attitude quaternions: matrix conversion (seed 000 §3.3.3.2), product, rotation, axis/angle.
 
-Conventions (ARCHITECTURE §4), stated once here and again in each function:
+Conventions, stated once here and again in each function:
 
 - A quaternion is a numpy array ``[q0, q1, q2, q3]``, **scalar first**; every function accepts a
   stack of shape ``(..., 4)`` and broadcasts over the leading dimensions.
@@ -320,7 +320,7 @@ def canonical(q) -> np.ndarray:
 
 @declare(
     summary="Rotation angle between two attitudes",
-    reference="ARCHITECTURE §4 conventions",
+    reference="ARCHITECTURE §4 conventions",  # printed by fcp algorithms as before; the conventions are this module's docstring
     inputs={"p": Port("1", (4,), "attitude, scalar first"), "q": Port("1", (4,), "attitude, scalar first")},
     outputs={"angle": Port("rad", (), "angle of the rotation from p to q, in [0, pi]")},
 )

@@ -1,4 +1,4 @@
-"""Quaternion conventions (ARCHITECTURE §4, seed 000 §3.3.3.2), each against scipy's Rotation.
+"""Quaternion conventions (those of fcp.algorithms.quaternion, seed 000 §3.3.3.2), each against scipy's Rotation.
 
 scipy stores quaternions scalar LAST: ``[x, y, z, w]``; ours are scalar first.  Its
 ``Rotation.as_matrix()`` is our ``to_matrix`` (columns = rotated frame's axes), its ``r1 * r2``
