@@ -2,9 +2,12 @@
 
 The public face of the subject: Eq. 1 (residual gyro bias), the §3.2 direction from two
 projected angles, Eq. 2 (orbit to direction uncertainty), the Earth direction in the S/C frame
-from HGA slews (the mirror-symmetry fit of §3.3, in :mod:`fcp.algorithms.hga_signal`), the HGA
-boresight calibration (§3.1, §5.2), the SAS Sun angle (§4.1, §5.3), the self-consistent rotation
-about the Earth direction (§4.3) and Rosetta's Earth Strobing Mode (§6).
+from HGA slews (the mirror-symmetry fit of §3.3), the HGA boresight calibration (§3.1, §5.2), the
+SAS Sun angle (§4.1, §5.3), the self-consistent rotation about the Earth direction (§4.3) and
+Rosetta's Earth Strobing Mode (§6).  Every name is importable from here; the parts: the §3.2
+angles, the symmetry fit and the boresight calibration are :mod:`fcp.algorithms.hga_signal`'s (the
+antenna's subject), the SAS is :mod:`fcp.algorithms._contingency_sas` and the ESM
+:mod:`fcp.algorithms._contingency_esm`.
 
 Conventions (stated once here, again where they matter):
 
@@ -27,9 +30,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fcp.algorithms._contingency_esm import EsmBias, esm_gyro_bias, esm_gyro_bias_uniform, esm_peak_times
+from fcp.algorithms._contingency_sas import (SAS_PYRAMID_ANGLE, sas_calibrated_angle, sas_calibration,
+                                             sas_normalised_difference, sas_sun_angle)
 from fcp.algorithms.errors import AlgorithmInputError
-from fcp.algorithms.hga_signal import (BoresightCalibration, SymmetryFit, beam_loss_db, boresight_calibration,
-                                       symmetry_axis)
+from fcp.algorithms.hga_signal import (SIGNAL_PORT, BoresightCalibration, SymmetryFit, angles_from_direction,
+                                       beam_loss_db, boresight_calibration, direction_from_angles, symmetry_axis)
+from fcp.algorithms.inputs import direction, finite
+from fcp.algorithms.ports import Port, declare
 from fcp.algorithms.quaternion import axis_angle, from_axis_angle, mat2qua, to_matrix
 
 __all__ = ["SAS_PYRAMID_ANGLE", "residual_gyro_bias", "direction_from_angles", "angles_from_direction",
@@ -39,28 +47,6 @@ __all__ = ["SAS_PYRAMID_ANGLE", "residual_gyro_bias", "direction_from_angles", "
            "AttitudeSolution", "self_consistent_attitude", "hga_slew_profile", "SlewProfile",
            "bias_update", "BiasUpdate", "esm_peak_times", "esm_gyro_bias", "esm_gyro_bias_uniform", "EsmBias",
            "earth_direction_in_sc"]
-
-#: Pyramid angle alpha of the SAS tetrahedron of Mars Express, Venus Express and Rosetta (§4.1).
-SAS_PYRAMID_ANGLE = math.radians(22.0)
-
-
-# ------------------------------------------------------------------------ input checks
-
-def _finite(name: str, x, shape=None) -> np.ndarray:
-    a = np.asarray(x, dtype=float)
-    if shape is not None and (a.ndim != len(shape) or any(e is not None and e != f for e, f in zip(shape, a.shape))):
-        raise AlgorithmInputError(f"{name}: expected shape {tuple('n' if e is None else e for e in shape)}, got {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise AlgorithmInputError(f"{name}: expected finite numbers, found NaN or infinity")
-    return a
-
-
-def _unit(name: str, v) -> np.ndarray:
-    v = _finite(name, v, (3,))
-    n = np.linalg.norm(v)
-    if n == 0.0:
-        raise AlgorithmInputError(f"{name}: expected a non-zero 3-vector, got [0, 0, 0]")
-    return v / n
 
 
 def _rotation(axis: np.ndarray, angle: float) -> np.ndarray:
@@ -78,6 +64,14 @@ def _minimal_rotation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 # ------------------------------------------------------------------------ Eq. 1, §3.2, Eq. 2
 
+@declare(
+    summary="Average residual gyro bias: drift angle times drift axis over the elapsed time (Eq. 1)",
+    reference="seed 003 §2, Eq. 1",
+    inputs={"drift_angle": Port("rad", (), "drift of the estimated wrt the true attitude"),
+            "drift_axis": Port("1", (3,), "drift axis, S/C frame"),
+            "elapsed": Port("s", (), "time since the bias estimation was frozen")},
+    outputs={"bias": Port("rad/s", (3,), "residual bias b_true - b_frozen, S/C frame")},
+)
 def residual_gyro_bias(drift_angle, drift_axis, elapsed) -> np.ndarray:
     """Average residual gyro bias, Eq. 1: ``bias = drift_angle * drift_axis / elapsed``.
 
@@ -100,37 +94,20 @@ def residual_gyro_bias(drift_angle, drift_axis, elapsed) -> np.ndarray:
     The seed prints the axis with a dot over it (e_phi dot) as if it were a rate; it is the unit
     vector of the drift axis, the rate being the division by Delta t.
     """
-    angle = float(_finite("drift_angle", drift_angle, ()))
-    dt = float(_finite("elapsed", elapsed, ()))
+    angle = float(finite("drift_angle", drift_angle, ()))
+    dt = float(finite("elapsed", elapsed, ()))
     if dt <= 0.0:
         raise AlgorithmInputError(f"elapsed: expected a positive time since the bias was frozen, got {dt} s")
-    return angle * _unit("drift_axis", drift_axis) / dt
+    return angle * direction("drift_axis", drift_axis) / dt
 
 
-def direction_from_angles(x, y) -> np.ndarray:
-    """Unit direction whose x/z and y/z projections make the angles ``x`` and ``y`` with z (§3.2).
-
-    ``[tan x, tan y, 1] / sqrt(1 + tan^2 x + tan^2 y)``; the seed writes the third component as
-    ``sqrt(1 - (tan^2 x + tan^2 y) / (1 + tan^2 x + tan^2 y))``, the same number for |x|, |y| < 90 deg
-    (z > 0, the hemisphere of the boresight).  Inverse: :func:`angles_from_direction`.
-    """
-    x = float(_finite("x", x, ()))
-    y = float(_finite("y", y, ()))
-    if abs(x) >= math.pi / 2 or abs(y) >= math.pi / 2:
-        raise AlgorithmInputError(f"x, y: expected angles within +-90 deg of the boresight, got {math.degrees(x):.3f}, "
-                                  f"{math.degrees(y):.3f} deg")
-    tx, ty = math.tan(x), math.tan(y)
-    return np.array([tx, ty, 1.0]) / math.sqrt(1.0 + tx * tx + ty * ty)
-
-
-def angles_from_direction(d) -> tuple[float, float]:
-    """The angles ``(x, y)`` of :func:`direction_from_angles`: ``atan2(d_x, d_z), atan2(d_y, d_z)``."""
-    d = _unit("d", d)
-    if d[2] <= 0.0:
-        raise AlgorithmInputError(f"d: expected a direction in the +Z hemisphere (the boresight side), got {d.tolist()}")
-    return math.atan2(d[0], d[2]), math.atan2(d[1], d[2])
-
-
+@declare(
+    summary="Direction uncertainty from the orbit uncertainty: 1/r (Eq. 2)",
+    reference="seed 003 §2.2, Eq. 2",
+    inputs={"position_sigma": Port("km", (), "orbit determination uncertainty"),
+            "distance": Port("km", (), "distance to the body")},
+    outputs={"sigma": Port("rad", (), "direction uncertainty")},
+)
 def direction_uncertainty(position_sigma, distance) -> float:
     """Direction uncertainty (rad) of a body seen from the S/C from its orbit uncertainty, Eq. 2.
 
@@ -138,8 +115,8 @@ def direction_uncertainty(position_sigma, distance) -> float:
     ``Delta = r phi``, so ``d phi / d Delta = 1 / r`` (the seed prints ``(r d phi / d phi)^-1``,
     i.e. ``(d Delta / d phi)^-1``).  ``position_sigma`` and ``distance`` in the same unit (m or km).
     """
-    sigma = float(_finite("position_sigma", position_sigma, ()))
-    r = float(_finite("distance", distance, ()))
+    sigma = float(finite("position_sigma", position_sigma, ()))
+    r = float(finite("distance", distance, ()))
     if r <= 0.0 or sigma < 0.0:
         raise AlgorithmInputError(f"distance, position_sigma: expected distance > 0 and sigma >= 0, got {r}, {sigma}")
     return sigma / r
@@ -157,8 +134,8 @@ def slew_excursion(quaternions, q_reference) -> np.ndarray:
     :func:`direction_from_angles` of the current +Z in the reference frame: a rotation by phi about
     X moves it to y = -phi, about Y to x = +phi (Fig. 1).  Returns (n, 2), rad.
     """
-    q = _finite("quaternions", quaternions, (None, 4))
-    ref = _finite("q_reference", q_reference)
+    q = finite("quaternions", quaternions, (None, 4))
+    ref = finite("q_reference", q_reference)
     if ref.shape not in ((4,), q.shape):
         raise AlgorithmInputError(f"q_reference: expected shape (4,) or {q.shape}, got {ref.shape}")
     r_ref = to_matrix(ref)
@@ -182,6 +159,26 @@ class EarthDirectionFit:
     fit_y: SymmetryFit
 
 
+_Q_SERIES = Port("1", (None, 4), "estimated attitude TM (wrt J2000, scalar first)")
+_DIR = "direction (normalised here)"
+
+
+@declare(
+    summary="x_det, y_det: Earth direction relative to the true HGA boresight from the signal during the X and Y slews "
+            "(mirror-symmetry fit)",
+    reference="seed 003 §3.2, §3.3",
+    inputs={"q_x_slew": _Q_SERIES, "signal_x": SIGNAL_PORT, "q_y_slew": _Q_SERIES, "signal_y": SIGNAL_PORT,
+            "boresight": Port("1", (3,), "calibrated HGA boresight, HGA = S/C frame"),
+            "q_reference": Port("1", (4,), "nominal attitude the slews are made about", also_shapes=((None, 4),)),
+            "min_counterparts": Port("1", (), "fewest usable samples per slew")},
+    outputs={"x_det": Port("rad", (), "Earth minus boresight, x/z plane (from the Y slew)"),
+             "y_det": Port("rad", (), "Earth minus boresight, y/z plane (from the X slew)"),
+             "sigma_x": Port("rad", (), "1 sigma of x_det"), "sigma_y": Port("rad", (), "1 sigma of y_det"),
+             "used_x": Port("1", (), "samples with a mirror counterpart (Y slew)"),
+             "used_y": Port("1", (), "samples with a mirror counterpart (X slew)"),
+             "earth_direction": Port("1", (3,), "Earth in the HGA frame (rotation about Z not yet known)"),
+             "depointing": Port("rad", (), "nominal boresight (+Z) to the Earth")},
+)
 def earth_direction_from_slews(q_x_slew, signal_x, q_y_slew, signal_y, boresight, q_reference,
                                min_counterparts=10) -> EarthDirectionFit:
     """x_det and y_det from the signal strength recorded at the ground station during the slew
@@ -207,10 +204,10 @@ def earth_direction_from_slews(q_x_slew, signal_x, q_y_slew, signal_y, boresight
         Nominal attitude the slews are made about (see :func:`slew_excursion`): one, or one per
         sample of the X slew then of the Y slew when the guidance moves.
     """
-    b = _unit("boresight", boresight)
-    qx = _finite("q_x_slew", q_x_slew, (None, 4))
-    qy = _finite("q_y_slew", q_y_slew, (None, 4))
-    ref = _finite("q_reference", q_reference)
+    b = direction("boresight", boresight)
+    qx = finite("q_x_slew", q_x_slew, (None, 4))
+    qy = finite("q_y_slew", q_y_slew, (None, 4))
+    ref = finite("q_reference", q_reference)
     if ref.shape == (4,):
         ref_x = ref_y = ref
     elif ref.shape == (len(qx) + len(qy), 4):
@@ -239,7 +236,7 @@ def earth_direction_in_sc(x_det, y_det, boresight, z_rotation=0.0) -> np.ndarray
     boresight on Z, to first order in the angles).  §3.3: "these values need to be added to those
     for the calibrated boresight".
     """
-    b = _unit("boresight", boresight)
+    b = direction("boresight", boresight)
     rz = _rotation(np.array([0.0, 0.0, 1.0]), float(z_rotation))
     bx, by = angles_from_direction(rz.T @ b)
     return rz @ direction_from_angles(bx + float(x_det), by + float(y_det))
@@ -256,6 +253,17 @@ class SlewProfile:
     max_rate: float  # rad/s
 
 
+@declare(
+    summary="Attitude profile of one HGA slew: amplitude sin(2 pi t / T) about a transversal axis",
+    reference="seed 003 §3.1, Fig. 2",
+    inputs={"q_nominal": Port("1", (4,), "nominal attitude (HGA on the Earth), wrt J2000"),
+            "axis": Port("1", (3,), "slew axis, S/C frame"), "amplitude": Port("rad", (), "slew amplitude (1 deg)"),
+            "duration": Port("s", (), "slew duration"), "dt": Port("s", (), "profile step")},
+    outputs={"times": Port("s", (None,), "time from the slew start"),
+             "quaternions": Port("1", (None, 4), "attitude profile"),
+             "rates": Port("rad/s", (None, 3), "body rates"), "angles": Port("rad", (None,), "slew angle"),
+             "max_rate": Port("rad/s", (), "largest rate")},
+)
 def hga_slew_profile(q_nominal, axis, amplitude, duration, dt) -> SlewProfile:
     """Attitude profile of one HGA slew about the S/C ``axis`` (§3.1, Fig. 2).
 
@@ -265,11 +273,11 @@ def hga_slew_profile(q_nominal, axis, amplitude, duration, dt) -> SlewProfile:
     about +Y towards +x, the order of Fig. 2.  ``q_nominal`` wrt J2000, scalar first; ``axis``
     (3,) S/C frame; ``amplitude`` rad (1 deg in the seed), ``duration`` and ``dt`` s.
     """
-    q0 = _finite("q_nominal", q_nominal, (4,))
-    u = _unit("axis", axis)
-    a = float(_finite("amplitude", amplitude, ()))
-    T = float(_finite("duration", duration, ()))
-    step = float(_finite("dt", dt, ()))
+    q0 = finite("q_nominal", q_nominal, (4,))
+    u = direction("axis", axis)
+    a = float(finite("amplitude", amplitude, ()))
+    T = float(finite("duration", duration, ()))
+    step = float(finite("dt", dt, ()))
     if T <= 0 or step <= 0 or T / step < 8 or T / step > 100_000:
         raise AlgorithmInputError(f"duration, dt: expected 8 to 100000 steps of dt > 0 in the slew, got {T} s and {step} s")
     times = np.linspace(0.0, T, int(round(T / step)) + 1)
@@ -281,92 +289,6 @@ def hga_slew_profile(q_nominal, axis, amplitude, duration, dt) -> SlewProfile:
     quats *= np.sign(quats @ q0)[:, None]
     rates = np.outer(a * w * np.cos(w * times), u)
     return SlewProfile(times, quats, rates, angles, float(abs(a) * w))
-
-
-# ------------------------------------------------------------------------ §4.1 and §5.3: Sun acquisition sensor
-
-def sas_normalised_difference(v1, v2) -> np.ndarray:
-    """Eq. 4: ``V_n = (V1 - V2) / (V1 + V2)`` of the currents of two opposite cells."""
-    v1 = _finite("v1", v1)
-    v2 = _finite("v2", v2)
-    total = v1 + v2
-    if np.any(total <= 0.0) or np.any(v1 < 0.0) or np.any(v2 < 0.0):
-        raise AlgorithmInputError("v1, v2: expected non-negative cell currents with a positive sum (the Sun on the SAS), "
-                                  f"got v1={np.ravel(v1)[:3].tolist()}, v2={np.ravel(v2)[:3].tolist()}")
-    return (v1 - v2) / total
-
-
-def sas_sun_angle(v1, v2, pyramid_angle=SAS_PYRAMID_ANGLE, method="exact"):
-    """Sun angle theta (rad) in the SAS x/z (or y/z) plane from two opposite cell currents (§4.1).
-
-    Geometry (Fig. 5): the cells' normals make the pyramid angle alpha with the zenith z's
-    perpendicular plane, ``n_1,2 = (+-cos alpha, 0, sin alpha)``.  Under Lambert's law
-    ``V_i ~ s . n_i``, so ``V_n = tan(theta) / tan(alpha)`` whatever the out-of-plane angle and the
-    distance to the Sun, and the exact inversion is ``theta = atan(V_n tan alpha)``; its Taylor
-    expansion at ``V_n = 0`` is ``theta = tan(alpha) V_n`` (``method="linear"``), the seed's
-    coefficient.  Cell 2 is lit only while ``theta < alpha`` (``s . n_2 = sin(alpha - theta)``), hence
-    the validity range Eq. 3, ``|theta| <= alpha``, i.e. ``|V_n| < 1``: at the border one cell gives
-    no current and the angle is unknown beyond it.
-
-    Parameters
-    ----------
-    v1, v2 : float or array_like
-        Currents of the cells facing +x and -x (any unit, same for both).
-    pyramid_angle : float, rad
-        alpha (22 deg for Mars Express, Venus Express and Rosetta).
-    method : "exact" or "linear"
-    """
-    alpha = float(_finite("pyramid_angle", pyramid_angle, ()))
-    if not 0.0 < alpha < math.pi / 2:
-        raise AlgorithmInputError(f"pyramid_angle: expected 0 < alpha < 90 deg, got {math.degrees(alpha):.3f} deg")
-    if method not in ("exact", "linear"):
-        raise AlgorithmInputError(f"method: expected 'exact' or 'linear', got {method!r}")
-    vn = sas_normalised_difference(v1, v2)
-    outside = np.abs(vn) >= 1.0 - 1e-9
-    if np.any(outside):
-        vmin = np.ravel(np.minimum(np.asarray(v1, float), np.asarray(v2, float)))[np.ravel(outside)][0]
-        raise AlgorithmInputError(
-            f"SAS: Sun outside the validity range |theta| <= alpha = {math.degrees(alpha):.1f} deg (Eq. 3): one cell current "
-            f"is {vmin:g} (unlit), V_n = {np.ravel(vn)[np.ravel(outside)][0]:+.4f}; use the other angle of the SAS or "
-            "slew the Sun towards its zenith")
-    theta = np.arctan(vn * math.tan(alpha)) if method == "exact" else vn * math.tan(alpha)
-    return float(theta) if np.ndim(theta) == 0 else theta
-
-
-def sas_calibration(aspect_angles, v_n, theta):
-    """Venus Express style SAS calibration (§5.3): ``theta = c0 + c1 V_n`` fitted per solar aspect.
-
-    The antisymmetry of theta(V_n) is dropped: a constant and a linear coefficient per aspect angle
-    absorb the SAS misalignment and the cell dispersion.  ``aspect_angles`` (n,) rad (the solar
-    aspect angle of the S/C x axis at each sample; samples of one aspect share the same value),
-    ``v_n`` (n,) normalised differences, ``theta`` (n,) rad true angles (from the STR attitude).
-    Returns (m, 3): aspect angle, c0 (rad), c1 (rad) per distinct aspect angle, ascending.
-    """
-    asp = _finite("aspect_angles", aspect_angles, (None,))
-    vn = _finite("v_n", v_n, (asp.size,))
-    th = _finite("theta", theta, (asp.size,))
-    keys = np.unique(np.round(asp, 9))
-    rows = []
-    for k in keys:
-        m = np.abs(asp - k) < 1e-8
-        if m.sum() < 3 or np.ptp(vn[m]) < 1e-6:
-            raise AlgorithmInputError(f"aspect angle {math.degrees(k):.2f} deg: expected at least 3 samples spanning V_n, "
-                                      f"got {int(m.sum())} (elongate the Sun along the calibrated axis)")
-        c1, c0 = np.polyfit(vn[m], th[m], 1)
-        rows.append((k, c0, c1))
-    return np.array(rows)
-
-
-def sas_calibrated_angle(v1, v2, aspect_angle, table) -> float:
-    """theta (rad) from the calibration ``table`` of :func:`sas_calibration`, its coefficients
-    interpolated linearly in the solar aspect angle (rad) within the calibrated range."""
-    t = _finite("table", table, (None, 3))
-    a = float(_finite("aspect_angle", aspect_angle, ()))
-    if not t[0, 0] - 1e-9 <= a <= t[-1, 0] + 1e-9:
-        raise AlgorithmInputError(f"aspect_angle: {math.degrees(a):.2f} deg outside the calibrated range "
-                                  f"{math.degrees(t[0, 0]):.1f} to {math.degrees(t[-1, 0]):.1f} deg")
-    vn = float(sas_normalised_difference(v1, v2))
-    return float(np.interp(a, t[:, 0], t[:, 1]) + np.interp(a, t[:, 0], t[:, 2]) * vn)
 
 
 # ------------------------------------------------------------------------ §4.3 self-consistent attitude
@@ -389,6 +311,30 @@ def _sas_angles(sun_sas: np.ndarray) -> tuple[float, float]:
     return math.atan2(sun_sas[0], sun_sas[2]), math.atan2(sun_sas[1], sun_sas[2])
 
 
+@declare(
+    summary="True attitude, drift and residual bias from x_det, y_det and the SAS theta_y (rotation about the Earth "
+            "solved jointly with the Earth direction)",
+    reference="seed 003 §4.3",
+    inputs={"x_det": Port("rad", (), "from the slews"), "y_det": Port("rad", (), "from the slews"),
+            "boresight": Port("1", (3,), "calibrated HGA boresight, S/C frame"),
+            "q_estimated": Port("1", (4,), "estimated attitude at the SAS reading"),
+            "earth_direction": Port("1", (3,), "S/C-to-Earth " + _DIR + ", J2000"),
+            "sun_direction": Port("1", (3,), "S/C-to-Sun " + _DIR + ", J2000"),
+            "theta_y": Port("rad", (), "measured SAS angle, y/z plane"),
+            "sas_to_sc": Port("1", (3, 3), "SAS axes (columns) in the S/C frame"),
+            "elapsed": Port("s", (), "time since the gyro bias was frozen"),
+            "min_separation": Port("rad", (), "smallest Sun-Earth separation accepted"),
+            "q_reference": Port("1", (4,), "attitude the slew excursions were measured from (default q_estimated)")},
+    outputs={"q_true": Port("1", (4,), "true attitude wrt J2000"),
+             "earth_direction": Port("1", (3,), "Earth in the true S/C frame"),
+             "z_rotation": Port("rad", (), "drift about the HGA boresight (Z)"),
+             "rotation_about_earth": Port("rad", (), "rotation about the Earth direction"),
+             "drift_angle": Port("rad", (), "estimated wrt true attitude"),
+             "drift_axis": Port("1", (3,), "its axis"),
+             "residual_bias": Port("rad/s", (3,), "Eq. 1, S/C frame"),
+             "separation": Port("rad", (), "Sun-Earth angle from the S/C"),
+             "amplification": Port("1", (), "1/sin(separation): theta_y error to rotation error")},
+)
 def self_consistent_attitude(x_det, y_det, boresight, q_estimated, earth_direction, sun_direction, theta_y,
                              sas_to_sc, elapsed, min_separation=math.radians(10.0), q_reference=None) -> AttitudeSolution:
     """True attitude from x_det, y_det and the measured SAS angle theta_y (seed 003 §4.3).
@@ -429,14 +375,14 @@ def self_consistent_attitude(x_det, y_det, boresight, q_estimated, earth_directi
         attitude at the SAS reading carries a control error of its own: x_det, y_det locate the
         boresight relative to the Earth direction *in the reference attitude*.
     """
-    b = _unit("boresight", boresight)
-    r_est = to_matrix(_finite("q_estimated", q_estimated, (4,)))
-    e_j = _unit("earth_direction", earth_direction)
-    s_j = _unit("sun_direction", sun_direction)
-    m = _finite("sas_to_sc", sas_to_sc, (3, 3))
+    b = direction("boresight", boresight)
+    r_est = to_matrix(finite("q_estimated", q_estimated, (4,)))
+    e_j = direction("earth_direction", earth_direction)
+    s_j = direction("sun_direction", sun_direction)
+    m = finite("sas_to_sc", sas_to_sc, (3, 3))
     if np.max(np.abs(m @ m.T - np.eye(3))) > 1e-6:
         raise AlgorithmInputError("sas_to_sc: expected a rotation matrix (orthonormal columns)")
-    th = float(_finite("theta_y", theta_y, ()))
+    th = float(finite("theta_y", theta_y, ()))
     sep = math.acos(float(np.clip(e_j @ s_j, -1.0, 1.0)))
     if min(sep, math.pi - sep) < float(min_separation):
         raise AlgorithmInputError(
@@ -444,7 +390,7 @@ def self_consistent_attitude(x_det, y_det, boresight, q_estimated, earth_directi
             f"(expected at least {math.degrees(min_separation):.0f} deg from 0 and 180 deg); the rotation cannot be "
             "determined from the SAS at this date")
     e_e, s_e = r_est.T @ e_j, r_est.T @ s_j
-    r_ref = r_est if q_reference is None else to_matrix(_finite("q_reference", q_reference, (4,)))
+    r_ref = r_est if q_reference is None else to_matrix(finite("q_reference", q_reference, (4,)))
     ex, ey = angles_from_direction(r_ref.T @ e_j)
     b_e = direction_from_angles(ex - float(x_det), ey - float(y_det))
     base = _minimal_rotation(b, b_e)
@@ -495,6 +441,17 @@ class BiasUpdate:
     drift_back_duration: float  # s
 
 
+@declare(
+    summary="Gyro bias TCs per gyro axis: drift back over T, then cancel the residual bias",
+    reference="seed 003 §3.5",
+    inputs={"frozen_bias": Port("rad/s", (3,), "on-board bias frozen at the STR loss, S/C frame"),
+            "residual_bias": Port("rad/s", (3,), "Eq. 1, S/C frame"),
+            "elapsed": Port("s", (), "time since the bias was frozen"),
+            "drift_back_duration": Port("s", (), "time given to drift back"),
+            "gyro_axes": Port("1", (3, 3), "gyro input axes (rows), S/C frame")},
+    outputs={"drift_back_bias": Port("rad/s", (3,), "bias per gyro axis while drifting back"),
+             "final_bias": Port("rad/s", (3,), "bias per gyro axis afterwards")},
+)
 def bias_update(frozen_bias, residual_bias, elapsed, drift_back_duration, gyro_axes=np.eye(3)) -> BiasUpdate:
     """Gyro bias TCs after the attitude determination (§3.5).
 
@@ -505,109 +462,11 @@ def bias_update(frozen_bias, residual_bias, elapsed, drift_back_duration, gyro_a
     TCs are per gyro axis: ``gyro_axes`` (3, 3) has the gyro input axes (S/C frame) as rows.
     ``frozen_bias`` and ``residual_bias`` S/C frame, rad/s.
     """
-    b0 = _finite("frozen_bias", frozen_bias, (3,))
-    r = _finite("residual_bias", residual_bias, (3,))
-    dt = float(_finite("elapsed", elapsed, ()))
-    t = float(_finite("drift_back_duration", drift_back_duration, ()))
-    g = _finite("gyro_axes", gyro_axes, (3, 3))
+    b0 = finite("frozen_bias", frozen_bias, (3,))
+    r = finite("residual_bias", residual_bias, (3,))
+    dt = float(finite("elapsed", elapsed, ()))
+    t = float(finite("drift_back_duration", drift_back_duration, ()))
+    g = finite("gyro_axes", gyro_axes, (3, 3))
     if dt <= 0 or t <= 0:
         raise AlgorithmInputError(f"elapsed, drift_back_duration: expected positive times, got {dt} s, {t} s")
     return BiasUpdate(g @ (b0 + r * (1.0 + dt / t)), g @ (b0 + r), t)
-
-
-# ------------------------------------------------------------------------ §6 Rosetta Earth Strobing Mode
-
-@dataclass(frozen=True)
-class EsmBias:
-    peak_times: np.ndarray  # (k,) s
-    peak_sigmas: np.ndarray  # (k,) s
-    period: float  # s, measured signal-peak period
-    period_sigma: float  # s
-    bias: float  # rad/s, residual bias about the Sun line (add to the on-board bias)
-    bias_sigma: float  # rad/s
-    earth_phase: float  # rad, on-board phase angle of the Earth once the bias is corrected
-    last_peak: float  # s
-
-
-def esm_peak_times(times, signal, commanded_period, depth_db=15.0, min_counterparts=5, min_prominence_db=10.0):
-    """Times of the MGA signal peaks in ESM (§6), each the symmetry axis of its peak.
-
-    The MGA boresight turns on a cone about the Sun line through the Earth at a constant rate, so
-    the angle to the Earth, hence the signal, is symmetric in time about each passage: the peak
-    time is found by :func:`symmetry_axis` on the samples within ``depth_db`` of the peak (below,
-    the ground station sees noise) and half a commanded period of it.  A stretch of one commanded
-    period whose strongest sample stands less than ``min_prominence_db`` above its median holds
-    no peak (noise only).  Returns (times, sigmas).
-    """
-    t = _finite("times", times, (None,))
-    s = _finite("signal", signal, (t.size,))
-    p = float(_finite("commanded_period", commanded_period, ()))
-    if p <= 0:
-        raise AlgorithmInputError(f"commanded_period: expected > 0, got {p} s")
-    if t.size < 2 or np.any(np.diff(t) <= 0):
-        raise AlgorithmInputError("times: expected increasing sample times")
-    peaks, sigmas = [], []
-    start = t[0]
-    while start < t[-1]:
-        w = (t >= start) & (t < start + p)
-        if w.sum() >= 3:
-            i = np.flatnonzero(w)[np.argmax(s[w])]
-            near = (np.abs(t - t[i]) <= p / 2) & (s >= s[i] - depth_db)
-            interior = t[i] - t[0] > p / 4 and t[-1] - t[i] > p / 4
-            if interior and s[i] - np.median(s[w]) >= min_prominence_db:
-                try:
-                    fit = symmetry_axis(t[near], s[near], min_counterparts=min_counterparts,
-                                        what=f"ESM peak near t = {t[i]:.0f} s", unit="s")
-                except AlgorithmInputError:
-                    fit = None
-                if fit is not None and (not peaks or fit.center - peaks[-1] > p / 2):
-                    peaks.append(fit.center)
-                    sigmas.append(fit.sigma)
-            start = t[i] + p / 2
-        else:
-            start += p
-    return np.array(peaks), np.array(sigmas)
-
-
-def esm_gyro_bias(times, signal, phase, commanded_period, t_update, depth_db=15.0) -> EsmBias:
-    """Gyro bias about the Sun line from the signal-peak period in ESM (seed 003 §6).
-
-    The seed has the ground "increase the rotation period to 2 hours" from the 6 h of the ESM
-    entry: it is the rate that increases (the period goes *down* to 2 h, a sharp peak every 2 h).
-
-    The AOCMS holds the estimated rotation rate at ``2 pi / P_cmd``; the true rate is lower by
-    the residual bias ``r = b_true - b_onboard``, so the peaks recur every ``P = 2 pi / (2 pi / P_cmd - r)``:
-    ``r = 2 pi / P_cmd - 2 pi / P`` (``P`` from a straight line through the peak times).  The on-board
-    phase at a peak is the Earth's; it gains ``r`` per second on the truth until the bias update at
-    ``t_update``, after which the Earth is at ``phase(last peak) + r (t_update - last peak)`` (mod 2 pi),
-    where the rotation is stopped.  ``phase`` (n,) rad is the on-board guidance phase TM.
-    """
-    t = _finite("times", times, (None,))
-    ph = _finite("phase", phase, (t.size,))
-    p_cmd = float(_finite("commanded_period", commanded_period, ()))
-    peaks, sig = esm_peak_times(t, signal, p_cmd, depth_db)
-    if peaks.size < 3:
-        raise AlgorithmInputError(
-            f"ESM: expected at least 3 signal peaks to time the period, found {peaks.size} in {t[-1] - t[0]:.0f} s of "
-            f"signal (record at least {3 * p_cmd:.0f} s at the commanded period)")
-    k = np.round((peaks - peaks[0]) / p_cmd)
-    A = np.column_stack([np.ones_like(k), k])
-    coef, *_ = np.linalg.lstsq(A, peaks, rcond=None)
-    resid = peaks - A @ coef
-    cov = np.linalg.inv(A.T @ A) * max(float(resid @ resid) / max(peaks.size - 2, 1), float(np.mean(sig**2)))
-    period, sp = float(coef[1]), math.sqrt(cov[1, 1])
-    bias = 2 * math.pi / p_cmd - 2 * math.pi / period
-    unwrapped = np.unwrap(ph)
-    phase_at_peak = float(np.interp(peaks[-1], t, unwrapped))
-    earth = (phase_at_peak + bias * (float(t_update) - peaks[-1])) % (2 * math.pi)
-    return EsmBias(peaks, sig, period, sp, bias, 2 * math.pi * sp / period**2, earth, float(peaks[-1]))
-
-
-def esm_gyro_bias_uniform(t_start, sample_period, signal, phase, commanded_period, t_update,
-                          depth_db=15.0) -> EsmBias:
-    """:func:`esm_gyro_bias` for a TM window without gaps: sample times ``t_start + k sample_period``."""
-    s = _finite("signal", signal, (None,))
-    dt = float(_finite("sample_period", sample_period, ()))
-    if dt <= 0:
-        raise AlgorithmInputError(f"sample_period: expected > 0, got {dt} s")
-    return esm_gyro_bias(float(t_start) + dt * np.arange(s.size), s, phase, commanded_period, t_update, depth_db)

@@ -27,20 +27,19 @@ Spacecraft trajectory
     Heliocentric: the S/C position w.r.t. the centre of the Sun (not the solar system barycentre),
     J2000 equatorial, km, from a CSV file (:func:`read_trajectory_csv`) or from heliocentric
     Keplerian elements (:func:`keplerian_positions`).
+
+This module is the subject's entry point (DE421, Keplerian orbits, the relative directions and the
+arcs of the procedure steps); its parts, importable from here: :mod:`fcp.algorithms._ephemerides_time`
+(UTC to TDB) and :mod:`fcp.algorithms.trajectory_files` (the CSV trajectories and the size bound of
+trajectory files, shared with :mod:`fcp.algorithms.oem_trajectory`).
 """
 from __future__ import annotations
 
 import atexit
-import csv
-import datetime as _dt
 import functools
 import importlib.resources
 import math
-import os
-import re
-import stat
-from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from collections.abc import Mapping
 from pathlib import Path
 from typing import NamedTuple
 
@@ -48,8 +47,12 @@ import numpy as np
 from jplephem.exceptions import OutOfRangeError
 from jplephem.spk import SPK
 
-from fcp.algorithms import timescales
+from fcp.algorithms import oem_trajectory, timescales
+from fcp.algorithms._ephemerides_time import _DAY_S, _utc_date, tai_minus_utc_s, utc_to_tdb_seconds
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.ports import Port, declare
+from fcp.algorithms.trajectory_files import (DEFAULT_MAX_TRAJECTORY_BYTES, MAX_TRAJECTORY_SIZE_ENV,  # noqa: F401
+                                             Trajectory, max_trajectory_bytes, open_trajectory, read_trajectory_csv)
 
 __all__ = [
     "MU_SUN_KM3_S2", "OBLIQUITY_J2000_RAD", "SSB", "SUN", "EMB", "EARTH", "MOON",
@@ -68,9 +71,6 @@ OBLIQUITY_J2000_RAD = math.radians(84381.448 / 3600.0)
 SSB, EMB, SUN, MOON, EARTH = 0, 3, 10, 301, 399
 
 _J2000_JD = 2451545.0
-_DAY_S = 86400.0
-_TT_MINUS_TAI_S = 32.184
-_J2000_ORDINAL = _dt.date(2000, 1, 1).toordinal()
 
 # --------------------------------------------------------------------------------------------
 # DE421
@@ -170,274 +170,6 @@ def sun_earth_positions(tdb_seconds_from_j2000) -> SunEarthPositions:
     sun = de.position_km(SSB, SUN, tdb)
     earth = de.position_km(SSB, EMB, tdb) + de.position_km(EMB, EARTH, tdb)
     return SunEarthPositions(sun, earth)
-
-
-# --------------------------------------------------------------------------------------------
-# Time
-# --------------------------------------------------------------------------------------------
-
-def _utc_date(value, name: str) -> timescales.UtcDate:
-    """The UTC date of an ISO string or an aware datetime, by the program's one UTC parser."""
-    try:
-        if isinstance(value, _dt.datetime):
-            return timescales.from_datetime(value)
-        return timescales.parse_utc(value)
-    except timescales.UtcError as exc:
-        raise AlgorithmInputError(f"{name}: {exc}") from None
-
-
-def _tai_minus_utc(date: timescales.UtcDate, name: str) -> float:
-    try:
-        return timescales.tai_minus_utc_s(date)
-    except timescales.UtcError as exc:
-        raise AlgorithmInputError(f"{name}: {exc}; give TDB seconds directly") from None
-
-
-def _as_list(values) -> tuple[list, bool]:
-    if isinstance(values, (str, _dt.datetime)):
-        return [values], True
-    if isinstance(values, np.ndarray):
-        return list(values.ravel()), values.ndim == 0
-    if isinstance(values, Iterable):
-        return list(values), False
-    return [values], True
-
-
-def tai_minus_utc_s(utc):
-    """TAI - UTC (s) from the maintained leap-second table (fcp.algorithms.timescales: ERFA's
-    ``dat`` updated with the IERS file of astropy-iers-data; a date beyond the table's validity
-    gives a notice).
-
-    The value is that of the UTC *date*, so ``2016-12-31T23:59:59Z`` and ``2016-12-31T23:59:60Z``
-    give 36 s and ``2017-01-01T00:00:00Z`` gives 37 s.
-
-    Parameters
-    ----------
-    utc : str, datetime or sequence of them
-        ISO 8601 UTC (``...Z``) strings or timezone-aware datetimes.
-
-    Returns
-    -------
-    int for one value, ndarray of int, shape (N,), for a sequence.
-    """
-    items, scalar = _as_list(utc)
-    out = [int(_tai_minus_utc(_utc_date(v, "utc"), "utc")) for v in items]
-    return out[0] if scalar else np.array(out, dtype=int)
-
-
-def utc_to_tdb_seconds(iso_utc_strings_or_datetimes):
-    """TDB seconds since J2000 (2000-01-01T12:00:00 TDB) of UTC times.
-
-    ``TT = UTC + (TAI - UTC) + 32.184 s`` with TAI - UTC from the maintained leap-second table
-    (:func:`tai_minus_utc_s`), then ``TDB = TT + 0.001657 s * sin(g)``, with
-    ``g = 357.53 deg + 0.98560028 deg/day * d`` the Earth's mean anomaly and d the TT days from
-    J2000 (Explanatory Supplement to the Astronomical Almanac; USNO Circular 179 eq. 2.6 without
-    its 22 us term).  The neglected periodic terms reach 50 us (against ERFA's full series ``dtdb``
-    over 1995-2035, tests/algorithms/test_oem_trajectory.py; "~30 us" was said here before); the Earth moves
-    at 30 km/s, so they shift positions by < 1.5 m: irrelevant for km-level ephemerides.  A date beyond the
-    validity of the leap-second table keeps its last TAI - UTC and gives a notice
-    (fcp.algorithms.timescales): a leap second announced since would shift it by 1 s.
-
-    Parameters
-    ----------
-    iso_utc_strings_or_datetimes : str, datetime, or sequence of them
-        ISO 8601 UTC with a trailing ``Z`` (``2020-01-05T07:48:00Z``, fractional seconds and
-        ``23:59:60`` on a leap-second day allowed) or timezone-aware datetimes.  Naive datetimes
-        are refused: UTC is never assumed silently.
-
-    Returns
-    -------
-    float for one value, ndarray, shape (N,), s, for a sequence.
-
-    Raises
-    ------
-    AlgorithmInputError
-        On a malformed time, a naive datetime or a date before 1972-01-01.
-    """
-    items, scalar = _as_list(iso_utc_strings_or_datetimes)
-    name = "utc"
-    tt = np.empty(len(items))
-    for k, value in enumerate(items):
-        date = _utc_date(value, name)
-        dat = _tai_minus_utc(date, name)
-        tt[k] = ((date.ordinal - _J2000_ORDINAL) * _DAY_S - 43200.0 + date.seconds_of_day) + dat + _TT_MINUS_TAI_S
-    tdb = timescales.tt_to_tdb_seconds(tt)
-    return float(tdb[0]) if scalar else tdb
-
-
-# --------------------------------------------------------------------------------------------
-# Spacecraft trajectory from a CSV file
-# --------------------------------------------------------------------------------------------
-
-@dataclass(frozen=True)
-class Trajectory:
-    """A spacecraft trajectory, heliocentric J2000 equatorial.
-
-    Attributes
-    ----------
-    tdb_s : ndarray, shape (N,), s
-        TDB seconds since J2000, strictly increasing.
-    sc_helio_km : ndarray, shape (N, 3), km
-        S/C position w.r.t. the centre of the Sun.
-    source : str
-        Where it came from (file path), for messages and reports.
-    """
-
-    tdb_s: np.ndarray
-    sc_helio_km: np.ndarray
-    source: str = ""
-
-
-_CSV_COLUMNS = ("x_km", "y_km", "z_km")
-_CSV_TIME_COLUMNS = ("utc", "tdb_s")
-
-
-#: Bound on the size of a trajectory file (bytes): a year at 60 s is about 35 MB of CSV.
-DEFAULT_MAX_TRAJECTORY_BYTES = 256 * 2**20
-MAX_TRAJECTORY_SIZE_ENV = "FCP_MAX_TRAJECTORY_SIZE"
-
-
-def max_trajectory_bytes() -> int:
-    """``$FCP_MAX_TRAJECTORY_SIZE`` (bytes, or with a K/M/G suffix) if set, else the default."""
-    text = os.environ.get(MAX_TRAJECTORY_SIZE_ENV, "").strip()
-    if not text:
-        return DEFAULT_MAX_TRAJECTORY_BYTES
-    match = re.fullmatch(r"(\d+)([kKmMgG]?)", text)
-    if not match:
-        raise AlgorithmInputError(
-            f"{MAX_TRAJECTORY_SIZE_ENV}: expected a size such as 512M or 1073741824, got {text!r}")
-    return int(match.group(1)) * 1024 ** " KMG".index(match.group(2).upper() or " ")
-
-
-def _open_trajectory(path: Path, max_bytes: int):
-    """The file opened for reading if it is a regular file within ``max_bytes``.
-
-    Opened non-blocking and checked on the descriptor: a FIFO would block the read forever, a
-    device (/dev/zero) never ends."""
-    try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
-    except OSError as exc:
-        raise AlgorithmInputError(
-            f"{path}: expected a readable trajectory file (CSV or CCSDS OEM), got {exc.strerror or exc} "
-            "(check the path)") from None
-    info = os.fstat(fd)
-    if not stat.S_ISREG(info.st_mode):
-        os.close(fd)
-        what = ("a directory" if stat.S_ISDIR(info.st_mode) else "a FIFO (named pipe)"
-                if stat.S_ISFIFO(info.st_mode) else "a device or special file")
-        raise AlgorithmInputError(
-            f"{path}: expected a regular trajectory file (CSV or CCSDS OEM), got {what} (give the path of the file)")
-    if info.st_size > max_bytes:
-        os.close(fd)
-        raise AlgorithmInputError(_too_large(path, info.st_size, max_bytes))
-    if hasattr(os, "set_blocking"):
-        os.set_blocking(fd, True)
-    return os.fdopen(fd, "rb")
-
-
-def _too_large(path, size: int | None, max_bytes: int) -> str:
-    found = f"{size} bytes" if size is not None else "more"
-    return (f"{path}: expected a trajectory file of at most {max_bytes} bytes, got {found} (sample the "
-            f"trajectory on the arc's grid only, or raise the bound with {MAX_TRAJECTORY_SIZE_ENV}=SIZE)")
-
-
-def read_trajectory_csv(path, max_bytes: int | None = None) -> Trajectory:
-    """Read a spacecraft trajectory: position w.r.t. the SUN (heliocentric), J2000 equatorial, km.
-
-    Format: a header ``utc,x_km,y_km,z_km`` (ISO 8601 UTC with Z) or ``tdb_s,x_km,y_km,z_km``
-    (TDB seconds since J2000), then one row per time.  Blank lines and lines starting with ``#``
-    are ignored.  Times must be strictly increasing (no duplicates), values finite, at least two
-    rows.  The file must be a regular file of at most ``max_bytes`` (default
-    :func:`max_trajectory_bytes`); it is read line by line.
-
-    Messages name the line and the column but never quote the file's content: the path comes from
-    a procedure parameter and could name any file readable by the operator.
-
-    Returns
-    -------
-    Trajectory
-
-    Raises
-    ------
-    AlgorithmInputError
-        With ``file:line:`` in front of what was expected, what was found and how to fix it.
-    """
-    path = Path(path)
-    limit = max_trajectory_bytes() if max_bytes is None else int(max_bytes)
-    lines, times, xyz = [], [], []
-    header = None
-    total = 0
-    with _open_trajectory(path, limit) as handle:
-        for number, raw in enumerate(handle, start=1):
-            total += len(raw)
-            if total > limit:
-                raise AlgorithmInputError(_too_large(path, None, limit))
-            try:
-                line = raw.decode("utf-8-sig" if number == 1 else "utf-8")
-            except UnicodeDecodeError:
-                raise AlgorithmInputError(
-                    f"{path}:{number}: expected UTF-8 text CSV, got undecodable bytes (export it as "
-                    "CSV)") from None
-            if not line.strip() or line.lstrip().startswith("#"):
-                continue
-            fields = [f.strip() for f in next(csv.reader([line]))]
-            if header is None:
-                header = tuple(fields)
-                if len(header) != 4 or header[0] not in _CSV_TIME_COLUMNS or header[1:] != _CSV_COLUMNS:
-                    raise AlgorithmInputError(
-                        f"{path}:{number}: expected the header 'utc,x_km,y_km,z_km' or "
-                        f"'tdb_s,x_km,y_km,z_km', found a first row of {len(header)} field{'s' if len(header) != 1 else ''} with other "
-                        "names (positions are heliocentric J2000 equatorial in km; rename the columns)")
-                continue
-            where = f"{path}:{number}"
-            if len(fields) != 4:
-                raise AlgorithmInputError(
-                    f"{where}: expected 4 fields ({','.join(header)}), found {len(fields)} (one time "
-                    "and three coordinates per row)")
-            if header[0] == "utc":
-                try:
-                    times.append(utc_to_tdb_seconds(fields[0]))
-                except AlgorithmInputError:
-                    raise AlgorithmInputError(
-                        f"{where}: expected an ISO 8601 UTC time with Z in column utc (such as "
-                        "2020-01-05T07:48:00Z, on or after 1972), found a cell that is not one") from None
-            else:
-                times.append(_csv_float(fields[0], "tdb_s", where))
-            xyz.append([_csv_float(f, c, where) for f, c in zip(fields[1:], _CSV_COLUMNS)])
-            lines.append(number)
-    if header is None:
-        raise AlgorithmInputError(
-            f"{path}: expected a header 'utc,x_km,y_km,z_km' or 'tdb_s,x_km,y_km,z_km', found an "
-            "empty file")
-    if len(times) < 2:
-        raise AlgorithmInputError(
-            f"{path}: expected at least 2 trajectory rows, found {len(times)} (give the "
-            "trajectory over the whole ephemerides window)")
-    tdb = np.array(times)
-    steps = np.diff(tdb)
-    for k in np.flatnonzero(steps <= 0.0):
-        previous, current = lines[k], lines[k + 1]
-        if steps[k] == 0.0:
-            raise AlgorithmInputError(
-                f"{path}:{current}: expected strictly increasing times, found the time of line "
-                f"{previous} again (remove one of the two rows)")
-        raise AlgorithmInputError(
-            f"{path}:{current}: expected strictly increasing times, found a time before that of "
-            f"line {previous} (sort the rows by time)")
-    return Trajectory(tdb, np.array(xyz, dtype=float), str(path))
-
-
-def _csv_float(text: str, column: str, where: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        found = "an empty cell" if not text else "a cell that is not a number"
-        raise AlgorithmInputError(f"{where}: expected a number in column {column}, found {found}") from None
-    if not math.isfinite(value):
-        raise AlgorithmInputError(
-            f"{where}: expected a finite number in column {column}, found NaN or infinity "
-            "(fill the gap or remove the row)")
-    return value
 
 
 # --------------------------------------------------------------------------------------------
@@ -676,6 +408,30 @@ def _arc(offsets, tdb, sc_helio) -> EphemerisArc:
                         float(np.min(np.linalg.norm(values[:, 3:], axis=1))))
 
 
+_ARC_OUTPUTS = {
+    "offsets": Port("s", (None,), "time from the arc start"),
+    "values": Port("km", (None, 6), "Earth->S/C then Sun->S/C positions, J2000"),
+    "earth_distance_km": Port("km", (), "smallest Earth-S/C distance over the arc"),
+    "sun_distance_km": Port("km", (), "smallest Sun-S/C distance over the arc"),
+}
+_ARC_GRID = {
+    "start_utc": Port("s", (), "arc start (UTC)", kind="utc"),
+    "duration_s": Port("s", (), "arc duration"),
+    "step_s": Port("s", (), "sampling step of the arc"),
+}
+
+
+@declare(
+    summary="Earth->S/C and Sun->S/C positions for a heliocentric Keplerian orbit (Sun, Earth: DE421)",
+    reference="seed 000 §5.2.2.1",
+    inputs={"a_km": Port("km", (), "semi-major axis"), "e": Port("1", (), "eccentricity (< 1)"),
+            "i_rad": Port("rad", (), "inclination on the J2000 ecliptic"),
+            "raan_rad": Port("rad", (), "longitude of the ascending node"),
+            "argp_rad": Port("rad", (), "argument of perihelion"),
+            "mean_anomaly_rad": Port("rad", (), "mean anomaly at the epoch"),
+            "epoch_utc": Port("s", (), "epoch of the elements (UTC)", kind="utc"), **_ARC_GRID},
+    outputs=_ARC_OUTPUTS,
+)
 def keplerian_arc(a_km, e, i_rad, raan_rad, argp_rad, mean_anomaly_rad, epoch_utc, start_utc,
                   duration_s, step_s) -> EphemerisArc:
     """Arc for a S/C on a heliocentric Keplerian orbit (elements at ``epoch_utc``, ecliptic J2000),
@@ -694,6 +450,12 @@ OEM_FRAMES = ("EME2000", "ICRF", "GCRF")
 OEM_CENTERS = ("SUN", "EARTH", "SOLAR SYSTEM BARYCENTER")
 
 
+@declare(
+    summary="Earth->S/C and Sun->S/C positions for a S/C trajectory file (heliocentric J2000 CSV, or CCSDS OEM)",
+    reference="seed 000 §5.2.2.1",
+    inputs={"path": Port("1", (), "trajectory file: CSV (utc or tdb_s, x_km, y_km, z_km) on the grid, or CCSDS OEM (KVN/XML), interpolated", kind="string"), **_ARC_GRID},
+    outputs=_ARC_OUTPUTS,
+)
 def trajectory_arc(path, start_utc, duration_s, step_s) -> EphemerisArc:
     """Arc for a S/C trajectory file on the grid ``start_utc + k step_s``.
 
@@ -705,10 +467,8 @@ def trajectory_arc(path, start_utc, duration_s, step_s) -> EphemerisArc:
     DE421)."""
     offsets, tdb = _grid(start_utc, float(duration_s), float(step_s))  # bounded before the file is read
     path = Path(path)
-    with _open_trajectory(path, max_trajectory_bytes()) as handle:
+    with open_trajectory(path, max_trajectory_bytes()) as handle:
         head = handle.read(64)
-    from fcp.algorithms import oem_trajectory
-
     if oem_trajectory.is_oem(head):
         return _arc(offsets, tdb, _oem_positions(path, start_utc, offsets, tdb))
     trajectory = read_trajectory_csv(path)
@@ -725,8 +485,6 @@ def trajectory_arc(path, start_utc, duration_s, step_s) -> EphemerisArc:
 
 def _oem_positions(path: Path, start_utc, offsets: np.ndarray, tdb: np.ndarray) -> np.ndarray:
     """Heliocentric J2000 positions (N, 3), km, of an OEM trajectory at ``tdb``."""
-    from fcp.algorithms import oem_trajectory
-
     trajectory = oem_trajectory.read_oem(path)
     system = trajectory.segments[0].time_system
     start = timescales.utc_seconds(_utc_date(start_utc, "start_utc"))

@@ -19,8 +19,9 @@ Two estimators are offered for the calibration, selected by ``method``:
     four, so noise poles absorb the coloured gyro noise); the significant modes are then refined
     together by nonlinear least squares (variable projection: frequencies and damping ratios
     nonlinear, amplitudes and a rate offset linear, solved by a bounded Levenberg-Marquardt,
-    ``_bounded_least_squares``), which is the maximum-likelihood fit under white noise.  Frequency and damping come from one fit, are
-    off-grid, and use the whole window.
+    ``_bounded_least_squares``; this estimator's internals are :mod:`fcp.algorithms._flexible_pencil`),
+    which is the maximum-likelihood fit under white noise.  Frequency and damping come from one
+    fit, are off-grid, and use the whole window.
 
 Conventions: rates in rad/s sampled uniformly at ``f_tm`` (Hz) from the window start; frequencies
 are natural frequencies ``fn`` (Hz) with poles ``s = -xi 2 pi fn +/- i 2 pi fn sqrt(1 - xi^2)``.
@@ -32,7 +33,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from fcp.algorithms._flexible_pencil import DampedMode, _pencil_modes, _refine
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.inputs import finite, positive_number
+from fcp.algorithms.ports import Port, declare
 
 __all__ = [
     "MODE_AXES",
@@ -51,31 +55,6 @@ _MAX_REFINED_MODES = 4
 # A fitted mode counts (is refined, may be reported) if its RMS over the window is at least 5 % of
 # the dominant one (noise poles of the IMP rate TM with ref. [13] noise are about 1e-6 rad/s rms).
 _SIGNIFICANT_RMS_FRACTION = 0.05
-
-
-@dataclass(frozen=True)
-class DampedMode:
-    """One damped sinusoid fitted to a rate window: ``A exp(-xi wn t) sin(wd t + phase)``.
-
-    Attributes
-    ----------
-    frequency_hz : float
-        Natural frequency fn (Hz).
-    damping_ratio : float
-        Damping ratio xi (no unit); negative for a growing oscillation (a noise pole).
-    amplitude_rad_s : float
-        Amplitude A at the first sample of the window (rad/s).
-    phase_rad : float
-        Phase at the first sample (rad).
-    rms_rad_s : float
-        RMS of the mode over the window (rad/s): the measure of dominance.
-    """
-
-    frequency_hz: float
-    damping_ratio: float
-    amplitude_rad_s: float
-    phase_rad: float
-    rms_rad_s: float
 
 
 @dataclass(frozen=True)
@@ -136,6 +115,17 @@ def free_free_ratio(participation, inertia_without_sa):
     return float(lam) if lam.ndim == 0 else lam
 
 
+@declare(
+    summary="Modal participation factors of the Y+ SA at the S/C centre of mass, S/C frame (Table 14.2-2)",
+    reference="seed 000 §14.2.1",
+    inputs={
+        "participation_sa": Port("1", (4, 6), "L_A/SA, SA frame, wrt the attachment point (Table 14.2-1)"),
+        "attachment_point": Port("m", (3,), "SA attachment point A, mechanical frame"),
+        "com": Port("m", (3,), "S/C centre of mass G, mechanical frame"),
+        "sa_to_sc": Port("1", (3, 3), "M_SA->SC (default: Y+ wing, canonical position)"),
+    },
+    outputs={"l_g_sc": Port("1", (4, 6), "L_G/SC: rows 1st OOP, 2nd OOP, 1st IP, 1st torsion; columns M X,Y,Z then I X,Y,Z")},
+)
 def modal_participation_at_com(participation_sa, attachment_point, com, sa_to_sc=None):
     """Modal participation factors in the S/C frame wrt the S/C centre of mass (§14.2.1).
 
@@ -180,6 +170,15 @@ def modal_participation_at_com(participation_sa, attachment_point, com, sa_to_sc
     return lsa @ m_6x6 @ delta
 
 
+@declare(
+    summary="Wheel momentum variation in the RW frame for a momentum variation in the S/C frame",
+    reference="seed 000 §14.3.1",
+    inputs={
+        "delta_h_sc": Port("N.m.s", (3,), "momentum variation in the S/C frame"),
+        "sc_to_rw": Port("1", (3, 3), "M_SC->RW, S/C frame to wheel frame (RWA A, B, C)"),
+    },
+    outputs={"delta_h_rw": Port("N.m.s", (3,), "momentum variation per wheel (RWA A, B, C)")},
+)
 def wheel_momentum_variation(delta_h_sc, sc_to_rw):
     """Wheel angular momentum variation ``dH_RW = M_SC->RW . dH_SC`` (§14.3.1).
 
@@ -223,6 +222,32 @@ class PredictedCharacteristics:
     damping_nominal: np.ndarray  # Table 14.2-8
 
 
+@declare(
+    summary="Predicted free-free frequencies, their min/max ranges and damping ratios (Tables 14.2-3 to 14.2-8)",
+    reference="seed 000 §14.2",
+    inputs={
+        "participation_at_com": Port("1", (4, 6), "L_G/SC (Table 14.2-2)"),
+        "inertia_mean": Port("kg.m^2", (3,), "inertia without SA, mean"),
+        "inertia_min": Port("kg.m^2", (3,), "inertia without SA, minimum"),
+        "inertia_max": Port("kg.m^2", (3,), "inertia without SA, maximum"),
+        "f_cantilever": Port("Hz", (4,), "nominal cantilever frequencies"),
+        "f_cantilever_min": Port("Hz", (4,), "minimum cantilever frequencies (Table 14.2-4)"),
+        "f_cantilever_max": Port("Hz", (4,), "maximum cantilever frequencies (Table 14.2-4)"),
+        "xi_cantilever": Port("1", (), "cantilever damping ratio"),
+        "wing_difference": Port("1", (4,), "max cantilever frequency difference between wings (Table 14.2-7)"),
+    },
+    outputs={
+        "ratio_nominal": Port("1", (4,), "lambda with the mean inertias"),
+        "ratio_min": Port("1", (4,), "lambda min (max inertias, Table 14.2-5)"),
+        "ratio_max": Port("1", (4,), "lambda max (min inertias, Table 14.2-5)"),
+        "f_nominal": Port("Hz", (4,), "nominal free-free frequencies (Table 14.2-3)"),
+        "f_min": Port("Hz", (4,), "minimum free-free frequencies (Table 14.2-6)"),
+        "f_max": Port("Hz", (4,), "maximum free-free frequencies (Table 14.2-6)"),
+        "f_min_wings": Port("Hz", (4,), "minimum with different wing frequencies (Table 14.2-7)"),
+        "f_max_wings": Port("Hz", (4,), "maximum with different wing frequencies (Table 14.2-7)"),
+        "damping_nominal": Port("1", (4,), "free-free damping ratios (Table 14.2-8)"),
+    },
+)
 def predicted_characteristics(participation_at_com, inertia_mean, inertia_min, inertia_max,
                               f_cantilever, f_cantilever_min, f_cantilever_max, xi_cantilever,
                               wing_difference, mode_axes=MODE_AXES) -> PredictedCharacteristics:
@@ -275,6 +300,12 @@ def predicted_characteristics(participation_at_com, inertia_mean, inertia_min, i
         damping_nominal=_readonly(ratio * float(xi_cantilever)))
 
 
+@declare(
+    summary="Time for the amplitude to halve, dT = ln 2 / (2 pi xi f)",
+    reference="seed 000 §14.4.1",
+    inputs={"xi_th": Port("1", (), "expected damping ratio"), "f_est": Port("Hz", (), "estimated frequency")},
+    outputs={"delta_t": Port("s", (), "time domain of the damping estimation")},
+)
 def damping_time_window(xi_th, f_est):
     """Time for the amplitude to halve, ``dT = ln 2 / (2 pi xi f)`` (s) (§14.4.1).
 
@@ -325,6 +356,27 @@ def fit_damped_modes(rate, f_tm: float) -> tuple[DampedMode, ...]:
     return tuple(sorted(out, key=lambda m: -m.rms_rad_s))
 
 
+_RATE = Port("rad/s", (None,), "S/C angular rate about the excited axis, uniformly sampled from t_start")
+_F_TM = Port("Hz", (), "TM sampling frequency (8 Hz in seed 000 §14.3.1)")
+
+
+@declare(
+    summary="Free-free frequencies (and damping ratios) of the SA flexible modes from the rate TM",
+    reference="seed 000 §14.3.4 (method seed); damped-sinusoid fit (default)",
+    inputs={
+        "rate": _RATE,
+        "f_tm": _F_TM,
+        "t_calib": Port("s", (), "calibration duration T_calib (frequency resolution 1/T_calib)"),
+        "second_mode": Port("1", (), "also estimate the 2nd out-of-plane mode", kind="bool"),
+        "method": Port("1", (), "'pencil' (default) or 'seed'", kind="string"),
+    },
+    outputs={
+        "frequencies": Port("Hz", (None,), "estimated free-free frequencies (1st [, 2nd])"),
+        "damping_ratios": Port("1", (None,), "damping ratios the fit gives with them", kind="any"),
+        "freq": Port("Hz", (None,), "frequency axis of the spectrum"),
+        "spectrum": Port("rad/s", (None,), "spectrum of the rate, for the plot"),
+    },
+)
 def free_free_frequencies(rate, f_tm: float, t_calib: float, second_mode: bool = False,
                           method: str = "pencil", second_mode_min_ratio: float | None = None,
                           ) -> FrequencyEstimate:
@@ -388,6 +440,18 @@ def free_free_frequencies(rate, f_tm: float, t_calib: float, second_mode: bool =
         method=method, modes=tuple(cands))
 
 
+@declare(
+    summary="Free-free damping ratio of the 1st mode of the family from the rate TM",
+    reference="seed 000 §14.4.4 (method seed); damped-sinusoid fit (default)",
+    inputs={
+        "rate": _RATE,
+        "f_tm": _F_TM,
+        "f_est": Port("Hz", (), "estimated free-free frequency"),
+        "xi_th": Port("1", (), "expected (theoretical) damping ratio"),
+        "method": Port("1", (), "'pencil' (default) or 'seed'", kind="string"),
+    },
+    outputs={"xi": Port("1", (), "estimated damping ratio")},
+)
 def damping_ratio(rate, f_tm: float, f_est: float, xi_th: float, method: str = "pencil",
                   f_tolerance: float = 0.2) -> float:
     """Free-free damping ratio of the mode at ``f_est`` from the rate TM (§14.4.4).
@@ -492,119 +556,6 @@ def _seed_damping(y, f_tm, f_est, xi_th):
     return float(math.log(a0 / an) / (2.0 * math.pi * n))
 
 
-def _pencil_modes(y, f_tm):
-    """Matrix pencil on the SVD-filtered Hankel matrix; modes with amplitudes, by RMS."""
-    n = y.size
-    pencil = n // 3  # L in [N/3, N/2] is the low-variance choice (Hua & Sarkar)
-    # Hankel matrix H[i, j] = y[i + j], (n - L) x (L + 1), as a copy of the sliding windows
-    hankel = np.lib.stride_tricks.sliding_window_view(y, pencil + 1).copy()
-    s, vh = np.linalg.svd(hankel, full_matrices=False)[1:]
-    order = int(np.count_nonzero(s > 3.0 * np.median(s))) + 4
-    order = min(max(order, 2), pencil // 2)
-    v = vh[:order].conj().T
-    z = np.linalg.eigvals(np.linalg.lstsq(v[:-1], v[1:], rcond=None)[0])
-    z = z[n * np.log(np.abs(z) + 1e-300) < math.log(1e6)]  # drop poles growing > 1e6 (noise)
-    powers = z[None, :] ** np.arange(n)[:, None]
-    amp = np.linalg.lstsq(powers, y.astype(complex), rcond=None)[0]
-    modes = []
-    for zk, ck, col in zip(z, amp, powers.T):
-        if zk.imag <= 1e-12:
-            continue  # keep the upper half-plane member of each conjugate pair
-        sk = np.log(zk) * f_tm
-        wn = abs(sk)
-        modes.append(DampedMode(
-            frequency_hz=wn / (2.0 * math.pi), damping_ratio=-sk.real / wn,
-            amplitude_rad_s=2.0 * abs(ck), phase_rad=float(np.angle(ck) + math.pi / 2.0),
-            rms_rad_s=math.sqrt(2.0) * abs(ck) * float(np.sqrt(np.mean(np.abs(col) ** 2)))))
-    return sorted(modes, key=lambda m: -m.rms_rad_s)
-
-
-def _refinement_problem(y, f_tm, modes):
-    """The bounded least squares that refines ``modes``: (residual(p), p0, lo, hi, scale), with
-    p = (fn, xi, fn, xi, ...) started from the matrix pencil's modes."""
-    t = np.arange(y.size) / f_tm
-    p0 = np.array([[m.frequency_hz, min(max(m.damping_ratio, -0.2), 0.5)] for m in modes]).ravel()
-    lo = np.tile([1e-6, -0.3], len(modes))
-    hi = np.tile([f_tm / 2.0, 0.9], len(modes))
-    scale = np.tile([1e-3, 1e-3], len(modes))
-    return (lambda p: _projection_residual(p, t, y)), p0, lo, hi, scale
-
-
-def _refine(y, f_tm, modes):
-    """Variable-projection least squares of (fn, xi) of ``modes`` on y = offset + sum of modes."""
-    if not modes:
-        return []
-    p = _bounded_least_squares(*_refinement_problem(y, f_tm, modes))
-    b = _damped_basis(p, np.arange(y.size) / f_tm)
-    coef = np.linalg.lstsq(b, y, rcond=None)[0]
-    out = []
-    for k, (fn, xi) in enumerate(p.reshape(-1, 2)):
-        a_cos, a_sin = coef[1 + 2 * k], coef[2 + 2 * k]
-        part = b[:, 1 + 2 * k: 3 + 2 * k] @ np.array([a_cos, a_sin])
-        out.append(DampedMode(float(fn), float(xi), float(math.hypot(a_cos, a_sin)),
-                              float(math.atan2(a_cos, a_sin)), float(np.sqrt(np.mean(part**2)))))
-    return out
-
-
-def _damped_basis(p, t):
-    """Columns [1, e^(-xi wn t) cos(wd t), e^(-xi wn t) sin(wd t), ...] for p = (fn, xi, fn, xi, ...)."""
-    cols = [np.ones_like(t)]
-    for fn, xi in np.reshape(p, (-1, 2)):
-        wn = 2.0 * math.pi * fn
-        env = np.exp(-xi * wn * t)
-        wd = wn * math.sqrt(max(1.0 - xi * xi, 0.0))
-        cols += [env * np.cos(wd * t), env * np.sin(wd * t)]
-    return np.column_stack(cols)
-
-
-def _projection_residual(p, t, y):
-    """Variable projection: the residual of y after the best linear fit on the basis of p."""
-    b = _damped_basis(p, t)
-    return b @ np.linalg.lstsq(b, y, rcond=None)[0] - y
-
-
-def _bounded_least_squares(residual, p0, lo, hi, scale, max_iterations=200):
-    """Minimise ``|residual(p)|^2`` for ``lo <= p <= hi`` (Levenberg-Marquardt, projected steps).
-
-    Written here rather than calling ``scipy.optimize.least_squares`` because importing
-    scipy.optimize costs a quarter of a whole FCP-AC0600 dry run (issue 7), for a problem of two to
-    four parameters started next to its optimum by the matrix pencil.  tests/algorithms/test_flexible_modes.py
-    checks that it reaches the optimum scipy's trust-region solver reaches.  ``scale`` is the
-    typical size of each parameter (the variables are ``p / scale``); the Jacobian is a forward
-    difference as scipy's default ``"2-point"``.
-    """
-    p = np.clip(np.asarray(p0, dtype=float), lo, hi)
-    r = residual(p)
-    cost = float(r @ r)
-    damping = 1e-3
-    h = np.sqrt(np.finfo(float).eps)
-    for _ in range(max_iterations):
-        steps = h * np.maximum(np.abs(p), 1.0)
-        steps = np.where(p + steps > hi, -steps, steps)  # stay inside the bounds
-        jac = np.column_stack([(residual(p + dp) - r) / dp[k]
-                               for k, dp in enumerate(np.diag(steps))]) * scale
-        jtj, jtr = jac.T @ jac, jac.T @ r
-        improved = False
-        while damping < 1e12:
-            lhs = jtj + damping * np.diag(np.maximum(np.diag(jtj), 1e-12))
-            trial = np.clip(p - np.linalg.solve(lhs, jtr) * scale, lo, hi)
-            r_trial = residual(trial)
-            cost_trial = float(r_trial @ r_trial)
-            if cost_trial < cost:
-                damping = max(damping / 3.0, 1e-12)
-                improved = True
-                break
-            damping *= 4.0
-        if not improved:
-            return p  # no step lowers the cost: a (bounded) minimum
-        converged = (cost - cost_trial <= 1e-15 * cost
-                     or np.all(np.abs(trial - p) <= 1e-10 * (np.abs(p) + scale)))
-        p, r, cost = trial, r_trial, cost_trial
-        if converged:
-            return p
-    return p
-
-
 def _check_rate(rate) -> np.ndarray:
     y = np.asarray(rate, dtype=float)
     if y.ndim != 1 or y.size < MIN_SAMPLES:
@@ -620,14 +571,8 @@ def _check_rate(rate) -> np.ndarray:
 
 
 def _check_positive(name, value, unit, hint) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        v = math.nan
-    if not (math.isfinite(v) and v > 0):
-        raise AlgorithmInputError(f"{name}: expected a positive finite value in {unit}, got "
-                                  f"{value!r} ({hint})")
-    return v
+    return positive_number(name, value, message="{name}: expected a positive finite value in {unit}, got {value!r} ({hint})",
+                           message_for_non_numbers=True, unit=unit, hint=hint)
 
 
 def _check_method(method) -> str:
@@ -638,11 +583,8 @@ def _check_method(method) -> str:
 
 
 def _vector3(name, value, unit) -> np.ndarray:
-    v = np.asarray(value, dtype=float)
-    if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise AlgorithmInputError(f"{name}: expected 3 finite coordinates in {unit}, got shape "
-                                  f"{v.shape}")
-    return v
+    wrong = "{name}: expected 3 finite coordinates in {unit}, got shape {shape}"
+    return finite(name, value, (3,), wrong_shape=wrong, not_finite=wrong, unit=unit)
 
 
 def _show(v: np.ndarray) -> str:

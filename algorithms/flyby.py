@@ -3,7 +3,7 @@
 Frames: S/C mechanical frame (SC), the asteroid-pointing frame Rast (Z_ast the payload bore-sight,
 §6.2), the fly-by plane frame Ri (X along the relative velocity, Y the plane normal, §6.3), J2000.
 
-Conventions (ARCHITECTURE §4): ``q_A->B`` is the attitude of frame B with respect to frame A, i.e.
+Conventions (those of :mod:`fcp.algorithms.quaternion`): ``q_A->B`` is the attitude of frame B with respect to frame A, i.e.
 ``to_matrix(q_A->B)`` has B's axes, in A, as columns, and ``q_A->C = qmul(q_A->B, q_B->C)``.  The
 seed writes ``Q_X/Y = mat2qua(M_X/Y)`` with ``M_X/Y`` mapping Y-components to X-components (the
 "rotation from Y to X", e.g. ``M_Ri/J2000 = M_J2000->Ri`` has the Ri axes as rows); then
@@ -25,10 +25,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.inputs import at, direction, positive_number
+from fcp.algorithms.ports import Port, declare
 from fcp.algorithms.quaternion import mat2qua, qconj, qmul
 
 __all__ = ["MAX_INCLINATION_RAD", "rast_quaternion", "flyby_plane_quaternion", "tracking_angle",
@@ -39,21 +42,11 @@ MAX_INCLINATION_RAD = math.radians(4.0)
 _PARALLEL_SINE = 1e-6
 
 
-def _vector(name: str, v, date=None) -> np.ndarray:
-    try:
-        a = np.asarray(v, dtype=float)
-    except (TypeError, ValueError):
-        raise AlgorithmInputError(f"{name}: expected a 3-vector of numbers, got {v!r}") from None
-    if a.shape != (3,) or not np.all(np.isfinite(a)):
-        raise AlgorithmInputError(f"{name}: expected a finite 3-vector [x, y, z], got {a.tolist() if a.size < 10 else a.shape}")
-    norm = float(np.linalg.norm(a))
-    if norm == 0.0:
-        raise AlgorithmInputError(f"{name}: expected a direction, got the zero vector{_at(date)}")
-    return a / norm
-
-
-def _at(date) -> str:
-    return f" at {date}" if date is not None else ""
+# the wording flyby gives the shared direction check (tests/algorithms/test_flyby.py)
+_NOT_A_VECTOR = "{name}: expected a finite 3-vector [x, y, z], got {shown}"
+_vector = partial(direction, not_numbers="{name}: expected a 3-vector of numbers, got {value!r}",
+                  wrong_shape=_NOT_A_VECTOR, not_finite=_NOT_A_VECTOR,
+                  zero="{name}: expected a direction, got the zero vector{at}")
 
 
 def _eps(eps_geom) -> float:
@@ -67,16 +60,15 @@ def _eps(eps_geom) -> float:
     return value
 
 
-def _positive(name: str, value, unit: str) -> float:
+def _norm(name: str, value, unit: str) -> float:
+    """A positive norm, given as a number or as the vector itself."""
     a = np.asarray(value, dtype=float)
     if a.shape == (3,):  # a vector (D_min, V_rel) given for its norm
         a = np.linalg.norm(a)
     if a.shape not in ((), (1,)):
         raise AlgorithmInputError(f"{name}: expected a norm ({unit}), got an array of shape {a.shape}")
-    v = float(a.reshape(()))
-    if not (math.isfinite(v) and v > 0.0):
-        raise AlgorithmInputError(f"{name}: expected a positive norm ({unit}), got {value!r}")
-    return v
+    return positive_number(name, a.reshape(()), message="{name}: expected a positive norm ({unit}), got {value!r}",
+                           given=value, unit=unit)
 
 
 def _quaternion(name: str, q) -> np.ndarray:
@@ -86,6 +78,12 @@ def _quaternion(name: str, q) -> np.ndarray:
     return a
 
 
+@declare(
+    summary="Q_SC/Rast: the asteroid-pointing frame (payload bore-sight Z_ast) wrt the S/C frame",
+    reference="seed 000 §6.2.4 (axes as columns: the seed's rows are a slip, see fcp.algorithms.flyby)",
+    inputs={"z_ast": Port("1", (3,), "payload bore-sight to point at the asteroid, S/C frame")},
+    outputs={"q_sc_rast": Port("1", (4,), "Q_SC/Rast, scalar first")},
+)
 def rast_quaternion(z_ast) -> np.ndarray:
     """``Q_SC/Rast``: the asteroid-pointing frame Rast with respect to the S/C frame (seed 000 §6.2.4).
 
@@ -109,6 +107,15 @@ def rast_quaternion(z_ast) -> np.ndarray:
     return mat2qua(np.column_stack([x, y, z]))
 
 
+@declare(
+    summary="Q_Ri/J2000: the fly-by plane frame (X along V_rel, Y = eps LOS x V_rel)",
+    reference="seed 000 §6.3.4",
+    inputs={"v_rel": Port("m/s", (3,), "S/C velocity minus the asteroid's, J2000"),
+            "los": Port("1", (3,), "S/C -> asteroid line of sight, J2000 (navigation camera)"),
+            "eps_geom": Port("1", (), "fly-by geometry, +1 or -1"),
+            "date": Port("s", (), "date of the LOS measurement (UTC), for messages", kind="utc")},
+    outputs={"q_ri_j2000": Port("1", (4,), "Q_Ri/J2000, scalar first")},
+)
 def flyby_plane_quaternion(v_rel, los, eps_geom, date=None) -> np.ndarray:
     """``Q_Ri/J2000``: the fly-by plane frame Ri (seed 000 §6.3.4).
 
@@ -140,7 +147,7 @@ def flyby_plane_quaternion(v_rel, los, eps_geom, date=None) -> np.ndarray:
     sine = float(np.linalg.norm(normal))
     if sine < _PARALLEL_SINE:
         raise AlgorithmInputError(
-            f"los, v_rel: the asteroid is on the velocity line{_at(date)} (angle between LOS and V_rel "
+            f"los, v_rel: the asteroid is on the velocity line{at(date)} (angle between LOS and V_rel "
             f"{math.degrees(math.asin(min(1.0, sine))):.4f} deg from 0/180): no fly-by plane is defined; use a "
             "LOS measured further from the velocity direction, or check the relative velocity")
     y = eps * normal / sine
@@ -155,8 +162,8 @@ def tracking_angle(d_min, v_rel, t, t_ca, eps_geom) -> float:
     ``eps (pi - atan(d / (v |t - t_CA|)))`` after it: both are ``eps atan2(d, -v (t - t_CA))``.
     """
     eps = _eps(eps_geom)
-    d = _positive("d_min", d_min, "m")
-    v = _positive("v_rel", v_rel, "m/s")
+    d = _norm("d_min", d_min, "m")
+    v = _norm("v_rel", v_rel, "m/s")
     return eps * math.atan2(d, -v * (float(t) - float(t_ca)))
 
 
@@ -243,12 +250,42 @@ class AfmAttitude:
     t_ca: float  # s, OBT of the closest approach, as the AFM guidance parameters carry it
 
 
+_AFM_INPUTS = {
+    "q_sc_rast": Port("1", (4,), "Q_SC/Rast (flyby.rast_quaternion)"),
+    "q_ri_j2000": Port("1", (4,), "Q_Ri/J2000 (flyby.flyby_plane_quaternion)"),
+    "d_min": Port("m", (), "|D_min|, closest-approach distance"),
+    "v_rel": Port("m/s", (), "|V_rel|, S/C - asteroid relative speed"),
+}
+
+
+@declare(
+    summary="Q_AFM_init: attitude the AFM guidance commands at entry, wrt J2000",
+    reference="seed 000 §6.4.4",
+    inputs={**_AFM_INPUTS, "t_entry": Port("s", (), "AFM entry (OBT)", kind="time"),
+            "t_ca": Port("s", (), "closest approach (OBT)", kind="time"),
+            "eps_geom": Port("1", (), "fly-by geometry, +1 or -1")},
+    outputs={"q_afm_init": Port("1", (4,), "Q_AFM_init, S/C wrt J2000, scalar first"),
+             "alpha_0": Port("rad", (), "in-plane tracking angle at entry"),
+             "t_ca": Port("s", (), "closest approach (OBT s, for the AFM parameters TC)")},
+    result_fields={"q_afm_init": "q", "alpha_0": "alpha", "t_ca": "t_ca"},
+)
 def afm_entry(q_sc_rast, q_ri_j2000, d_min, v_rel, t_entry, t_ca, eps_geom) -> AfmAttitude:
     """:func:`afm_entry_quaternion` with its tracking angle alpha_0 and dates (OBT, s)."""
     q = afm_entry_quaternion(q_sc_rast, q_ri_j2000, d_min, v_rel, t_entry, t_ca, eps_geom)
     return AfmAttitude(q, tracking_angle(d_min, v_rel, t_entry, t_ca, eps_geom), float(t_entry), float(t_ca))
 
 
+@declare(
+    summary="Q_AFM_exit: attitude at AFM exit wrt J2000 (NM/WDP entry), with the on-board inclination error",
+    reference="seed 000 §6.5.4",
+    inputs={**_AFM_INPUTS, "t_exit": Port("s", (), "AFM exit (OBT)", kind="time"),
+            "t_ca": Port("s", (), "closest approach (OBT)", kind="time"),
+            "eps_geom": Port("1", (), "fly-by geometry, +1 or -1"),
+            "inclination": Port("rad", (), "on-board estimated fly-by plane inclination error (|i| <= 4 deg)")},
+    outputs={"q_afm_exit": Port("1", (4,), "Q_AFM_exit, S/C wrt J2000, scalar first"),
+             "alpha_n": Port("rad", (), "in-plane tracking angle at exit")},
+    result_fields={"q_afm_exit": "q", "alpha_n": "alpha"},
+)
 def afm_exit(q_sc_rast, q_ri_j2000, d_min, v_rel, t_exit, t_ca, eps_geom, inclination=0.0) -> AfmAttitude:
     """:func:`afm_exit_quaternion` with its tracking angle alpha_n and dates (OBT, s)."""
     q = afm_exit_quaternion(q_sc_rast, q_ri_j2000, d_min, v_rel, t_exit, t_ca, eps_geom, inclination)

@@ -1,5 +1,6 @@
-"""Antenna signal strength against pointing: the mirror-symmetry fit of seed 003 §3.3 and the
-boresight calibration of §3.1 / §5.2 (public through :mod:`fcp.algorithms.contingency`).
+"""Antenna signal strength against pointing: the direction from two projected angles of seed 003
+§3.2 and back, the mirror-symmetry fit of §3.3 and the boresight calibration of §3.1 / §5.2 (public
+through :mod:`fcp.algorithms.contingency`, which builds on them).
 
 Signal strengths are in dB (the ground station's AGC reading); angles in rad.
 """
@@ -11,9 +12,41 @@ from dataclasses import dataclass
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.inputs import direction, finite
+from fcp.algorithms.ports import Port, declare
 
 #: u of the uniformly illuminated circular aperture where (2 J1(u) / u)^2 = 1/2.
 _AIRY_HALF_POWER_U = 1.616339948
+
+
+@declare(
+    summary="Unit direction from its x/z and y/z projection angles (tan formula)",
+    reference="seed 003 §3.2",
+    inputs={"x": Port("rad", (), "angle of the x/z projection from z"), "y": Port("rad", (), "angle of the y/z projection from z")},
+    outputs={"direction": Port("1", (3,), "unit direction")},
+)
+def direction_from_angles(x, y) -> np.ndarray:
+    """Unit direction whose x/z and y/z projections make the angles ``x`` and ``y`` with z (§3.2).
+
+    ``[tan x, tan y, 1] / sqrt(1 + tan^2 x + tan^2 y)``; the seed writes the third component as
+    ``sqrt(1 - (tan^2 x + tan^2 y) / (1 + tan^2 x + tan^2 y))``, the same number for |x|, |y| < 90 deg
+    (z > 0, the hemisphere of the boresight).  Inverse: :func:`angles_from_direction`.
+    """
+    x = float(finite("x", x, ()))
+    y = float(finite("y", y, ()))
+    if abs(x) >= math.pi / 2 or abs(y) >= math.pi / 2:
+        raise AlgorithmInputError(f"x, y: expected angles within +-90 deg of the boresight, got {math.degrees(x):.3f}, "
+                                  f"{math.degrees(y):.3f} deg")
+    tx, ty = math.tan(x), math.tan(y)
+    return np.array([tx, ty, 1.0]) / math.sqrt(1.0 + tx * tx + ty * ty)
+
+
+def angles_from_direction(d) -> tuple[float, float]:
+    """The angles ``(x, y)`` of :func:`direction_from_angles`: ``atan2(d_x, d_z), atan2(d_y, d_z)``."""
+    d = direction("d", d)
+    if d[2] <= 0.0:
+        raise AlgorithmInputError(f"d: expected a direction in the +Z hemisphere (the boresight side), got {d.tolist()}")
+    return math.atan2(d[0], d[2]), math.atan2(d[1], d[2])
 
 
 def beam_loss_db(offset, half_power_angle, pattern="gaussian"):
@@ -116,7 +149,6 @@ def _iterate(e, s, c, min_counterparts, what, max_iterations, unit="rad"):
     return c, ci, iteration
 
 
-
 def symmetry_axis(excursion, signal, min_counterparts=10, what="slew", max_iterations=50, unit="rad") -> SymmetryFit:
     """Mirror axis of the signal strength against the angular excursion (seed 003 §3.3).
 
@@ -189,6 +221,20 @@ class BoresightCalibration:
     used: int
 
 
+SIGNAL_PORT = Port("1", (None,), "ground station signal strength (AGC), dB as a number, time-correlated with the attitude TM")
+
+
+@declare(
+    summary="HGA electrical boresight from a raster or spiral scan (rotationally symmetric pattern, least squares)",
+    reference="seed 003 §3.1, §5.2",
+    inputs={"earth_directions": Port("1", (None, 3), "Earth direction in the HGA frame per sample"),
+            "signal": SIGNAL_PORT, "pattern": Port("1", (), "'gaussian' or 'airy'", kind="string"),
+            "depth_db": Port("1", (), "samples within this many dB of the strongest are fitted")},
+    outputs={"boresight": Port("1", (3,), "boresight, HGA frame"),
+             "separation": Port("rad", (), "from the nominal boresight"),
+             "sigma_x": Port("rad", (), "1 sigma, x angle"), "sigma_y": Port("rad", (), "1 sigma, y angle"),
+             "half_power_angle": Port("rad", (), "fitted 3 dB half cone"), "rms_db": Port("1", (), "residual rms (dB)")},
+)
 def boresight_calibration(earth_directions, signal, pattern="gaussian", depth_db=12.0) -> BoresightCalibration:
     """Electrical boresight in the HGA frame from a raster or spiral scan (seed 003 §3.1, §5.2).
 
@@ -207,8 +253,6 @@ def boresight_calibration(earth_directions, signal, pattern="gaussian", depth_db
     pattern : "gaussian" or "airy"
     """
     from scipy.optimize import least_squares
-
-    from fcp.algorithms.contingency import angles_from_direction, direction_from_angles
 
     d = np.asarray(earth_directions, dtype=float)
     s = np.asarray(signal, dtype=float)

@@ -24,11 +24,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
 from fcp.algorithms.errors import AlgorithmInputError
+from fcp.algorithms.inputs import finite, positive_number
 from fcp.algorithms.gyro_simulator import REF13_GYRO, GyroModel
+from fcp.algorithms.ports import GYRO_CHANNELS, OBT_CHANNEL, Port, channel, simulator
 from fcp.algorithms.quaternion import qconj, qmul
 
 __all__ = ["REFERENCE_RATE_MAX", "REFERENCE_STARTS", "REFERENCE_DURATIONS", "REPRESENTATIVE_TRUE_INERTIA",
@@ -129,19 +132,9 @@ class SlewNoise:
     attitude_noise_rad: float = 1.0e-5
 
 
-def _positive(name: str, value, allow_zero: bool = False) -> float:
-    v = float(value)
-    if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
-        raise AlgorithmInputError(f"{name}: expected a {'non-negative' if allow_zero else 'positive'} "
-                                  f"finite value, got {value!r}")
-    return v
-
-
-def _matrix3(name: str, value) -> np.ndarray:
-    m = np.asarray(value, dtype=float)
-    if m.shape != (3, 3) or not np.all(np.isfinite(m)):
-        raise AlgorithmInputError(f"{name}: expected a finite 3 x 3 matrix, got shape {m.shape}")
-    return m
+# the wording inertia_simulator gives the shared finite check
+_NOT_A_MATRIX = "{name}: expected a finite 3 x 3 matrix, got shape {shape}"
+_matrix3 = partial(finite, shape=(3, 3), wrong_shape=_NOT_A_MATRIX, not_finite=_NOT_A_MATRIX)
 
 
 def _inertia(name: str, value) -> np.ndarray:
@@ -192,7 +185,7 @@ def reference_slew_profile(rate_max=REFERENCE_RATE_MAX, starts=REFERENCE_STARTS,
     if np.any(length <= 0) or np.any(t0 < 0):
         raise AlgorithmInputError(f"starts, durations: expected starts >= 0 and durations > 0 s, got "
                                   f"{t0.tolist()} and {length.tolist()}")
-    dt = _positive("dt", dt)
+    dt = positive_number("dt", dt)
     end = float(np.max(t0 + length))
     times = np.arange(int(math.ceil(end / dt - 1e-9)) + 1) * dt
 
@@ -288,10 +281,10 @@ def simulate_slew(times, quaternions, rates, inertia, h_wheels_0, onboard_inerti
         raise AlgorithmInputError(f"h_wheels_0: expected 3 finite values in N.m.s (S/C axes), got shape {h_w.shape}")
     if sade not in SADE_MODES:
         raise AlgorithmInputError(f"sade: expected one of {', '.join(SADE_MODES)}, got {sade!r}")
-    f_tm = _positive("f_tm", f_tm)
-    t_before = _positive("t_before", t_before, allow_zero=True)
-    t_after = _positive("t_after", t_after, allow_zero=True)
-    sa_inertia_y = _positive("sa_inertia_y", sa_inertia_y, allow_zero=True)
+    f_tm = positive_number("f_tm", f_tm)
+    t_before = positive_number("t_before", t_before, allow_zero=True)
+    t_after = positive_number("t_after", t_after, allow_zero=True)
+    sa_inertia_y = positive_number("sa_inertia_y", sa_inertia_y, allow_zero=True)
     dt = 1.0 / f_tm
     kp, kd = bandwidth ** 2, 2.0 * damping * bandwidth
 
@@ -369,10 +362,10 @@ def measure_slew(truth: SlewTruth, sc_to_rw, wheel_inertia: float, noise: SlewNo
     b = _matrix3("sc_to_rw", sc_to_rw)
     if abs(np.linalg.det(b)) < 1e-9:
         raise AlgorithmInputError("sc_to_rw: expected an invertible S/C-to-wheel matrix (three wheels spanning the axes)")
-    i_w = _positive("wheel_inertia", wheel_inertia)
-    factor = _positive("gyro_factor", noise.gyro_factor)
-    tacho = _positive("tacho_noise_rad_s", noise.tacho_noise_rad_s, allow_zero=True)
-    att = _positive("attitude_noise_rad", noise.attitude_noise_rad, allow_zero=True)
+    i_w = positive_number("wheel_inertia", wheel_inertia)
+    factor = positive_number("gyro_factor", noise.gyro_factor)
+    tacho = positive_number("tacho_noise_rad_s", noise.tacho_noise_rad_s, allow_zero=True)
+    att = positive_number("attitude_noise_rad", noise.attitude_noise_rad, allow_zero=True)
     rng = np.random.default_rng(seed)
     n = truth.t.size
     dt = 1.0 / truth.f_tm
@@ -397,6 +390,42 @@ def measure_slew(truth: SlewTruth, sc_to_rw, wheel_inertia: float, noise: SlewNo
     return {"t": truth.t.copy(), "rate": rate, "q_est": q_est, "h_sc": h_sc, "wheel_speeds": speeds}
 
 
+_SLEW_TM_CHANNELS = {
+    **OBT_CHANNEL, **{f"q{i}": channel("1", f"commanded attitude q{i} (scalar first)") for i in range(4)},
+    **{f"w_{w}": channel("rad/s", f"measured speed of RWA {w.upper()}, wheel frame") for w in "abc"},
+    **GYRO_CHANNELS, **{f"q_est{i}": channel("1", f"gyro-stellar estimated attitude q{i}") for i in range(4)},
+    **{f"h_sc_{a}": channel("N.m.s", f"on-board wheel momentum estimate, S/C {a.upper()}") for a in "xyz"},
+    "aocms_phase": channel("1", "AOCMS phase: WDP, GSP", "string")}
+_SLEW_TM_SETTINGS = {
+    "true_inertia": Port("kg.m^2", (3, 3), "true S/C inertia at the slew start"),
+    "onboard_inertia": Port("kg.m^2", (3, 3), "inertia of the controller's feed-forward"),
+    "inertia_change": Port("kg.m^2", (3, 3), "true inertia change over the TM span (solar arrays)"),
+    "sade": Port("1", (), "SADE speed limitation: off, limited (level 4), unlimited", kind="string"),
+    "gyro_factor": Port("1", (), "noise amplification factor of the gyro configuration (on sigma)"),
+    "gyro_read_out_noise": Port("rad", (), "gyro read-out noise on the accumulated angle, 1 sigma"),
+    "gyro_arw": Port("deg/h^0.5", (), "gyro angular random walk"),
+    "gyro_lsb": Port("rad", (), "gyro angle quantisation step"),
+    "tacho_noise": Port("rad/s", (), "wheel tachometer noise, 1 sigma"),
+    "attitude_noise": Port("rad", (), "attitude estimation noise per axis, 1 sigma"),
+    "t_before": Port("s", (), "inertial pointing at rest before the slew"),
+    "t_after": Port("s", (), "attitude hold after the slew"),
+    "seed": Port("1", (), "random seed of every noise")}
+
+
+@simulator(
+    summary="TM of the inertia calibration slew: rigid body, wheels and arrays following the profile, gyro, "
+            "tachometer and attitude estimation noise",
+    reference="seed 000 §13.2, §13.4",
+    inputs={"times": Port("s", (None,), "profile times from the slew start"),
+            "quaternions": Port("1", (None, 4), "attitude profile, scalar first"),
+            "rates": Port("rad/s", (None, 3), "profile body rates"),
+            "t_start": Port("s", (), "OBT of the GSP entry (slew start)", kind="time"),
+            "wheel_speeds": Port("rad/s", (3,), "wheel speeds before the slew, wheel frame"),
+            "sc_to_rw": Port("1", (3, 3), "S/C to wheel frame matrix"),
+            "wheel_inertia": Port("kg.m^2", (), "inertia of each wheel"),
+            **_SLEW_TM_SETTINGS},
+    channels=_SLEW_TM_CHANNELS,
+)
 def simulate_calibration_slew_tm(times, quaternions, rates, t_start: float, wheel_speeds,
                                  sc_to_rw, wheel_inertia: float, true_inertia=REPRESENTATIVE_TRUE_INERTIA,
                                  onboard_inertia=None, inertia_change=None, sade: str = "limited",
@@ -425,12 +454,13 @@ def simulate_calibration_slew_tm(times, quaternions, rates, t_start: float, whee
     speeds0 = np.asarray(wheel_speeds, dtype=float)
     if speeds0.shape != (3,) or not np.all(np.isfinite(speeds0)):
         raise AlgorithmInputError(f"wheel_speeds: expected 3 finite values in rad/s (RWA A, B, C), got shape {speeds0.shape}")
-    i_w = _positive("wheel_inertia", wheel_inertia)
+    i_w = positive_number("wheel_inertia", wheel_inertia)
     h0 = np.linalg.solve(b, speeds0 * i_w)
     truth = simulate_slew(t_prof - t_prof[0], quaternions, rates, true_inertia, h0, onboard_inertia=onboard_inertia,
                           inertia_change=inertia_change, sade=sade, t_before=t_before, t_after=t_after, f_tm=f_tm)
-    gyro = GyroModel(read_out_noise_rad=_positive("gyro_read_out_noise", gyro_read_out_noise, True),
-                     arw_deg_sqrt_h=_positive("gyro_arw", gyro_arw, True), lsb_rad=_positive("gyro_lsb", gyro_lsb))
+    gyro = GyroModel(read_out_noise_rad=positive_number("gyro_read_out_noise", gyro_read_out_noise, allow_zero=True),
+                     arw_deg_sqrt_h=positive_number("gyro_arw", gyro_arw, allow_zero=True),
+                     lsb_rad=positive_number("gyro_lsb", gyro_lsb))
     noise = SlewNoise(gyro=gyro, gyro_factor=gyro_factor, tacho_noise_rad_s=tacho_noise,
                       attitude_noise_rad=attitude_noise)
     if float(seed) != int(seed) or int(seed) < 0:
@@ -452,6 +482,17 @@ def simulate_calibration_slew_tm(times, quaternions, rates, t_start: float, whee
     return out
 
 
+@simulator(
+    summary="TM of the inertial pointing before the inertia calibration slew (NM/WDP)",
+    reference="seed 000 §13.4.1",
+    inputs={"q_attitude": Port("1", (4,), "attitude, scalar first"),
+            "wheel_speeds": Port("rad/s", (3,), "wheel speeds, wheel frame"),
+            "sc_to_rw": Port("1", (3, 3), "S/C to wheel frame matrix"),
+            "wheel_inertia": Port("kg.m^2", (), "inertia of each wheel"),
+            "t_end": Port("s", (), "OBT of the last sample", kind="time"),
+            "seed": Port("1", (), "random seed of the gyro noise")},
+    channels=_SLEW_TM_CHANNELS,
+)
 def simulate_pre_slew_tm(q_attitude, wheel_speeds, sc_to_rw, wheel_inertia: float, t_end: float = 100000.0,
                          duration: float = 60.0, f_tm: float = 8.0, seed: int = 0) -> dict[str, np.ndarray]:
     """TM of the inertial pointing before the slew (NM/WDP): the channels of
@@ -462,7 +503,7 @@ def simulate_pre_slew_tm(q_attitude, wheel_speeds, sc_to_rw, wheel_inertia: floa
 
     tm = simulate_pointing_tm(q_attitude, wheel_speeds, t_end=t_end, duration=duration, f_tm=f_tm, seed=int(seed))
     b = _matrix3("sc_to_rw", sc_to_rw)
-    i_w = _positive("wheel_inertia", wheel_inertia)
+    i_w = positive_number("wheel_inertia", wheel_inertia)
     phase = tm.pop("aocms_phase")
     for i in range(4):
         tm[f"q_est{i}"] = tm[f"q{i}"].copy()

@@ -1,6 +1,6 @@
 """STR / CAM misalignments in-flight calibration (seed 000 §12, procedure FCP-AC0220).
 
-Conventions (ARCHITECTURE §4), stated once here:
+Conventions (those of :mod:`fcp.algorithms.quaternion`), stated once here:
 
 - ``q_cmd``: commanded attitude of the S/C with respect to J2000 (scalar first, Hamilton):
   ``v_J2000 = rotate(q_cmd, v_SC)``.  ``q_sensor`` (``str_to_sat_qua``, ``cam_to_sat_qua``):
@@ -37,6 +37,12 @@ Seed slips corrected here (each proved by the round trips of tests/algorithms/te
   (``H_CAMA = H_CAMB``); the seed's coefficients ``[1 1]`` and ``[-1 -1]`` taken as one scalar
   combination leave the rotation about ``u + v`` unobservable; fcp subtracts the innovation vectors
   (``[1 0]/[-1 0]`` and ``[0 1]/[0 -1]``, of which the seed's pair is the sum), two rows per star.
+
+This module is the subject's entry point (the attitude plan, the procedure steps of FCP-AC0220,
+the alignment correction); its parts, importable from here: :mod:`fcp.algorithms._star_geometry`
+(sensor axes, predicted CCD coordinates, the CAM pre-processing of §12.2.4.1) and
+:mod:`fcp.algorithms._star_misalignment` (innovations, observation matrix, §12.4, the least-squares
+estimate of a pair).
 """
 from __future__ import annotations
 
@@ -44,9 +50,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+# The parts of the subject, their public names importable from here as before
+from fcp.algorithms._star_geometry import (CAM_FOV_DEG, CAM_MAX_STARS, MIN_STARS, CamStarWindows,  # noqa: F401
+                                           _attitudes, _unit, boresight_declination, cam_boresight_j2000,
+                                           cam_preprocessing, predicted_coordinates, select_cam_stars, sensor_axes)
+from fcp.algorithms._star_misalignment import (MisalignmentEstimate, SensorObservations, estimate_misalignment,
+                                               innovations, linear_dependence, mean_innovations, observation_matrix,
+                                               select_str_stars, sensor_observations)
 from fcp.algorithms.errors import AlgorithmInputError
-from fcp.algorithms.quaternion import _unit_quaternion, canonical, mat2qua, qmul, to_matrix
-from fcp.algorithms.star_catalogue import StarCatalogue, declination_band
+from fcp.algorithms.ports import Port, declare
+from fcp.algorithms.quaternion import canonical, mat2qua, qmul, to_matrix
+from fcp.algorithms.star_catalogue import StarCatalogue, declination_band  # noqa: F401 (importable from here as before)
 
 __all__ = ["CAM_FOV_DEG", "CAM_MAX_STARS", "attitude_sequence", "AttitudePlan", "attitude_plan", "sensor_axes",
            "cam_boresight_j2000", "boresight_declination", "cam_star_windows", "PairCalibration", "calibrate_pair",
@@ -54,36 +68,6 @@ __all__ = ["CAM_FOV_DEG", "CAM_MAX_STARS", "attitude_sequence", "AttitudePlan", 
            "innovations", "mean_innovations", "observation_matrix", "select_str_stars",
            "SensorObservations", "sensor_observations", "linear_dependence", "MisalignmentEstimate",
            "estimate_misalignment", "correct_alignment"]
-
-#: CAM FOV used for the selection: 5 x 5 deg reduced to 4.9 deg for margins (seed 000 §12.2.2)
-CAM_FOV_DEG = 4.9
-#: Stars the CAM tracks at once (seed 000 §12.2.4.1.3) — also the stars kept per STR (§12.2.4.2.1)
-CAM_MAX_STARS = 5
-#: Fewest stars per attitude and sensor fcp accepts (issue 11: fewer is an error naming the attitude)
-MIN_STARS = 3
-# |det| of the four 3x3 minors below which [H_a; H_b] is taken as rank 2 (relative to the rows)
-_RANK_TOL = 1e-9
-
-
-def _unit(q, name: str) -> np.ndarray:
-    return _unit_quaternion(q, name)
-
-
-def _attitudes(q_cmd) -> np.ndarray:
-    q = _unit(q_cmd, "q_cmd")
-    if q.ndim != 2:
-        raise AlgorithmInputError(f"q_cmd: expected the commanded attitudes as an N x 4 array (one row "
-                                  f"per inertial attitude, scalar first), got shape {q.shape}")
-    return q
-
-
-def sensor_axes(q_sensor) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Sensor axes ``u, v, w`` (w the bore-sight) in S/C axes: the columns of ``to_matrix(q_sensor)``.
-
-    Seed 000 §12.2.4.2 ``[0 u] = conj(Q) (x) [0 1 0 0] (x) Q`` with the seed's ``Q = qconj(q_sensor)``.
-    """
-    m = to_matrix(_unit(q_sensor, "q_sensor"))
-    return m[..., :, 0], m[..., :, 1], m[..., :, 2]
 
 
 def attitude_sequence(n_attitudes: int, q_cam, roll_step_deg: float = 137.5) -> np.ndarray:
@@ -124,6 +108,32 @@ class AttitudePlan:
     """From the first hold start to the end of the last hold (s): the TM window of the evaluation"""
 
 
+QUATERNION_PORT = Port("1", (4,), "quaternion, scalar first")
+COMMANDED_ATTITUDES_PORT = Port("1", (None, 4), "commanded S/C attitude wrt J2000 per hold (ref_cmd_qua), scalar first")
+_PAIR_OUTPUTS = {
+    "delta": Port("rad", (3,), "Delta delta = delta_a - delta_b, S/C axes"),
+    "sigma": Port("rad", (3,), "formal 1-sigma of delta"),
+    "q_new": Port("1", (4,), "corrected quaternion of sensor a (sensor frame wrt S/C)"),
+    "max_abs_delta": Port("rad", (), "largest component of delta"),
+    "rms_residual": Port("1", (), "RMS of the least-squares residuals (tangent CCD units)"),
+    "n_rows": Port("1", (), "rows of the stacked least squares"),
+    "condition": Port("1", (), "condition number of the stacked observation matrix"),
+    "convergence": Port("rad", (None, 3), "estimate with the first n attitudes"),
+    "convergence_attitudes": Port("1", (None,), "n of each convergence row"),
+}
+
+
+@declare(
+    summary="Inertial attitudes of the STR/CAM calibration (CAM bore-sights over the sky) and their hold dates",
+    reference="seed 000 §12.2.1",
+    inputs={"n_attitudes": Port("1", (), "number of inertial attitudes (100 in the seed)"),
+            "q_cam": Port("1", (4,), "cam_to_sat_qua of CAM A"),
+            "t_start": Port("s", (), "OBT of the first hold start", kind="time"),
+            "hold_duration": Port("s", (), "inertial hold (100 s)"),
+            "transition_duration": Port("s", (), "slew between two holds")},
+    outputs={"q_cmd": COMMANDED_ATTITUDES_PORT, "hold_start": Port("s", (None,), "OBT of each hold start"),
+             "window_duration": Port("s", (), "first hold start to last hold end")},
+)
 def attitude_plan(n_attitudes, q_cam, t_start: float, hold_duration: float = 100.0,
                   transition_duration: float = 200.0, roll_step_deg: float = 137.5) -> AttitudePlan:
     """Attitude sequence (:func:`attitude_sequence`) and hold dates: hold n starts at
@@ -138,437 +148,12 @@ def attitude_plan(n_attitudes, q_cam, t_start: float, hold_duration: float = 100
     return AttitudePlan(q, starts, float(starts[-1] - t_start + hold_duration))
 
 
-def cam_boresight_j2000(q_cmd, q_cam) -> np.ndarray:
-    """CAM bore-sight (CAM Z axis) in J2000, seed 000 §12.2.4.1.1: ``rotate(q_cmd, rotate(q_cam, e_z))``.
-
-    ``q_cmd`` shape (..., 4), ``q_cam`` shape (4,); result shape (..., 3), unit vectors.
-    """
-    m = to_matrix(_unit(q_cmd, "q_cmd")) @ to_matrix(_unit(q_cam, "q_cam"))
-    return m[..., :, 2]
-
-
-def boresight_declination(z) -> np.ndarray:
-    """Declination (rad) of a J2000 direction: ``sin(dec) = Z3``, ``cos(dec) = sqrt(Z1^2 + Z2^2)`` (§12.2.4.1.2)."""
-    z = np.asarray(z, dtype=float)
-    return np.arctan2(z[..., 2], np.hypot(z[..., 0], z[..., 1]))
-
-
-def predicted_coordinates(q_cmd, q_sensor, u_j2000) -> tuple[np.ndarray, np.ndarray]:
-    """Predicted CCD coordinates ``(Xp, Yp)`` of stars of J2000 direction ``u_j2000`` (§12.2.4.1.4).
-
-    ``d = to_matrix(q_sensor).T @ to_matrix(q_cmd).T @ u`` (the seed's
-    ``Q_X/SC (x) conj(Q_cmd) (x) [0 u] (x) Q_cmd (x) conj(Q_X/SC)`` with its ``Q_X/SC = qconj(q_sensor)``),
-    ``Xp = d_x / d_z``, ``Yp = d_y / d_z``.
-
-    Parameters
-    ----------
-    q_cmd : array_like, shape (N, 4) or (4,)
-    q_sensor : array_like, shape (4,)
-    u_j2000 : array_like, shape (N, k, 3) (or (k, 3) with one attitude)
-
-    Raises
-    ------
-    AlgorithmInputError
-        A star at or behind the sensor's focal plane (``d_z <= 0``): not in its field.
-    """
-    m = to_matrix(_unit(q_cmd, "q_cmd")) @ to_matrix(_unit(q_sensor, "q_sensor"))
-    u = np.asarray(u_j2000, dtype=float)
-    d = np.einsum("...ji,...kj->...ki", m, u)  # M^T u for every star
-    dz = d[..., 2]
-    if np.any(dz <= 1e-3):
-        where = tuple(int(i) for i in np.argwhere(dz <= 1e-3)[0])
-        raise AlgorithmInputError(f"star {where}: direction {d[where].round(4).tolist()} in the sensor frame "
-                                  "is not in front of the sensor (d_z <= 0.001): not a star of its field")
-    return d[..., 0] / dz, d[..., 1] / dz
-
-
-def select_cam_stars(boresight, catalogue: StarCatalogue, fov_deg: float = CAM_FOV_DEG,
-                     n_stars: int = CAM_MAX_STARS, form: str = "direction_cosines",
-                     mag_max: float = 11.0) -> np.ndarray:
-    """Catalogue rows of the stars the CAM tracks for one bore-sight (seed 000 §12.2.4.1.3).
-
-    Declination pre-selection (:func:`star_catalogue.declination_band`, ``form`` "ra_dec" or
-    "direction_cosines"), FOV test ``Z . u > cos(FOV/2)``, then, if more than ``n_stars``, the
-    ``n_stars`` farthest from the bore-sight (smallest ``Z . u``) among the stars in the FOV.
-    Returns the rows, farthest first, shape (k,), k <= n_stars.
-    """
-    z = np.asarray(boresight, dtype=float)
-    half = np.radians(fov_deg) / 2.0
-    band = declination_band(catalogue, float(boresight_declination(z)), half, form)
-    if form == "ra_dec":
-        # the seed's "more computations": direction cosines from alpha and delta for the band only
-        ra, dec = catalogue.ra[band], catalogue.dec[band]
-        u = np.stack([np.cos(dec) * np.cos(ra), np.cos(dec) * np.sin(ra), np.sin(dec)], axis=1)
-    else:
-        u = catalogue.u[band]
-    cos_angle = u @ z
-    inside = np.flatnonzero((cos_angle > np.cos(half)) & (catalogue.mag[band] <= mag_max))
-    order = inside[np.argsort(cos_angle[inside], kind="stable")][:n_stars]
-    return band.start + order
-
-
-@dataclass(frozen=True)
-class CamStarWindows:
-    """The CAM star windows of every inertial attitude: what is uplinked (MTL) and reused on ground.
-
-    Attitudes with fewer than ``CAM_MAX_STARS`` stars have their last slots padded (``valid`` False,
-    zeros elsewhere).
-    """
-
-    boresight: np.ndarray
-    """CAM bore-sight in J2000 per attitude, shape (N, 3)"""
-    declination: np.ndarray
-    """Bore-sight declination (rad), shape (N,)"""
-    star_ids: np.ndarray
-    """Catalogue identifiers (HIP), 0 for an empty slot, shape (N, 5)"""
-    u: np.ndarray
-    """Star directions in J2000, shape (N, 5, 3)"""
-    mag: np.ndarray
-    """Star magnitudes commanded to the CAM, shape (N, 5)"""
-    x: np.ndarray
-    """Predicted CCD coordinate Xp (tangent of the angle on the CAM X axis), shape (N, 5)"""
-    y: np.ndarray
-    """Predicted CCD coordinate Yp, shape (N, 5)"""
-    valid: np.ndarray
-    """Slot holds a star, shape (N, 5)"""
-    n_stars: np.ndarray
-    """Stars per attitude, shape (N,)"""
-
-
-def cam_preprocessing(q_cmd, q_cam, catalogue: StarCatalogue | None = None, fov_deg: float = CAM_FOV_DEG,
-                      n_stars: int = CAM_MAX_STARS, min_stars: int = MIN_STARS,
-                      form: str = "direction_cosines", sensor: str = "CAM", mag_max: float = 11.0) -> CamStarWindows:
-    """CAM data pre-processing for every inertial attitude (seed 000 §12.2.4.1).
-
-    Parameters
-    ----------
-    q_cmd : array_like, shape (N, 4)
-        Commanded S/C attitudes wrt J2000 (``ref_cmd_qua``), scalar first.
-    q_cam : array_like, shape (4,)
-        ``cam_to_sat_qua`` of the CAM (CAM frame wrt S/C frame).
-    catalogue : StarCatalogue, optional
-        Default: Hipparcos 2 to magnitude 11 at J2000 (:func:`star_catalogue.hipparcos`).
-    fov_deg : float
-        Field used for the selection (deg), 4.9 by default.
-    min_stars : int
-        An attitude with fewer stars in the field is an error naming it.
-
-    Returns
-    -------
-    CamStarWindows
-    """
-    q = _attitudes(q_cmd)
-    qc = _unit(q_cam, "q_cam")
-    if catalogue is None:
-        from fcp.algorithms.star_catalogue import hipparcos
-        catalogue = hipparcos()
-    if not (0.0 < fov_deg < 90.0):
-        raise AlgorithmInputError(f"fov_deg: expected a field between 0 and 90 deg, got {fov_deg!r}")
-    z = cam_boresight_j2000(q, qc)
-    n = q.shape[0]
-    ids = np.zeros((n, n_stars), dtype=int)
-    u = np.zeros((n, n_stars, 3))
-    mag = np.zeros((n, n_stars))
-    valid = np.zeros((n, n_stars), dtype=bool)
-    for i in range(n):
-        rows = select_cam_stars(z[i], catalogue, fov_deg, n_stars, form, mag_max)
-        if rows.size < min_stars:
-            dec, ra = np.degrees(boresight_declination(z[i])), np.degrees(np.arctan2(z[i, 1], z[i, 0])) % 360
-            raise AlgorithmInputError(
-                f"attitude {i + 1} of {n}: {rows.size} star(s) of magnitude <= {mag_max:g} in the {fov_deg:g} deg {sensor} field "
-                f"(bore-sight RA {ra:.2f} deg, Dec {dec:.2f} deg), at least {min_stars} needed: move this "
-                f"attitude to a denser star field (or raise the catalogue magnitude limit)")
-        k = rows.size
-        ids[i, :k], u[i, :k], mag[i, :k], valid[i, :k] = catalogue.ids[rows], catalogue.u[rows], catalogue.mag[rows], True
-    # padded slots get the bore-sight itself so that the prediction stays defined (then zeroed)
-    u_pred = np.where(valid[..., None], u, z[:, None, :])
-    xp, yp = predicted_coordinates(q, qc, u_pred)
-    return CamStarWindows(z, boresight_declination(z), ids, u, mag, np.where(valid, xp, 0.0),
-                          np.where(valid, yp, 0.0), valid, valid.sum(axis=1))
-
-
-def innovations(xm, ym, xp, yp) -> np.ndarray:
-    """Innovations ``[Xm - R Xp, Ym - R Yp]``, ``R = sqrt((1 + Xm^2 + Ym^2) / (1 + Xp^2 + Yp^2))`` (§12.2.4.2).
-
-    Broadcasts; result shape (..., 2).
-    """
-    xm, ym, xp, yp = (np.asarray(a, dtype=float) for a in (xm, ym, xp, yp))
-    r = np.sqrt((1.0 + xm ** 2 + ym ** 2) / (1.0 + xp ** 2 + yp ** 2))
-    return np.stack([xm - r * xp, ym - r * yp], axis=-1)
-
-
-def mean_innovations(xm, ym, xp, yp) -> np.ndarray:
-    """Mean innovations over the samples of one hold (§12.2.4.2.1): 10 CAM or 100 STR samples.
-
-    ``xm, ym`` shape (n_samples, ...); ``xp, yp`` shape (...) (constant over an inertial hold).
-    Result shape (..., 2).
-    """
-    xm = np.asarray(xm, dtype=float)
-    if xm.ndim < 1 or xm.shape[0] < 1:
-        raise AlgorithmInputError(f"xm: expected the samples along the first axis, got shape {xm.shape}")
-    return innovations(xm, ym, xp, yp).mean(axis=0)
-
-
-def observation_matrix(q_sensor, xp, yp) -> np.ndarray:
-    """Observation matrix of each star, ``H = [v^T - Yp w^T; -u^T + Xp w^T]``, shape (..., 2, 3).
-
-    Corrected from seed 000 §12.2.4.2, which prints ``+Yp w^T`` and ``-Xp w^T`` (see the module
-    docstring): ``dZ = H (dtheta + delta)`` to first order in the rotation, exactly in Xp, Yp.
-    ``u, v, w`` in S/C axes (:func:`sensor_axes`).
-    """
-    u, v, w = sensor_axes(q_sensor)
-    xp = np.asarray(xp, dtype=float)[..., None]
-    yp = np.asarray(yp, dtype=float)[..., None]
-    return np.stack([v - yp * w, -u + xp * w], axis=-2)
-
-
-def _seed_observation_matrix(q_sensor, xp, yp) -> np.ndarray:
-    """The seed's printed H (for the test that shows its slip): ``[v^T + Yp w^T; -u^T - Xp w^T]``."""
-    u, v, w = sensor_axes(q_sensor)
-    xp = np.asarray(xp, dtype=float)[..., None]
-    yp = np.asarray(yp, dtype=float)[..., None]
-    return np.stack([v + yp * w, -u - xp * w], axis=-2)
-
-
-def select_str_stars(xp, yp, valid=None, n_stars: int = CAM_MAX_STARS) -> np.ndarray:
-    """Indices of the ``n_stars`` STR stars maximising ``Xp^2 + Yp^2`` per attitude (§12.2.4.2.1).
-
-    ``xp, yp`` shape (N, 9); ``valid`` (N, 9) marks the tracked stars.  Result shape (N, n_stars),
-    farthest first; an attitude with fewer valid stars repeats no star: its last indices point at
-    invalid slots (check ``valid`` through them).
-    """
-    r2 = np.asarray(xp, dtype=float) ** 2 + np.asarray(yp, dtype=float) ** 2
-    if valid is not None:
-        r2 = np.where(np.asarray(valid, dtype=bool), r2, -1.0)
-    return np.argsort(-r2, axis=-1, kind="stable")[..., :n_stars]
-
-
-@dataclass(frozen=True)
-class SensorObservations:
-    """Mean innovations and observation matrices of one sensor over the attitudes (§12.2.4.2.1)."""
-
-    z: np.ndarray
-    """Mean innovation per attitude and star, shape (N, 5, 2)"""
-    h: np.ndarray
-    """Observation matrix per attitude and star, shape (N, 5, 2, 3)"""
-    valid: np.ndarray
-    """Star slot used, shape (N, 5)"""
-    xp: np.ndarray
-    """Predicted Xp of the kept stars, shape (N, 5)"""
-    yp: np.ndarray
-    """Predicted Yp of the kept stars, shape (N, 5)"""
-
-
-def sensor_observations(q_cmd, q_sensor, u_j2000, xm, ym, valid=None, n_stars: int = CAM_MAX_STARS,
-                        sensor: str = "sensor", min_stars: int = MIN_STARS) -> SensorObservations:
-    """Per attitude: predicted coordinates, the ``n_stars`` farthest stars, mean innovations, H.
-
-    Parameters
-    ----------
-    q_cmd : array_like, shape (N, 4)
-    q_sensor : array_like, shape (4,)
-    u_j2000 : array_like, shape (N, k, 3)
-        Star directions in J2000: from the STR packet (k up to 9) or the CAM windows (k = 5).
-    xm, ym : array_like, shape (N, n_samples, k)
-        Measured CCD coordinates (100 STR samples at 1 Hz, 10 CAM samples at 0.1 Hz per hold).
-    valid : array_like of bool, shape (N, k), optional
-        Tracked slots; default: the slots whose direction is a unit vector (an empty STR slot is 0).
-    sensor : str
-        Name used in messages ("STR A", "CAM B").
-    """
-    q = _attitudes(q_cmd)
-    qs = _unit(q_sensor, f"{sensor} quaternion")
-    u = np.asarray(u_j2000, dtype=float)
-    xm = np.asarray(xm, dtype=float)
-    ym = np.asarray(ym, dtype=float)
-    n = q.shape[0]
-    if u.ndim != 3 or u.shape[0] != n or u.shape[2] != 3:
-        raise AlgorithmInputError(f"{sensor} star directions: expected shape ({n}, k, 3) for {n} attitudes, got {u.shape}")
-    k = u.shape[1]
-    if xm.shape != ym.shape or xm.ndim != 3 or xm.shape[0] != n or xm.shape[2] != k:
-        raise AlgorithmInputError(f"{sensor} measured coordinates: expected xm and ym of shape ({n}, n_samples, {k}), "
-                                  f"got {xm.shape} and {ym.shape}")
-    for name, a in (("star directions", u), ("xm", xm), ("ym", ym)):
-        if not np.all(np.isfinite(a)):
-            raise AlgorithmInputError(f"{sensor} {name}: found NaN or infinity (check the TM)")
-    norm = np.linalg.norm(u, axis=-1)
-    valid = (np.abs(norm - 1.0) < 1e-3) if valid is None else np.asarray(valid, dtype=bool)
-    counts = valid.sum(axis=1)
-    if np.any(counts < min_stars):
-        i = int(np.flatnonzero(counts < min_stars)[0])
-        raise AlgorithmInputError(f"attitude {i + 1} of {n}: {sensor} tracked {int(counts[i])} star(s), at least "
-                                  f"{min_stars} needed: repeat this attitude or drop it from the evaluation")
-    u_pred = np.where(valid[..., None], u, cam_boresight_j2000(q, qs)[:, None, :])
-    xp, yp = predicted_coordinates(q, qs, u_pred)
-    keep = select_str_stars(xp, yp, valid, n_stars)
-    take = lambda a: np.take_along_axis(a, keep, axis=-1)  # noqa: E731
-    xp_k, yp_k, valid_k = take(xp), take(yp), take(valid)
-    idx = np.broadcast_to(keep[:, None, :], (n, xm.shape[1], keep.shape[1]))
-    xm_k, ym_k = np.take_along_axis(xm, idx, axis=-1), np.take_along_axis(ym, idx, axis=-1)
-    z = innovations(xm_k, ym_k, xp_k[:, None, :], yp_k[:, None, :]).mean(axis=1)
-    h = observation_matrix(qs, xp_k, yp_k)
-    z = np.where(valid_k[..., None], z, 0.0)
-    return SensorObservations(z, h, valid_k, np.where(valid_k, xp_k, 0.0), np.where(valid_k, yp_k, 0.0))
-
-
-def linear_dependence(h_a, h_b) -> tuple[np.ndarray, np.ndarray]:
-    """Coefficients ``(a_a, a_b)``, each shape (2,), with ``a_a @ h_a + a_b @ h_b = 0`` (seed 000 §12.4).
-
-    For the rows ``L1, L2`` of ``h_a`` and ``L3, L4`` of ``h_b`` (each 1 x 3):
-    ``a_a = [+det(L2 L3 L4), -det(L1 L3 L4)]``, ``a_b = [+det(L1 L2 L4), -det(L1 L2 L3)]`` (the
-    cofactor expansion of a 4 x 4 determinant with a repeated row, hence zero).  When the four
-    determinants vanish (``h_b = T h_a``, e.g. two CAMs with identical nominal orientations), the
-    seed's coefficients are returned: ``a_b = [-1, -1]``, ``a_a = [1, 1] T`` (``[1, 1]`` for
-    ``h_b = h_a``, §12.2.4.2.2).
-
-    Parameters
-    ----------
-    h_a, h_b : array_like, shape (2, 3)
-
-    Raises
-    ------
-    AlgorithmInputError
-        Wrong shapes, NaN, or observation matrices of rank < 2 (no star direction behind them).
-    """
-    a = np.asarray(h_a, dtype=float)
-    b = np.asarray(h_b, dtype=float)
-    for name, m in (("h_a", a), ("h_b", b)):
-        if m.shape != (2, 3):
-            raise AlgorithmInputError(f"{name}: expected a 2 x 3 observation matrix, got shape {m.shape}")
-        if not np.all(np.isfinite(m)):
-            raise AlgorithmInputError(f"{name}: found NaN or infinity in the observation matrix")
-        s = np.linalg.svd(m, compute_uv=False)
-        if s[1] <= 1e-9 * max(s[0], 1e-300):
-            raise AlgorithmInputError(f"{name}: singular observation matrix (rank {int(s[0] > 1e-300)}, singular values "
-                                      f"{s.round(12).tolist()}): its two rows must be independent, as "
-                                      "[v - Yp w; -u + Xp w] always are; check the sensor quaternion and the star")
-    rows = np.vstack([a, b])
-    dets = np.array([(-1) ** i * np.linalg.det(np.delete(rows, i, axis=0).T) for i in range(4)])
-    scale = np.prod(np.sort(np.linalg.norm(rows, axis=1))[-3:])
-    if np.max(np.abs(dets)) > _RANK_TOL * scale:
-        return dets[:2], dets[2:]
-    # rank 2: h_b = T h_a, null space {(-a_b T, a_b)}; the seed's choice a_b = [-1, -1]
-    t = b @ np.linalg.pinv(a)
-    return np.array([1.0, 1.0]) @ t, np.array([-1.0, -1.0])
-
-
-def _pair_rows(z_a, h_a, z_b, h_b) -> tuple[np.ndarray, np.ndarray]:
-    """The scalar observation(s) of one star pair: 1 row, or 2 when [h_a; h_b] has rank 2."""
-    rows = np.vstack([h_a, h_b])
-    dets = np.array([(-1) ** i * np.linalg.det(np.delete(rows, i, axis=0).T) for i in range(4)])
-    scale = np.prod(np.sort(np.linalg.norm(rows, axis=1))[-3:])
-    if np.max(np.abs(dets)) > _RANK_TOL * scale:
-        a_a, a_b = dets[:2], dets[2:]
-        return np.array([a_a @ z_a + a_b @ z_b]), (a_a @ h_a)[None, :]
-    # h_b = T h_a (two CAMs of identical nominal orientation: T = I): the whole 2-D null space,
-    # a_a = -T, a_b = I row by row: z_b - T z_a = -h_b (delta_a - delta_b), two rows
-    t = h_b @ np.linalg.pinv(h_a)
-    return z_b - t @ z_a, -h_b
-
-
-@dataclass(frozen=True)
-class MisalignmentEstimate:
-    """Least-squares estimate of the relative misalignment of a sensor pair (§12.2.4.2.2)."""
-
-    delta: np.ndarray
-    """Delta delta = delta_a - delta_b (rad, S/C axes), shape (3,)"""
-    sigma: np.ndarray
-    """Formal 1-sigma of each component from the residual scatter (rad), shape (3,)"""
-    residuals: np.ndarray
-    """Z - H Delta delta per row, shape (M,)"""
-    condition: float
-    """Condition number of the stacked H"""
-    n_rows: int
-    """Rows of the stacked least squares (500 for 100 attitudes x 5 pairs)"""
-    convergence: np.ndarray
-    """Estimate with the first n attitudes, for n in ``convergence_attitudes`` (rad), shape (K, 3)"""
-    convergence_attitudes: np.ndarray
-    """Number of attitudes of each convergence row, shape (K,)"""
-
-
-def estimate_misalignment(obs_a: SensorObservations, obs_b: SensorObservations, pair: str = "a/b",
-                          max_condition: float = 1e6, method: str = "pairs") -> MisalignmentEstimate:
-    """Stacked least squares ``Delta delta = (H^T H)^-1 H^T Z`` over every attitude.
-
-    ``method="pairs"`` (seed 000 §12.2.4.2.2): star pairs are formed in order (k-th kept star of
-    ``a`` with the k-th of ``b``, the grouping having no influence); per pair ``Z_i = a_a . dZ_a +
-    a_b . dZ_b`` and ``H_i = a_a . H_a`` with :func:`linear_dependence` (two rows when the pair is
-    rank 2): one scalar per pair, 500 rows for 100 attitudes x 5 pairs.
-
-    ``method="attitude"`` (fcp): the attitude deviation, common to the ten stars of an attitude,
-    is eliminated once per attitude instead of once per pair: ``[dZ_a; dZ_b] = G theta' +
-    [H_a; 0] Delta delta`` with ``G = [H_a; H_b]`` and ``theta' = dtheta + delta_b``, projected on
-    the orthonormal complement of ``G`` (17 rows per attitude of 5 + 5 stars).  The seed's pair
-    combinations are particular vectors of that complement, so this uses all the information they
-    use and more: the roll about the CAM bore-sight, which only the CAM's off-axis stars see, gets
-    about half the seed's formal sigma (tests/algorithms/test_star_calibration.py).
-
-    Raises
-    ------
-    AlgorithmInputError
-        Different numbers of attitudes, or a stacked matrix whose condition number exceeds
-        ``max_condition`` (the message names the least observed S/C direction).
-    """
-    if obs_a.z.shape[0] != obs_b.z.shape[0]:
-        raise AlgorithmInputError(f"{pair}: the two sensors have {obs_a.z.shape[0]} and {obs_b.z.shape[0]} attitudes; "
-                                  "give both the same inertial attitudes")
-    if method not in ("pairs", "attitude"):
-        raise AlgorithmInputError(f"method: expected 'pairs' (seed 000 §12.2.4.2.2) or 'attitude', got {method!r}")
-    n = obs_a.z.shape[0]
-    zs, hs, owner = [], [], []
-    for i in range(n):
-        if method == "attitude":
-            va, vb = obs_a.valid[i], obs_b.valid[i]
-            h_a, h_b = obs_a.h[i][va].reshape(-1, 3), obs_b.h[i][vb].reshape(-1, 3)
-            g = np.vstack([h_a, h_b])
-            basis, r = np.linalg.qr(g, mode="complete")
-            if abs(r[2, 2]) <= 1e-9 * abs(r[0, 0]):
-                raise AlgorithmInputError(f"{pair}: attitude {i + 1} of {n}: the observation matrices of its stars have "
-                                          "rank < 3 (all stars on one line through the bore-sight?): drop this attitude")
-            complement = basis[:, 3:]
-            z = complement.T @ np.concatenate([obs_a.z[i][va].reshape(-1), obs_b.z[i][vb].reshape(-1)])
-            zs.append(z)
-            hs.append(complement.T @ np.vstack([h_a, np.zeros_like(h_b)]))
-            owner.extend([i] * z.size)
-            continue
-        for k in range(min(obs_a.z.shape[1], obs_b.z.shape[1])):
-            if not (obs_a.valid[i, k] and obs_b.valid[i, k]):
-                continue
-            z, h = _pair_rows(obs_a.z[i, k], obs_a.h[i, k], obs_b.z[i, k], obs_b.h[i, k])
-            zs.append(z)
-            hs.append(h)
-            owner.extend([i] * z.size)
-    if not zs:
-        raise AlgorithmInputError(f"{pair}: no star pair at any attitude")
-    z = np.concatenate(zs)
-    h = np.vstack(hs)
-    owner = np.array(owner)
-    if h.shape[0] < 3:
-        raise AlgorithmInputError(f"{pair}: {h.shape[0]} observation row(s) for 3 unknowns: use more attitudes")
-    _, s, vt = np.linalg.svd(h, full_matrices=False)
-    condition = float(s[0] / s[-1]) if s[-1] > 0 else np.inf
-    if not condition <= max_condition:
-        weak = vt[-1] * np.sign(vt[-1][np.argmax(np.abs(vt[-1]))])
-        raise AlgorithmInputError(
-            f"{pair}: the stacked observation matrix ({h.shape[0]} rows) is singular (condition number "
-            f"{condition:.3g} > {max_condition:g}); the rotation about S/C direction "
-            f"{(np.round(weak, 3) + 0.0).tolist()} is not observed: use more attitudes spread over the sky")
-    delta, *_ = np.linalg.lstsq(h, z, rcond=None)
-    residuals = z - h @ delta
-    dof = max(h.shape[0] - 3, 1)
-    cov = np.linalg.inv(h.T @ h) * float(residuals @ residuals) / dof
-    # convergence: cumulative normal equations after each attitude
-    hth = np.zeros((n, 3, 3))
-    htz = np.zeros((n, 3))
-    np.add.at(hth, owner, np.einsum("ri,rj->rij", h, h))
-    np.add.at(htz, owner, h * z[:, None])
-    hth, htz = np.cumsum(hth, axis=0), np.cumsum(htz, axis=0)
-    ok = [i for i in range(n) if np.linalg.cond(hth[i]) <= max_condition ** 2]
-    conv = np.array([np.linalg.solve(hth[i], htz[i]) for i in ok]).reshape(-1, 3)
-    return MisalignmentEstimate(delta, np.sqrt(np.diag(cov)), residuals, condition, int(h.shape[0]), conv,
-                                np.array(ok, dtype=int) + 1)
-
-
+@declare(
+    summary="Q_new = Q_old . [sqrt(1 - |dd|^2/4), dd/2] in fcp's convention",
+    reference="seed 000 §12.2.4.3",
+    inputs={"q_old": QUATERNION_PORT, "delta": Port("rad", (3,), "relative misalignment, S/C axes")},
+    outputs={"q_new": QUATERNION_PORT},
+)
 def correct_alignment(q_old, delta) -> np.ndarray:
     """Corrected sensor quaternion ``Q_new = Q_old . [sqrt(1 - |dd|^2 / 4), dd / 2]`` (§12.2.4.3).
 
@@ -612,6 +197,24 @@ STR_SLOTS = 9
 CAM_PACKET_FIELDS = ("x", "y")
 
 
+@declare(
+    summary="CAM pre-processing: stars of the 4.9 deg field (Hipparcos 2), the five farthest, predicted CCD coordinates",
+    reference="seed 000 §12.2.4.1",
+    inputs={"q_cmd": COMMANDED_ATTITUDES_PORT, "q_cam": Port("1", (4,), "cam_to_sat_qua of the CAM"),
+            "fov": Port("rad", (), "field used for the selection (4.9 deg)"),
+            "mag_max": Port("1", (), "faintest magnitude (11, the CAM sensitivity)"),
+            "epoch_jyear": Port("1", (), "epoch of the star positions (Julian year)"),
+            "sensor": Port("1", (), "name of the CAM in messages, e.g. 'CAM A'", kind="string")},
+    outputs={"x": Port("1", (None, 5), "predicted Xp per attitude and window"),
+             "y": Port("1", (None, 5), "predicted Yp per attitude and window"),
+             "mag": Port("1", (None, 5), "star magnitudes"),
+             "n_stars": Port("1", (None,), "stars per attitude"),
+             "star_ids": Port("1", (None, 5), "HIP numbers (0: empty window)"),
+             "u": Port("1", (None, 5, 3), "star directions, J2000"),
+             "valid": Port("1", (None, 5), "1 where the window holds a star"),
+             "declination": Port("rad", (None,), "CAM bore-sight declination")},
+    extract={"valid": lambda r: r.valid.astype(float), "n_stars": lambda r: r.n_stars.astype(float)},
+)
 def cam_star_windows(q_cmd, q_cam, fov: float = np.radians(CAM_FOV_DEG), mag_max: float = 11.0,
                      epoch_jyear: float = 2000.0, sensor: str = "CAM") -> CamStarWindows:
     """:func:`cam_preprocessing` on the Hipparcos catalogue at ``epoch_jyear``, field ``fov`` in rad."""
@@ -677,6 +280,29 @@ class PairCalibration:
     """n of each convergence row, shape (K,)"""
 
 
+@declare(
+    summary="Misalignment of a STR (or CAM B) wrt CAM A from the packet TM: innovations, H, §12.4, least squares, Q_new",
+    reference="seed 000 §12.2.4.2, §12.2.4.3, §12.4",
+    inputs={"q_cmd": COMMANDED_ATTITUDES_PORT, "hold_start": Port("s", (None,), "OBT of each hold start"),
+            "window_start": Port("s", (), "OBT of the first sample of the TM windows", kind="time"),
+            "q_a": Port("1", (4,), "str_to_sat_qua (or cam_to_sat_qua_B) to calibrate"),
+            "packet_a": Port("1", (None, None), "sensor a packet TM: STR 9 x (ux, uy, uz, x, y) or CAM 5 x (x, y)"),
+            "rate_a": Port("Hz", (), "sensor a packet rate"),
+            "samples_a": Port("1", (), "sensor a samples per hold (100 STR, 10 CAM)"),
+            "q_b": Port("1", (4,), "cam_to_sat_qua_A (the reference)"),
+            "packet_b": Port("1", (None, 10), "CAM A packet TM: 5 x (x, y)"),
+            "rate_b": Port("Hz", (), "CAM A packet rate"),
+            "samples_b": Port("1", (), "CAM A samples per hold"),
+            "u_b": Port("1", (None, 5, 3), "CAM A star windows: directions, J2000"),
+            "valid_b": Port("1", (None, 5), "CAM A star windows: 1 where a star"),
+            "kind_a": Port("1", (), "'str' or 'cam'", kind="string"),
+            "u_a": Port("1", (None, 5, 3), "CAM B star windows (kind_a 'cam')"),
+            "valid_a": Port("1", (None, 5), "CAM B windows: 1 where a star (kind_a 'cam')"),
+            "pair": Port("1", (), "name of the pair in messages, e.g. 'STR A/CAM A'", kind="string"),
+            "method": Port("1", (), "'attitude' (default: attitude deviation eliminated per attitude) or "
+                                   "'pairs' (the seed's per star pair)", kind="string")},
+    outputs=_PAIR_OUTPUTS,
+)
 def calibrate_pair(q_cmd, hold_start, window_start: float, q_a, packet_a, rate_a: float, samples_a: int,
                    q_b, packet_b, rate_b: float, samples_b: int, u_b, valid_b, kind_a: str = "str",
                    u_a=None, valid_a=None, pair: str = "STR A/CAM A", method: str = "attitude") -> PairCalibration:
