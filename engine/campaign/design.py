@@ -18,6 +18,7 @@ process imports only what one sample needs.
 """
 from __future__ import annotations
 
+import ast
 import dataclasses
 import itertools
 import math
@@ -255,43 +256,41 @@ def load_campaign(path: str | Path) -> Campaign:
 
 def _references(tree) -> list[tuple]:
     """Dotted references (``vary.noise``, ``steps.freq.frequencies``) of a parsed expression."""
-    from jinja2 import nodes
-
     found = []
 
     def chain(node):
         parts = []
         while True:
-            if isinstance(node, nodes.Getattr):
+            if isinstance(node, ast.Attribute):
                 parts.append(node.attr)
-                node = node.node
-            elif isinstance(node, nodes.Getitem) and isinstance(node.arg, nodes.Const) and isinstance(node.arg.value, str):
-                parts.append(node.arg.value)
-                node = node.node
+                node = node.value
+            elif isinstance(node, ast.Subscript) and isinstance(node.slice, ast.Constant) and isinstance(node.slice.value, str):
+                parts.append(node.slice.value)
+                node = node.value
             else:
                 break
-        if isinstance(node, nodes.Name):
-            return (node.name, *reversed(parts))
+        if isinstance(node, ast.Name):
+            return (node.id, *reversed(parts))
         return None
 
     def visit(node):
-        if isinstance(node, (nodes.Getattr, nodes.Getitem)):
+        if isinstance(node, (ast.Attribute, ast.Subscript)):
             ref = chain(node)
             if ref is not None:
                 found.append(ref)
-                if isinstance(node, nodes.Getitem):
-                    visit(node.arg)
+                if isinstance(node, ast.Subscript):
+                    visit(node.slice)
                 # the chain's own nodes are covered; index expressions below it may hold more references
                 inner = node
-                while isinstance(inner, (nodes.Getattr, nodes.Getitem)):
-                    if isinstance(inner, nodes.Getitem):
-                        visit(inner.arg)
-                    inner = inner.node
+                while isinstance(inner, (ast.Attribute, ast.Subscript)):
+                    if isinstance(inner, ast.Subscript):
+                        visit(inner.slice)
+                    inner = inner.value
                 return
-        if isinstance(node, nodes.Name):
-            found.append((node.name,))
+        if isinstance(node, ast.Name):
+            found.append((node.id,))
             return
-        for child in node.iter_child_nodes():
+        for child in ast.iter_child_nodes(node):
             visit(child)
 
     visit(tree)

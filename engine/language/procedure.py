@@ -7,6 +7,7 @@ algorithm registry, or raises :class:`InvalidInput` with *all* the problems of t
 """
 from __future__ import annotations
 
+import ast
 import difflib
 import hashlib
 import re
@@ -563,7 +564,6 @@ class _Validator(Scope):
         know what it waits for."""
         refs = set()
         from fcp.language.expressions import parse as parse_expr
-        from jinja2 import nodes
 
         def walk(value):
             if isinstance(value, dict):
@@ -577,8 +577,8 @@ class _Validator(Scope):
                     tree = parse_expr(value)
                 except ExpressionProblem:
                     return
-                for node in tree.find_all(nodes.Getattr):
-                    if isinstance(node.node, nodes.Name) and node.node.name == "steps":
+                for node in ast.walk(tree):
+                    if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and node.value.id == "steps":
                         refs.add(node.attr)
         walk(spec)
         return refs
