@@ -12,8 +12,6 @@ keep what the syntax has and Python has not: :class:`Filter` (``x|abs``) and :cl
 from __future__ import annotations
 
 import ast
-import keyword
-import warnings
 from functools import lru_cache
 
 from fcp.language.expressions.syntax import (Grammar, Shape, SyntaxProblem, Token, check_nesting, children,
@@ -82,7 +80,8 @@ def _parse(source: str) -> ast.expr:
         except ExpressionProblem as exc:
             raise ExpressionProblem(f"invalid expression '{shortened(source)}': {exc}") from None
     try:
-        shape = Grammar(found).expression()
+        grammar = Grammar(found)
+        shape = grammar.expression()
     except SyntaxProblem as exc:
         message = str(exc).replace("end of template", "end of the expression").rstrip(".")
         raise ExpressionProblem(f"invalid expression '{source}': {message}") from None
@@ -92,44 +91,55 @@ def _parse(source: str) -> ast.expr:
     if len(found) > MAX_DEPTH and depth_exceeds(shape, MAX_DEPTH):  # a tree is never deeper than it has tokens
         raise ExpressionProblem(f"invalid expression '{shortened(source)}': more than {MAX_DEPTH} operations "
                                 "nested: split it into defines")
-    return _PythonTree(source, found, shape).build()
+    return _PythonTree(source, found, shape, grammar).build()
 
 
 class _PythonTree:
     """Python's tree of an expression the grammar accepted, checked to mean what the grammar read."""
 
-    def __init__(self, source: str, found: list[Token], shape: Shape):
+    def __init__(self, source: str, found: list[Token], shape: Shape, grammar: Grammar):
         self.source = source
         self.shape = shape
+        self.maybe_jinja_only = grammar.jinja_only
         # Python reads the tokens, one space apart: line breaks are spaces, strings are spelled as
-        # Python spells them; offsets (in UTF-8 bytes, as ast counts) find the '|' and 'is' tokens
+        # Python spells them, x.0 is x[0], and a name Python reserves (x.lambda) is a stand-in
+        # restored in the tree; offsets (in UTF-8 bytes, as ast counts) find the '|' and 'is' tokens
+        spelled: dict[int, str] = {}
+        self.restored: dict[str, str] = {}
+        if grammar.keywords:
+            prefix = "_fcp_"
+            while any(token.type == "name" and token.value.startswith(prefix) for token in found):
+                prefix = "_" + prefix
+            for i in grammar.keywords:
+                spelled[i] = f"{prefix}{i}"
+                self.restored[spelled[i]] = found[i].value
+        for i in grammar.dot_indices:
+            spelled[i - 1], spelled[i] = "", f"[{found[i].text}]"
         self.tokens: list[tuple[int, Token]] = []
         parts, offset = [], 0
-        for token in found:
-            text = repr(token.value) if token.type == "string" else token.text
+        for i, token in enumerate(found):
+            text = spelled[i] if i in spelled else repr(token.value) if token.type == "string" else token.text
             self.tokens.append((offset, token))
             parts.append(text)
             offset += len(text.encode("utf-8")) + 1
         self.text = " ".join(parts)
 
     def build(self) -> ast.expr:
-        jinja_only = _jinja_only(self.shape)
+        jinja_only = _jinja_only(self.shape) if self.maybe_jinja_only else None
         try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")  # e.g. an invalid escape: the characters are the grammar's
-                tree = ast.parse(self.text, mode="eval").body
+            tree = ast.parse(self.text, mode="eval").body
         except (SyntaxError, ValueError, MemoryError, RecursionError):
             tree = None
         if tree is None or jinja_only is not None and jinja_only[0] in ("concat", "condexpr", "test-arguments"):
             return self._not_python(jinja_only)
-        tree = self._normalised(tree)
+        if jinja_only or self.restored or any(t.type == "name" and t.value in _LITERAL_NAMES for _, t in self.tokens):
+            tree = self._normalised(tree)
         if jinja_only is None and not _same(self.shape, tree):
-            if _reserved_word(self.shape) is not None:
-                return self._not_python(None)
-            raise ExpressionProblem(f"invalid expression '{shortened(self.source)}': {_ambiguity(self.shape, tree)}")
-        for node in ast.walk(tree):
-            if not isinstance(node, NODES):  # pragma: no cover - the grammar and the comparison keep them out
-                raise ExpressionProblem(f"'{type(node).__name__}' expressions are not supported in fcp expressions")
+            raise ExpressionProblem(f"invalid expression '{shortened(self.source)}': {_ambiguity(self.shape)}")
+        if jinja_only is not None:  # not compared with the grammar's reading: every node is checked
+            for node in ast.walk(tree):
+                if not isinstance(node, NODES):
+                    raise ExpressionProblem(f"'{type(node).__name__}' expressions are not supported in fcp expressions")
         return tree
 
     def _not_python(self, jinja_only: tuple | None) -> ast.expr:
@@ -145,19 +155,13 @@ class _PythonTree:
             return Filter(ast.Constant(None), jinja_only[1])
         if kind == "test":
             return Test(ast.Constant(None), jinja_only[1])
-        reserved = _reserved_word(self.shape)
-        if reserved is not None:
-            raise ExpressionProblem(f"invalid expression '{shortened(self.source)}': '{reserved}' is a reserved word, "
-                                    "not a name")
-        dot_index = next((after.value for (_, before), (_, after) in zip(self.tokens, self.tokens[1:])
-                          if before.type == "dot" and after.type == "integer"), None)
-        if dot_index is not None:
-            raise ExpressionProblem(f"invalid expression '{shortened(self.source)}': '.{dot_index}' is not available: "
-                                    f"index with [{dot_index}]")
+        # e.g. 'a[]', which the grammar reads as an index by nothing
         raise ExpressionProblem(f"invalid expression '{shortened(self.source)}': invalid syntax")
 
     def _normalised(self, tree: ast.expr) -> ast.expr:
-        tokens_ = self.tokens
+        """``true``/``false``/``none`` as constants, the names Python reserves restored, ``|`` as
+        :class:`Filter` and ``is`` other than ``is none`` as :class:`Test`."""
+        tokens_, restored = self.tokens, self.restored
 
         def token_after(offset: int, kind: str, value=None) -> int:
             return next(i for i, (at, token) in enumerate(tokens_)
@@ -177,6 +181,12 @@ class _PythonTree:
             def visit_Name(self, node):
                 if node.id in _LITERAL_NAMES:
                     return ast.copy_location(ast.Constant(_LITERAL_NAMES[node.id]), node)
+                node.id = restored.get(node.id, node.id)
+                return node
+
+            def visit_Attribute(self, node):
+                self.generic_visit(node)
+                node.attr = restored.get(node.attr, node.attr)
                 return node
 
             def visit_BinOp(self, node):
@@ -199,16 +209,6 @@ class _PythonTree:
                 return node
 
         return Normaliser().visit(tree)
-
-
-def _reserved_word(shape: Shape) -> str | None:
-    """A Python keyword the grammar read as a name (``x.lambda``, ``is`` alone): Python cannot."""
-    for node in _walk(shape):
-        if node[0] == "name" and keyword.iskeyword(node[1]):
-            return node[1]
-        if node[0] == "getattr" and keyword.iskeyword(node[2]):
-            return node[2]
-    return None
 
 
 def _jinja_only(shape: Shape) -> tuple | None:
@@ -314,7 +314,7 @@ def _same(shape: Shape | None, node: ast.AST | None) -> bool:
     return False
 
 
-def _ambiguity(shape: Shape, tree: ast.expr) -> str:
+def _ambiguity(shape: Shape) -> str:
     """What to write instead of an expression the grammar and Python group differently."""
     kinds = {node[0] for node in _walk(shape)}
     if "pow" in kinds:

@@ -13,6 +13,7 @@ tree so that an accepted expression means one thing.
 """
 from __future__ import annotations
 
+import keyword
 import re
 from typing import Any, NamedTuple
 
@@ -45,13 +46,16 @@ _OPERATORS = {
     "|": "pipe", ",": "comma", ";": "semicolon", "@": "matmul",
 }
 _SYMBOLS = {kind: symbol for symbol, kind in _OPERATORS.items() if kind != "matmul"}
-_OPERATOR = re.compile("|".join(re.escape(op) for op in sorted(_OPERATORS, key=len, reverse=True)))
-_WHITESPACE = re.compile(r"\s+")
 _END = re.compile(r"-\}\}\s*|\}\}")  # the end of a Jinja print statement, where no bracket is open
-_FLOAT = re.compile(r"(?<!\.)(\d+_)*\d+((\.(\d+_)*\d+)?e[+\-]?(\d+_)*\d+|\.(\d+_)*\d+)", re.IGNORECASE)
-_INTEGER = re.compile(r"(0b(_?[0-1])+|0o(_?[0-7])+|0x(_?[\da-f])+|[1-9](_?\d)*|0(_?0)*)", re.IGNORECASE)
-_NAME = re.compile(r"\w+")
-_STRING = re.compile(r"('([^'\\]*(?:\\.[^'\\]*)*)'" r'|"([^"\\]*(?:\\.[^"\\]*)*)")', re.DOTALL)
+# one token at a position, the first alternative that matches (a float before an integer before a name)
+_TOKEN = re.compile(
+    r"(?P<space>\s+)"
+    r"|(?P<float>(?<!\.)(?:\d+_)*\d+(?:(?:\.(?:\d+_)*\d+)?e[+\-]?(?:\d+_)*\d+|\.(?:\d+_)*\d+))"
+    r"|(?P<integer>0b(?:_?[0-1])+|0o(?:_?[0-7])+|0x(?:_?[\da-f])+|[1-9](?:_?\d)*|0(?:_?0)*)"
+    r"|(?P<name>\w+)"
+    r"""|(?P<string>'[^'\\]*(?:\\.[^'\\]*)*'|"[^"\\]*(?:\\.[^"\\]*)*")"""
+    r"|(?P<operator>" + "|".join(re.escape(op) for op in sorted(_OPERATORS, key=len, reverse=True)) + ")",
+    re.IGNORECASE | re.DOTALL)
 _NEWLINE = re.compile(r"(\r\n|\r|\n)")
 _CLOSING = {"(": ")", "[": "]", "{": "}"}
 
@@ -65,38 +69,37 @@ def tokens(source: str) -> list[Token]:
         del lines[-1]
     source = "\n".join(lines)
     found: list[Token] = []
-    pos, open_brackets = 0, []
-    while pos < len(source):
-        if not open_brackets and (m := _END.match(source, pos)):
+    pos, end, open_brackets = 0, len(source), []
+    match = _TOKEN.match
+    while pos < end:
+        if not open_brackets and source[pos] in "-}" and (m := _END.match(source, pos)):
             found.append(Token("end", m.group(), m.group()))
             break  # what follows is not an expression: the grammar stops here
-        if m := _WHITESPACE.match(source, pos):
-            pos = m.end()
-            continue
+        m = match(source, pos)
         try:
-            if m := _FLOAT.match(source, pos):
-                found.append(Token("float", float(m.group().replace("_", "")), m.group()))
-            elif m := _INTEGER.match(source, pos):
-                found.append(Token("integer", int(m.group().replace("_", ""), 0), m.group()))
-            elif m := _NAME.match(source, pos):
-                if not m.group().isidentifier():
-                    raise SyntaxProblem("Invalid character in identifier")
-                found.append(Token("name", m.group(), m.group()))
-            elif m := _STRING.match(source, pos):
-                found.append(Token("string", _unescape(m.group()[1:-1]), m.group()))
-            elif m := _OPERATOR.match(source, pos):
-                symbol = m.group()
-                if symbol in _CLOSING:
-                    open_brackets.append(_CLOSING[symbol])
-                elif symbol in ")]}":
-                    if not open_brackets:
-                        raise SyntaxProblem(f"unexpected '{symbol}'")
-                    expected = open_brackets.pop()
-                    if expected != symbol:
-                        raise SyntaxProblem(f"unexpected '{symbol}', expected '{expected}'")
-                found.append(Token(_OPERATORS[symbol], symbol, symbol))
-            else:
+            if m is None:
                 raise SyntaxProblem(f"unexpected char {source[pos]!r} at {pos}")
+            kind, text = m.lastgroup, m.group()
+            if kind == "name":
+                if not text.isidentifier():
+                    raise SyntaxProblem("Invalid character in identifier")
+                found.append(Token("name", text, text))
+            elif kind == "operator":
+                if text in _CLOSING:
+                    open_brackets.append(_CLOSING[text])
+                elif text in ")]}":
+                    if not open_brackets:
+                        raise SyntaxProblem(f"unexpected '{text}'")
+                    expected = open_brackets.pop()
+                    if expected != text:
+                        raise SyntaxProblem(f"unexpected '{text}', expected '{expected}'")
+                found.append(Token(_OPERATORS[text], text, text))
+            elif kind == "integer":
+                found.append(Token("integer", int(text.replace("_", ""), 0), text))
+            elif kind == "float":
+                found.append(Token("float", float(text.replace("_", "")), text))
+            elif kind == "string":
+                found.append(Token("string", _unescape(text[1:-1]), text))
         except SyntaxProblem as exc:
             found.append(Token("error", str(exc), ""))
             break
@@ -169,6 +172,9 @@ class Grammar:
 
     def __init__(self, found: list[Token]):
         self.tokens = found
+        self.jinja_only = False  # read a filter, a test, '~' or 'a if b' (which Python reads otherwise)
+        self.keywords: list[int] = []  # tokens read as names that Python reserves (x.lambda, x.in)
+        self.dot_indices: list[int] = []  # tokens 'N' of x.N, which Python writes x[N]
         self.i = -1
         self.current = Token("initial", "", "")
         self.advance()
@@ -221,6 +227,7 @@ class Grammar:
         while self.skip_if("name", "if"):
             expr2 = self.or_()
             expr3 = self.condexpr() if self.skip_if("name", "else") else None
+            self.jinja_only |= expr3 is None
             expr1 = ("condexpr", expr2, expr1, expr3)
         return expr1
 
@@ -267,7 +274,10 @@ class Grammar:
         items = [self.math2()]
         while self.skip_if("tilde"):
             items.append(self.math2())
-        return items[0] if len(items) == 1 else ("concat", tuple(items))
+        if len(items) == 1:
+            return items[0]
+        self.jinja_only = True
+        return ("concat", tuple(items))
 
     def math2(self) -> Shape:
         left = self.pow()
@@ -297,6 +307,8 @@ class Grammar:
             self.advance()
             if token.value in _LITERALS:
                 return ("const", _LITERALS[token.value])
+            if keyword.iskeyword(token.value):
+                self.keywords.append(self.i - 1)
             return ("name", token.value)
         if token.type == "string":
             parts = [self.advance().value]
@@ -382,9 +394,12 @@ class Grammar:
         if token.type == "dot":
             attribute = self.advance()
             if attribute.type == "name":
+                if keyword.iskeyword(attribute.value):
+                    self.keywords.append(self.i - 1)
                 return ("getattr", node, attribute.value)
             if attribute.type != "integer":
                 raise SyntaxProblem("expected name or number")
+            self.dot_indices.append(self.i - 1)
             return ("getitem", node, ("const", attribute.value))
         args = []
         while not self.at("rbracket"):
@@ -445,6 +460,7 @@ class Grammar:
         return tuple(args), tuple(kwargs), dyn_args, dyn_kwargs
 
     def filter(self, node: Shape) -> Shape:
+        self.jinja_only = True
         while self.skip_if("pipe"):
             name = self.dotted_name()
             arguments = self.call_arguments() if self.at("lparen") else ((), (), None, None)
@@ -452,6 +468,7 @@ class Grammar:
         return node
 
     def test(self, node: Shape) -> Shape:
+        self.jinja_only = True  # 'is none' too: told apart from the others by the parser
         self.advance()
         negated = self.skip_if("name", "not")
         name = self.dotted_name()
