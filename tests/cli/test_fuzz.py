@@ -577,7 +577,7 @@ def test_fcp_run_on_targeted_tm_defects(tmp_path, pass_tm, kind, expected_exit):
 # -- resource bounds: hostile sizes give a message, never minutes, gigabytes or a RecursionError -----------------
 # Integers, exponents, nesting and aliases of attacker-chosen size.  Each example either types and
 # evaluates to a value no larger than its source, or is refused with a message: the bounds of
-# engine/language/expressions.py, engine/language/units.py and engine/language/yaml_source.py make every one finish.
+# engine/language/expressions/, engine/language/units.py and engine/language/yaml_source.py make every one finish.
 from fcp.language.expressions import EvaluationError, ExpressionProblem, Scope, analyse  # noqa: E402
 from fcp.language.yaml_source import parse_yaml  # noqa: E402
 

@@ -1,4 +1,4 @@
-"""The expression sandbox (engine/language/expressions.py): native values at run time, nothing of Python
+"""The expression sandbox (engine/language/expressions/): native values at run time, nothing of Python
 reachable, and the static rules of units and shapes ``fcp validate`` relies on."""
 from __future__ import annotations
 
