@@ -83,8 +83,7 @@ def _parse(source: str) -> ast.expr:
         grammar = Grammar(found)
         shape = grammar.expression()
     except SyntaxProblem as exc:
-        message = str(exc).replace("end of template", "end of the expression").rstrip(".")
-        raise ExpressionProblem(f"invalid expression '{source}': {message}") from None
+        raise ExpressionProblem(f"invalid expression '{source}': {exc}") from None
     except RecursionError:  # a safety net: check_nesting keeps the grammar well within the limit
         raise ExpressionProblem(f"invalid expression '{shortened(source)}': nested too deeply "
                                 f"(limit {MAX_NESTING} levels): split it into defines") from None

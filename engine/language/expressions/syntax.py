@@ -47,11 +47,12 @@ _OPERATORS = {
 }
 _SYMBOLS = {kind: symbol for symbol, kind in _OPERATORS.items() if kind != "matmul"}
 _END = re.compile(r"-\}\}\s*|\}\}")  # the end of a Jinja print statement, where no bracket is open
-# one token at a position, the first alternative that matches (a float before an integer before a name)
+# one token at a position, the first alternative that matches (a float before an integer before a name);
+# digits are ASCII digits (Python's int() and float() would read others too)
 _TOKEN = re.compile(
     r"(?P<space>\s+)"
-    r"|(?P<float>(?<!\.)(?:\d+_)*\d+(?:(?:\.(?:\d+_)*\d+)?e[+\-]?(?:\d+_)*\d+|\.(?:\d+_)*\d+))"
-    r"|(?P<integer>0b(?:_?[0-1])+|0o(?:_?[0-7])+|0x(?:_?[\da-f])+|[1-9](?:_?\d)*|0(?:_?0)*)"
+    r"|(?P<float>(?<!\.)(?:[0-9]+_)*[0-9]+(?:(?:\.(?:[0-9]+_)*[0-9]+)?e[+\-]?(?:[0-9]+_)*[0-9]+|\.(?:[0-9]+_)*[0-9]+))"
+    r"|(?P<integer>0b(?:_?[0-1])+|0o(?:_?[0-7])+|0x(?:_?[0-9a-f])+|[1-9](?:_?[0-9])*|0(?:_?0)*)"
     r"|(?P<name>\w+)"
     r"""|(?P<string>'[^'\\]*(?:\\.[^'\\]*)*'|"[^"\\]*(?:\\.[^"\\]*)*")"""
     r"|(?P<operator>" + "|".join(re.escape(op) for op in sorted(_OPERATORS, key=len, reverse=True)) + ")",
@@ -119,7 +120,7 @@ def describe(token: Token) -> str:
     """A token as the messages name it: a name itself, an operator by its symbol."""
     if token.type == "name":
         return token.value
-    return _SYMBOLS.get(token.type) or {"end": "end of print statement", "eof": "end of template"}.get(token.type, token.type)
+    return _SYMBOLS.get(token.type) or {"end": "end of print statement", "eof": "end of the expression"}.get(token.type, token.type)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -164,22 +165,16 @@ _MATH2 = {"mul": "mul", "div": "div", "floordiv": "floordiv", "mod": "mod", "mat
 _LITERALS = {"true": True, "True": True, "false": False, "False": False, "none": None, "None": None}
 
 
-class Grammar:
-    """Reads tokens by the grammar of fcp expressions, by recursive descent: one method per level
-    of precedence, from ``a if b else c`` (lowest) down to literals, names, calls, indices and the
-    postfix ``| filter`` and ``is test``.  It builds no tree -- only the :data:`Shape` of what it
-    read -- and raises :class:`SyntaxProblem` at the first mistake."""
+class TokenStream:
+    """The tokens as the grammar reads them: the current one, one more looked at ahead, and the
+    messages of a token that is not the one expected."""
 
     def __init__(self, found: list[Token]):
         self.tokens = found
-        self.jinja_only = False  # read a filter, a test, '~' or 'a if b' (which Python reads otherwise)
-        self.keywords: list[int] = []  # tokens read as names that Python reserves (x.lambda, x.in)
-        self.dot_indices: list[int] = []  # tokens 'N' of x.N, which Python writes x[N]
         self.i = -1
         self.current = Token("initial", "", "")
         self.advance()
 
-    # -- the token stream ---------------------------------------------------------------------------
     def advance(self) -> Token:
         passed = self.current
         self.i += 1
@@ -207,12 +202,25 @@ class Grammar:
         if not self.at(kind):
             expected = _SYMBOLS.get(kind, kind)
             if self.current.type == "eof":
-                raise SyntaxProblem(f"unexpected end of template, expected {expected!r}.")
+                raise SyntaxProblem(f"unexpected end of the expression, expected {expected!r}")
             raise SyntaxProblem(f"expected token {expected!r}, got {describe(self.current)!r}")
         return self.advance()
 
     def fail_here(self) -> None:
         raise SyntaxProblem(f"unexpected {describe(self.current)!r}")
+
+
+class Grammar(TokenStream):
+    """Reads tokens by the grammar of fcp expressions, by recursive descent: one method per level
+    of precedence, from ``a if b else c`` (lowest) down to literals, names, calls, indices and the
+    postfix ``| filter`` and ``is test``.  It builds no tree -- only the :data:`Shape` of what it
+    read -- and raises :class:`SyntaxProblem` at the first mistake."""
+
+    def __init__(self, found: list[Token]):
+        self.jinja_only = False  # read a filter, a test, '~' or 'a if b' (which Python reads otherwise)
+        self.keywords: list[int] = []  # tokens read as names that Python reserves (x.lambda, x.in)
+        self.dot_indices: list[int] = []  # tokens 'N' of x.N, which Python writes x[N]
+        super().__init__(found)
 
     # -- one expression -----------------------------------------------------------------------------
     def expression(self) -> Shape:
@@ -334,7 +342,7 @@ class Grammar:
         while True:
             if items:
                 self.expect("comma")
-            if self.current.type in ("rparen", "eof", "end"):
+            if self.current.type in ("rparen", "end"):
                 break
             items.append(self.condexpr())
             if not self.at("comma"):
