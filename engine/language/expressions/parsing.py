@@ -117,7 +117,10 @@ class _PythonTree:
         self.tokens: list[tuple[int, Token]] = []
         parts, offset = [], 0
         for i, token in enumerate(found):
-            text = spelled[i] if i in spelled else repr(token.value) if token.type == "string" else token.text
+            if i in spelled:
+                text = spelled[i]
+            else:
+                text = repr(token.value) if token.type == "string" else token.text
             self.tokens.append((offset, token))
             parts.append(text)
             offset += len(text.encode("utf-8")) + 1

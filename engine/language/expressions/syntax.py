@@ -160,8 +160,8 @@ def check_nesting(found: list[Token], limit: int) -> None:
 # the grammar
 # ------------------------------------------------------------------------------------------------
 _COMPARE = ("eq", "ne", "lt", "lteq", "gt", "gteq")
-_MATH1 = {"add": "add", "sub": "sub"}
-_MATH2 = {"mul": "mul", "div": "div", "floordiv": "floordiv", "mod": "mod", "matmul": "matmul"}
+_MATH1 = ("add", "sub")
+_MATH2 = ("mul", "div", "floordiv", "mod", "matmul")  # '@' at the precedence of '*', as in Python
 _LITERALS = {"true": True, "True": True, "false": False, "False": False, "none": None, "None": None}
 
 
@@ -275,7 +275,7 @@ class Grammar(TokenStream):
     def math1(self) -> Shape:
         left = self.concat()
         while self.current.type in _MATH1:
-            left = (_MATH1[self.advance().type], left, self.concat())
+            left = (self.advance().type, left, self.concat())
         return left
 
     def concat(self) -> Shape:
@@ -290,7 +290,7 @@ class Grammar(TokenStream):
     def math2(self) -> Shape:
         left = self.pow()
         while self.current.type in _MATH2:
-            left = (_MATH2[self.advance().type], left, self.pow())
+            left = (self.advance().type, left, self.pow())
         return left
 
     def pow(self) -> Shape:
