@@ -398,8 +398,8 @@ def _run(campaign: Campaign, procedure, sample: dict) -> dict:
     result.cleanup()
     if result.stopped_by:
         c = result.stopped_by
-        raise _SampleFailure(f"stopped by hold check '{c['id']}' ({c['title']}): value {c.get('worst')}, "
-                             f"limit {c['comparison']} {c['limit']}")
+        raise _SampleFailure(f"stopped by hold check '{c.id}' ({c.title}): value {c.worst}, "
+                             f"limit {c.comparison} {c.limit}")
     sim = Namespace("sim", {ph: Namespace(f"sim.{ph}", {k: runner.evaluate(v, f"simulation {ph} input '{k}'")
                                                         for k, v in b.items()}) for ph, b in bindings.items()})
     context = runner.context()

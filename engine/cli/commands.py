@@ -8,8 +8,6 @@ from pathlib import Path
 
 import click
 
-from fcp.run.checks import check_text as _check_text
-from fcp.run.waivers import check_command_line
 from fcp.errors import EXIT_HOLD, EXIT_INVALID_INPUT, InvalidInput, Problem
 from fcp.language.procedure_files import find_procedures, resolve_procedure
 
@@ -60,6 +58,7 @@ def run_procedure(procedure: str, dry_run: bool, params, params_file, tm, phases
     from fcp.language.params import parse_cli_params
     from fcp.language.procedure import load_procedure
     from fcp.run.runner import RunOptions, execute
+    from fcp.run.waivers import check_command_line
 
     from fcp.language.timebase import utc_now
 
@@ -113,6 +112,8 @@ def run_procedure(procedure: str, dry_run: bool, params, params_file, tm, phases
 
 
 def _print_run(result, folder: Path, dry_run: bool, run_id, archive_path) -> None:
+    from fcp.language.checks import CheckResult
+
     proc = result.procedure
     label = "DRY RUN " if dry_run else ""
     report = result.report
@@ -124,11 +125,11 @@ def _print_run(result, folder: Path, dry_run: bool, run_id, archive_path) -> Non
 
         state = report["approval"]["state"]
         click.echo(f"  {'approved   ' if state == 'approved' else ''}{describe(report['approval'])}")
-    for check in report["checks"]:
-        if check["status"] == "failed" and check["severity"] == "warn":
-            click.echo(f"  WARNING {check['id']}: {check['title']}: {_check_text(check)}")
-        if check["status"] == "waived":
-            click.echo(f"  WAIVED  {check['id']}: {_check_text(check)} (reason: {check['waiver']['reason']})")
+    for check in map(CheckResult.from_json, report["checks"]):
+        if check.status == "failed" and check.severity == "warn":
+            click.echo(f"  WARNING {check.id}: {check.title}: {check.text()}")
+        if check.status == "waived":
+            click.echo(f"  WAIVED  {check.id}: {check.text()} (reason: {check.waiver['reason']})")
     for notice in report.get("time_scale_warnings", []):
         click.echo(f"  WARNING time scales: {notice}")
     for waiver in report["waivers"]:
@@ -148,8 +149,8 @@ def _print_run(result, folder: Path, dry_run: bool, run_id, archive_path) -> Non
         click.echo(f"  archived   run {run_id} in {archive_path}")
     if result.stopped_by:
         c = result.stopped_by
-        click.echo(f"STOPPED by hold check '{c['id']}' ({c['title']}): {_check_text(c)}. "
-                   f"No TC stack was written ({c['location']}).", err=True)
+        click.echo(f"STOPPED by hold check '{c.id}' ({c.title}): {c.text()}. "
+                   f"No TC stack was written ({c.location}).", err=True)
 
 
 def show_algorithms(name: str | None) -> int:
@@ -192,7 +193,7 @@ def show_algorithms(name: str | None) -> int:
 
 def show_parameters(procedure: str) -> int:
     """``fcp params``: every parameter of a procedure, as an operator gives it with --param."""
-    from fcp.run.artefacts import format_value
+    from fcp.language.display import format_value
     from fcp.language.procedure import load_procedure
 
     proc = load_procedure(resolve_procedure(procedure))
@@ -257,7 +258,8 @@ def _approval_column(row) -> str:
 def show_run(run_id: int, archive) -> int:
     from fcp.run import run_commit
     from fcp.run.archive import RunArchive
-    from fcp.run.artefacts import format_value
+    from fcp.language.checks import CheckResult
+    from fcp.language.display import format_value
 
     store = RunArchive(archive, explicit=archive is not None)
     if store.path.exists():
@@ -274,8 +276,8 @@ def show_run(run_id: int, archive) -> int:
     click.echo("  parameters " + ", ".join(f"{k}={format_value(v)}" for k, v in r.parameters.items()))
     for f in r.tm_files:
         click.echo(f"  TM file    {f['path']} (sha256 {f['sha256'][:16]}..., {f['rows']} rows)")
-    for c in r.checks:
-        click.echo(f"  check      {c['id']:<28} {c['status']:<7} {format_value(c.get('worst'))} {c.get('comparison')} {format_value(c.get('limit'))}")
+    for c in map(CheckResult.from_json, r.checks):
+        click.echo(f"  check      {c.id:<28} {c.status:<7} {format_value(c.worst)} {c.comparison} {format_value(c.limit)}")
     for w in r.waivers:
         unused = f" [unused: {w['note']}]" if w.get("status") == "unused" else ""
         click.echo(f"  waiver     {w['check']}: {w['reason']} ({w.get('operator') or '-'}){unused}")
@@ -304,6 +306,7 @@ def execute_procedure(procedure: str, tm_live, answers, resume, params, params_f
     from fcp.operations.execution import ExecuteOptions, execute_command
     from fcp.language.params import parse_cli_params
     from fcp.run.runner import RunOptions
+    from fcp.run.waivers import check_command_line
 
     check_command_line(params, waive, reasons)
     options = RunOptions(params=parse_cli_params(params), params_file=params_file, tm=tm_by_phase(tm),
@@ -315,7 +318,7 @@ def execute_procedure(procedure: str, tm_live, answers, resume, params, params_f
 def show_asrun(run_id: int, archive) -> int:
     """``fcp show RUN --asrun``: the as-run log, one line per event."""
     from fcp.run.archive import RunArchive
-    from fcp.operations.execution import describe_event
+    from fcp.operations.journal import describe_event
 
     store = RunArchive(archive, explicit=archive is not None)
     row = store.get(run_id)

@@ -10,7 +10,7 @@ One packet per stack command, in stack order:
 - application data: the parameters in tc.yaml order, each as the big-endian word of its declared
   encoding (``encoding``: MIL-STD-1750A 32-bit words for the Rosetta AOCMS, seed 000 §5.2.4.9,
   IEEE 754 single for Galileo, unsigned/two's complement integers, 8-bit booleans and enums);
-  the words are the stack's own (encoded by engine/run/tc_encoding.py when the stack was computed)
+  the words are the stack's own (encoded by engine/language/tc_encoding.py when the stack was computed)
   and are checked against a fresh encoding of the engineering value before being packed;
 - the packet error control: CRC-16/CCITT-FALSE over the whole packet (spacepackets).
 
@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 
 from fcp.errors import InvalidInput, Problem
 from fcp.language.mission import Mission, TcCommand, TcParameter
-from fcp.run.tc_encoding import EncodingError, encode
+from fcp.language.tc_encoding import EncodingError, encode
 
 #: struct format of each encoding's word (big-endian, as PUS sends them)
 WORD_FORMAT = {"mil1750a32": ">I", "ieee754_32": ">I", "ieee754_64": ">Q", "uint8": ">B", "uint16": ">H", "uint32": ">I",

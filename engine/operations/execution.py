@@ -1,35 +1,40 @@
 """``fcp execute``: a procedure executed step by step with the operator, against TM.
 
-The steps are walked in checklist order; ground processing (compute, define, check, verify) is
-done by the runner of ``fcp run`` (engine/run/runner.py: the same values, the same checks), step by
-step, when its TM is there. The operator answers at each TC release, manual action, Go/No-Go
-point and failed warn check: go, no-go (reason), skip (reason: a deviation), hold, abort, comment.
-fcp never uplinks: a *release* is the operator's act on the uplink system; fcp records its UTC
-time and its TM time (OBT) and judges the TC's verifiers (engine/operations/verifiers.py) in their windows
-counted from it, on TM time.
+The steps are walked in checklist order, each executed by its kind (fcp.language.steps) against
+the :class:`Executor`, the kinds' OperatorContext; ground processing (compute, define, check,
+verify) is done by the runner of ``fcp run`` (engine/run/runner.py: the same values, the same
+checks), step by step, when its TM is there. The operator answers (engine/operations/answers.py)
+at each TC release, manual action, Go/No-Go point and failed warn check: go, no-go (reason), skip
+(reason: a deviation), hold, abort, comment. fcp never uplinks: a *release* is the operator's act
+on the uplink system; fcp records its UTC time and its TM time (OBT) and judges the TC's verifiers
+(engine/operations/verifiers.py) in their windows counted from it, on TM time.
 
 Every event is appended to the run archive as it happens, one committed transaction each
-(engine/run/archive.py ``asrun``), so that a kill loses nothing that was confirmed. ``--resume RUN``
-walks the procedure again from the start, replaying the recorded events (answers are not asked
-again, recorded outcomes stand) and continues where the record ends: what was pending (a
-release without its verifier outcome) is verified on the TM read again.
+(engine/operations/journal.py, engine/run/archive.py ``asrun``), so that a kill loses nothing that
+was confirmed. ``--resume RUN`` walks the procedure again from the start, replaying the recorded
+events (answers are not asked again, recorded outcomes stand) and continues where the record ends:
+what was pending (a release without its verifier outcome) is verified on the TM read again.
 """
 from __future__ import annotations
 
-import json
 import os
 import time
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 from fcp.run import interrupts
+from fcp.operations.answers import FileAnswers, InteractiveAnswers
 from fcp.operations.console import Console, utc_now
+from fcp.operations.journal import Journal, describe_event
 from fcp.errors import EXIT_HOLD, EXIT_OK, InvalidInput, Problem, TelemetryError, UsageError
 from fcp.tm.packets import is_packet_file
-from fcp.run.checks import check_text as _check_text
-from fcp.run.runner import RunOptions, RunResult, Runner, Stop
+from fcp.language.checks import CheckResult, Stop
+from fcp.language.display import format_value
+from fcp.language.steps import kind_of
+from fcp.run.run_report import RunResult
+from fcp.run.runner import RunOptions, Runner
 from fcp.language.timebase import TimePoint
 from fcp.tm.tm_source import RecordedTm, TmSource, live_packet_source, live_source
 from fcp.language.verifiers import OnFail, Outcome
@@ -39,7 +44,6 @@ from fcp.tm.tc_history import releases_in_tm, tm_head
 ANSWERS = ("go", "no-go", "skip", "hold", "abort", "comment")
 VERIFIER_ANSWERS = ("retry", "continue", "abort", "comment")
 POLL_S = 0.25  # live TM: how often a pending window or missing input is looked at again
-META_EVENTS = ("start", "resume")  # written outside the replayed sequence
 
 
 class Ended(Exception):
@@ -61,168 +65,6 @@ class ExecuteOptions:
     allow_unapproved: bool = False
 
 
-# -- answers ----------------------------------------------------------------------------------------
-def _parse_typed(text: str, choices: tuple[str, ...]) -> dict | None:
-    """'go', 'no-go reason', 'skip: reason', 'comment text', 'hold', 'abort' -> an answer."""
-    word, _, rest = text.strip().partition(" ")
-    word = word.rstrip(":").lower()
-    aliases = {"g": "go", "nogo": "no-go", "no_go": "no-go", "n": "no-go", "s": "skip", "h": "hold", "a": "abort",
-               "c": "comment", "r": "retry"}
-    word = aliases.get(word, word)
-    if word not in choices:
-        return None
-    answer: dict[str, Any] = {"answer": word}
-    rest = rest.strip().lstrip(":").strip()
-    if word in ("no-go", "skip", "continue"):
-        answer["reason"] = rest
-    elif word == "comment":
-        answer["text"] = rest
-    return answer
-
-
-class InteractiveAnswers:
-    """Answers typed on the terminal."""
-
-    def __init__(self, console: Console):
-        self.console = console
-
-    def get(self, step_id: str, prompt: str, choices: tuple[str, ...], need_by: bool, confirm_id: str | None) -> dict:
-        c = self.console
-        while True:
-            answer = _parse_typed(c.ask("/".join(choices)), choices)
-            if answer is None:
-                c.line(f"  answer one of {', '.join(choices)} (no-go, skip and comment take a text after the word)", "yellow")
-                continue
-            break
-        for key, label in (("reason", "reason"), ("text", "comment")):
-            while key in answer and not answer[key]:
-                answer[key] = c.ask(label).strip()
-        if need_by and answer["answer"] in ("go", "no-go"):
-            while not answer.get("by"):
-                answer["by"] = c.ask("flight director's name").strip()
-        if confirm_id and answer["answer"] == "go":
-            answer["confirm"] = c.ask(f"CRITICAL: type the identifier {confirm_id} to release it").strip()
-        return answer
-
-
-class FileAnswers:
-    """Answers from a YAML list (rehearsals, CI): ``- {step: ID, answer: go|no-go|skip|hold|abort|comment,
-    reason:, text:, by: (Go/No-Go points), confirm: (critical TCs: the identifier typed)}``."""
-
-    def __init__(self, path: Path, console: Console):
-        from fcp.language.yaml_source import load_yaml
-
-        data, self.smap = load_yaml(path)
-        if not isinstance(data, list) or not all(isinstance(a, dict) and "step" in a and "answer" in a for a in data):
-            raise InvalidInput(Problem(str(path), 1, 1, "an answers file is a YAML list of {step: ID, answer: go|no-go|"
-                                                        "skip|hold|abort|comment, reason/text/by/confirm: ...}"))
-        self.path, self.items, self.index, self.console = path, data, 0, console
-
-    def get(self, step_id: str, prompt: str, choices: tuple[str, ...], need_by: bool, confirm_id: str | None) -> dict:
-        if self.index >= len(self.items):
-            raise InvalidInput(Problem(str(self.path), None, None,
-                f"no answer left for step {step_id} ({prompt}): add one, or execute interactively"))
-        item = self.items[self.index]
-        line, col = self.smap.locate((self.index,))
-        self.index += 1
-        if str(item["step"]) != step_id:
-            raise InvalidInput(Problem(str(self.path), line, col,
-                f"this answer is for step {item['step']} but the execution is at step {step_id} ({prompt})"))
-        if item["answer"] not in choices:
-            raise InvalidInput(Problem(str(self.path), line, col,
-                f"answer '{item['answer']}' at step {step_id} ({prompt}): expected one of {', '.join(choices)}"))
-        answer = {k: item[k] for k in ("answer", "reason", "text", "by", "confirm") if k in item}
-        for key, words in (("reason", ("no-go", "skip", "continue")), ("text", ("comment",))):
-            if answer["answer"] in words and not str(answer.get(key) or "").strip():
-                raise InvalidInput(Problem(str(self.path), line, col, f"answer {answer['answer']} at step {step_id} needs a {key}"))
-        if need_by and answer["answer"] in ("go", "no-go") and not answer.get("by"):
-            raise InvalidInput(Problem(str(self.path), line, col,
-                f"step {step_id} is a Go/No-Go point: give by: (the flight director's name)"))
-        self.console.echo_answer("/".join(choices), " ".join(str(answer[k]) for k in answer))
-        return answer
-
-
-# -- the journal: recorded events replayed, new ones appended ---------------------------------------
-class Journal:
-    def __init__(self, log, recorded: list[dict], console: Console, operator: str | None):
-        self.log = log
-        self.recorded = [e for e in recorded if e["kind"] not in META_EVENTS]
-        self.cursor = 0
-        self.console = console
-        self.operator = operator
-
-    @property
-    def replaying(self) -> bool:
-        return self.cursor < len(self.recorded)
-
-    def recorded_next(self, kind: str, step: str | None) -> dict | None:
-        """The recorded event expected now, if the record goes this far (the run resumed)."""
-        if not self.replaying:
-            return None
-        event = self.recorded[self.cursor]
-        if event["kind"] != kind or event["step"] != step:
-            raise InvalidInput(Problem(f"run {self.log.run_id}", None, None,
-                f"the as-run record does not follow the procedure at event {event['seq']}: recorded {event['kind']} "
-                f"of step {event['step']}, the execution is at {kind} of step {step}; it cannot be resumed"))
-        self.cursor += 1
-        return event
-
-    def append(self, kind: str, step: str | None, data: dict, obt: float | None, operator: str | None = None) -> dict:
-        utc = utc_now()
-        who = operator if operator is not None else self.operator
-        seq = self.log.append(utc, kind, step, who, obt, data)
-        return {"seq": seq, "utc": utc, "kind": kind, "step": step, "operator": who, "obt": obt, "data": data}
-
-    def event(self, kind: str, step: str | None, data: dict, obt: float | None) -> dict:
-        """Record an event (or pass over its record when replaying)."""
-        return self.recorded_next(kind, step) or self.append(kind, step, data, obt)
-
-
-def describe_event(e: dict) -> str:
-    """One line of the as-run log (fcp show --asrun, the as-run checklist)."""
-    d = e["data"]
-    kind = e["kind"]
-    if kind == "answer":
-        text = d["answer"].upper()
-        for key in ("reason", "text"):
-            if d.get(key):
-                text += f": {d[key]}"
-        if d.get("by"):
-            text += f" (flight director {d['by']})"
-        return f"{d.get('prompt', '')} {text}".strip()
-    if kind == "release":
-        when = TimePoint(float(d["release"]["seconds"]), d["release"]["base"])
-        return f"RELEASED {d['id']} {d['command']} at {when} ({d['obt_source']}){' retry ' + str(d['attempt']) if d.get('attempt') else ''}"
-    if kind == "release_refused":
-        return f"release of {d['id']} REFUSED: typed '{d['typed']}', the identifier is {d['id']}"
-    if kind == "verifier":
-        extra = f" after {d['after_release_s']:g} s" if "after_release_s" in d else ""
-        return f"verifier {d['stage']} {d['condition']}: {d['outcome'].upper()}{extra}{' (' + d['note'] + ')' if d.get('note') else ''}"
-    if kind == "verify":
-        return f"verify {d['expression']}: {d['status'].upper()}{' after ' + format(d['value'], 'g') + ' s' if isinstance(d.get('value'), (int, float)) else ''}"
-    if kind == "check":
-        return f"check {d['expression']}: {d['status'].upper()} (value {d.get('worst')}, limit {d.get('comparison')} {d.get('limit')})"
-    if kind == "computed":
-        return "computed " + ", ".join(f"{k} = {v}" for k, v in d.get("outputs", {}).items())
-    if kind == "deviation":
-        return f"DEVIATION: {d['reason']}"
-    if kind == "contingency":
-        return f"CONTINGENCY {d['id']} {d.get('title') or ''} (when {d.get('when') or '-'}): entered — {d['trigger']}"
-    if kind == "end":
-        return f"END {d['status'].upper()}{': ' + d['reason'] if d.get('reason') else ''}"
-    if kind == "start":
-        return f"START {d['procedure']['id']} issue {d['procedure']['version']} (sha256 {d['procedure']['sha256'][:16]}...)"
-    if kind == "resume":
-        return f"RESUMED by {e.get('operator') or '-'} (pid {d.get('pid')})"
-    if kind == "shown":
-        return f"shown: {d.get('title')}"
-    if kind == "waiver":
-        return f"WAIVER of {d['check']}: {d['reason']}"
-    if kind == "skipped":
-        return "skipped (its when: condition is false)"
-    return json.dumps(d, sort_keys=True)
-
-
 # -- the executor -----------------------------------------------------------------------------------
 @dataclass
 class Executor:
@@ -232,7 +74,7 @@ class Executor:
     console: Console
     sources: dict[str, TmSource]
     live: TmSource | None
-    stopped: dict | None = None
+    stopped: CheckResult | None = None
     tm_time: float | None = None  # the OBT the execution has reached in TM
     position: int = 0
     total: int = 0
@@ -242,6 +84,10 @@ class Executor:
     def p(self):
         return self.runner.p
 
+    @property
+    def stack(self) -> list[dict]:
+        return self.runner.stack
+
     # -- TM ----------------------------------------------------------------------------------------
     def pass_source(self, phase: str) -> TmSource | None:
         return self.live or self.sources.get(phase)
@@ -249,7 +95,7 @@ class Executor:
     def refresh_tm(self, phase: str) -> None:
         source = self.sources.get(phase) or self.live  # a phase without recorded TM reads the live TM
         if source is not None:
-            self.runner.tm_by_phase[phase] = source.poll()
+            self.runner.tm.by_phase[phase] = source.poll()
         if self.live is not None:
             head = tm_head(self.live.poll())
             if head is not None:
@@ -263,6 +109,13 @@ class Executor:
         if seconds is not None and (self.tm_time is None or seconds > self.tm_time):
             self.tm_time = seconds
             self.console.obt = seconds
+
+    # -- the terminal and the as-run log ----------------------------------------------------------
+    def line(self, text: str = "", *styles: str) -> None:
+        self.console.line(text, *styles)
+
+    def event(self, kind: str, step, data: dict) -> dict:
+        return self.journal.event(kind, step.id, data, self.obt_now())
 
     # -- asking ------------------------------------------------------------------------------------
     def ask(self, step, prompt: str, choices=ANSWERS, need_by: bool = False, confirm_id: str | None = None) -> dict:
@@ -336,21 +189,23 @@ class Executor:
 
     def run_with_tm(self, step) -> dict:
         """The runner's step on the TM there now; with live TM, wait for what it needs."""
+        kind = kind_of(step)
         while True:
             self.refresh_tm(step.phase)
             records, checks = len(self.runner.step_records), len(self.runner.checks)
             source = self.sources.get(step.phase) or self.live
             live = source is not None and not source.final
+            head = lambda: tm_head(source.poll())  # noqa: E731 - read only when the window matters
             try:
                 self.runner.run_step(step, recomputed=False)
                 check = self.runner.step_records[-1].get("check")
-                if not (live and step.kind == "verify" and self._window_open(check, source)):
+                if not (live and kind.still_pending(check, head)):
                     return self.runner.step_records[-1]
-                note = f"{check['expression']} not seen yet"
+                note = f"{check.expression} not seen yet"
             except Stop as stop:
-                if not (live and step.kind == "verify" and self._window_open(stop.record, source)):
+                if not (live and kind.still_pending(stop.record, head)):
                     raise
-                note = f"{stop.record['expression']} not seen yet"
+                note = f"{stop.record.expression} not seen yet"
             except TelemetryError as exc:
                 if not live:
                     raise
@@ -361,75 +216,25 @@ class Executor:
             self.console.line(f"  waiting for TM: {note}", "dim")
             time.sleep(POLL_S)
 
-    @staticmethod
-    def _window_open(check: dict | None, source) -> bool:
-        """A verify step whose condition was not seen while live TM has not reached the end of its window."""
-        if not check or check.get("passed") or check.get("value") is not None or check.get("limit") is None:
-            return False
-        reference = check.get("reference")
-        head = tm_head(source.poll())
-        return isinstance(reference, TimePoint) and (head is None or head.seconds < reference.seconds + float(check["limit"]))
-
     def step(self, step) -> None:
         self.show(step)
-        kind = step.kind
-        if kind == "tc":
-            return self.step_tc(step)
-        if kind == "procedure":
-            return self.step_procedure(step)
+        kind_of(step).execute(step, self)
+
+    def ground(self, step) -> dict:
+        """The step run on the ground (fcp.language.steps.base.OperatorContext): its record; a
+        failed hold check ends the execution."""
         try:
-            record = self.run_with_tm(step)
+            return self.run_with_tm(step)
         except Stop as stop:
-            return self.hold_failed(step, stop.record)
-        c = self.console
-        if record.get("status") == "skipped":
-            self.journal.event("skipped", step.id, {}, self.obt_now())
-            c.line("   skipped: its when: condition is false", "dim")
-            return
-        if kind in ("compute", "define"):
-            outputs = {k: _short(v["value"]) for k, v in record.get("outputs", {}).items()}
-            for name, value in record.get("inputs", {}).items():
-                c.line(f"   input  {name} = {_short(value['value'])} {value.get('unit') or ''}  <- {value.get('binding')}", "dim")
-            for name, value in record.get("outputs", {}).items():
-                c.line(f"   output {step.id}.{name} = {_short(value['value'])} {value.get('unit') or ''}"
-                       + (f"  <- {value['binding']}" if value.get("binding") else ""))
-            self.journal.event("computed", step.id, {"outputs": outputs}, self.obt_now())
-            return
-        if kind == "check":
-            check = record["check"]
-            self.journal.event("check", step.id, _check_data(check), self.obt_now())
-            c.line(f"   check ({check['severity']}) {check['expression']} = {_short(check['worst'])}, limit "
-                   f"{check['comparison']} {_short(check['limit'])}: {check['status'].upper()}",
-                   "green" if check["status"] == "passed" else "yellow")
-            if check["status"] == "waived":
-                self.journal.event("waiver", step.id, {"check": step.id, "reason": check["waiver"]["reason"]}, self.obt_now())
-            if check["status"] == "failed":  # a warn check: the operator acknowledges it or stops
-                answer = self.ask(step, "warning acknowledged", ("go", "no-go", "abort", "hold", "comment"))
-                self.end_on(step, answer)
-            return
-        if kind == "verify":
-            check = record["check"]
-            self.advance((check.get("seen") or {}).get("time", {}).get("seconds"))
-            self.journal.event("verify", step.id, _check_data(check), self.obt_now())
-            c.line(f"   verify {check['expression']} within {_short(check['limit'])} s "
-                   f"({check.get('counted_from') or 'after its date'}): {check['status'].upper()}"
-                   + (f" after {check['value']:g} s" if isinstance(check.get("value"), float) else ""),
-                   "green" if check["status"] == "passed" else "yellow")
-            if check["status"] == "waived":
-                self.journal.event("waiver", step.id, {"check": step.id, "reason": check["waiver"]["reason"]}, self.obt_now())
-            return
-        if kind in ("manual", "wait"):
-            if kind == "manual":
-                c.line(f"   ACTION: {step.spec['manual']}")
-                if step.spec.get("expect"):
-                    c.line(f"   expected TM: {step.spec['expect']}")
-            else:
-                c.line(f"   WAIT {record.get('wait_s'):g} s")
-            self.go_no_go(step)
-            answer = self.ask(step, "done" if kind == "manual" else "waited")
-            self.end_on(step, answer)
-            if answer["answer"] == "skip":
-                self.deviation(step, f"step {step.id} skipped: {answer.get('reason')}")
+            self.hold_failed(step, stop.record)
+
+    def skipped(self, step, record: dict, say: bool = True) -> bool:
+        if record.get("status") != "skipped":
+            return False
+        self.journal.event("skipped", step.id, {}, self.obt_now())
+        if say:
+            self.console.line("   skipped: its when: condition is false", "dim")
+        return True
 
     def go_no_go(self, step) -> bool:
         if not step.spec.get("go_no_go"):
@@ -439,9 +244,9 @@ class Executor:
         self.end_on(step, answer)
         return True
 
-    def hold_failed(self, step, check: dict) -> None:
-        self.journal.event("verify" if step.kind == "verify" else "check", step.id, _check_data(check), self.obt_now())
-        text = f"hold {step.kind} {step.id} failed: {_check_text(check)}"
+    def hold_failed(self, step, check: CheckResult) -> NoReturn:
+        self.journal.event(kind_of(step).check_event, step.id, check.asrun_data(), self.obt_now())
+        text = f"hold {step.kind} {step.id} failed: {check.text()}"
         self.console.line(f"   FAILED {text}", "red")
         self.stopped = check
         self.contingency(step, text)
@@ -453,39 +258,12 @@ class Executor:
         c.line(f"   TC {entry['order']} {entry['id']} {entry['command']}: {entry['description']}", "bold")
         for p in entry["parameters"]:
             words = p.get("hex")
-            c.line(f"     {p['name']} = {_short(p['value'])} {p['unit']}"
-                   + (f"  [{p.get('encoding')} {_short(words)}]" if words else "") + f"  <- {p['binding']}")
+            c.line(f"     {p['name']} = {format_value(p['value'])} {p['unit']}"
+                   + (f"  [{p.get('encoding')} {format_value(words)}]" if words else "") + f"  <- {p['binding']}")
         if entry.get("critical"):
             c.line(f"   CRITICAL COMMAND: {entry['critical']['reason']}", "red")
         for v in verifiers:
             c.line(f"   verifier {v.describe()}", "dim")
-
-    def step_tc(self, step) -> None:
-        try:
-            record = self.run_with_tm(step)
-        except Stop as stop:
-            return self.hold_failed(step, stop.record)
-        if record.get("status") == "skipped":
-            self.journal.event("skipped", step.id, {}, self.obt_now())
-            return
-        entry = record["tc"]
-        self.show_tc(entry, step.verifiers.values())
-        self.go_no_go(step)
-        self.release(step, entry, list(step.verifiers.values()))
-
-    def step_procedure(self, step) -> None:
-        try:
-            record = self.run_with_tm(step)
-        except Stop as stop:
-            return self.hold_failed(step, stop.record)
-        child = self.p.calls[step.id]
-        self.console.line(f"   sub-procedure {child.id}: {len(record.get('substeps', []))} steps computed")
-        self.go_no_go(step)
-        for entry in [e for e in self.runner.stack if e["step"].startswith(step.id + ".")]:
-            inner = next((s for s in child.steps if s.id == entry["step"].split(".", 1)[1]), None)
-            verifiers = list(inner.verifiers.values()) if inner is not None else []
-            self.show_tc(entry, verifiers)
-            self.release(step, entry, verifiers)
 
     def release(self, step, entry: dict, verifiers, attempt: int = 0) -> None:
         prompt = f"release {entry['id']}" + (f" (retry {attempt})" if attempt else "")
@@ -572,20 +350,6 @@ class Executor:
             raise Ended("contingency" if step.spec.get("contingency") else "aborted", step.id, f"{trigger}: aborted")
 
 
-def _short(value) -> str:
-    from fcp.run.artefacts import format_value
-
-    return format_value(value)
-
-
-def _check_data(check: dict) -> dict:
-    keys = ("id", "expression", "status", "worst", "comparison", "limit", "unit", "margin", "counted_from", "value")
-    out = {k: check.get(k) for k in keys if k in check}
-    if isinstance(check.get("reference"), TimePoint):
-        out["reference"] = check["reference"].to_json()
-    return out
-
-
 # -- the command ------------------------------------------------------------------------------------
 def execute_command(o: ExecuteOptions) -> int:
     """``fcp execute``: returns the exit code (0 completed, 3 stopped: no-go, abort, contingency)."""
@@ -644,7 +408,7 @@ def execute_command(o: ExecuteOptions) -> int:
     try:
         with interrupts.handled():
             selected, recomputed = runner.prepare()
-            sources = {phase: RecordedTm(tm, ", ".join(f.path for f in tm.files)) for phase, tm in runner.tm_by_phase.items()}
+            sources = {phase: RecordedTm(tm, ", ".join(f.path for f in tm.files)) for phase, tm in runner.tm.by_phase.items()}
             labels = list(dict.fromkeys(s.label for s in sources.values()))
             if o.tm_live and is_packet_file(o.tm_live):  # CCSDS packets (engine/tm/packets.py)
                 live = live_packet_source(o.tm_live, proc.mission, str(o.tm_live))

@@ -17,32 +17,15 @@ from jinja2 import (Environment, FileSystemBytecodeCache, FileSystemLoader, Stri
                     select_autoescape)
 from markupsafe import Markup
 
+from fcp.language.display import format_value
+from fcp.language.procedure_model import Procedure
+from fcp.language.steps import kind_of
 from fcp.run import canonical
 from fcp.resources import data_dir
 from fcp.run.run_commit import UNCOMMITTED, commit_run_folder
-from fcp.run.runner import RunResult
+from fcp.run.run_report import RunResult
 
 DRY_RUN_BANNER = "DRY RUN - NOT FOR UPLINK"
-
-
-def format_value(value, digits: int = 6) -> str:
-    """Compact human form of a report value (numbers to 6 significant digits)."""
-    if value is None:
-        return "-"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (int, np.integer)):
-        return str(int(value))
-    if isinstance(value, (float, np.floating)):
-        return f"{float(value):.{digits}g}"
-    if isinstance(value, dict) and "base" in value and "seconds" in value:
-        return value.get("utc") or f"OBT {value['seconds']:.3f} s"
-    if isinstance(value, (list, tuple, np.ndarray)):
-        items = list(value)
-        if len(items) > 8:
-            return "[" + ", ".join(format_value(v, digits) for v in items[:3]) + f", ... ({len(items)} values)]"
-        return "[" + ", ".join(format_value(v, digits) for v in items) + "]"
-    return str(value)
 
 
 class _TemplateCache(FileSystemBytecodeCache):
@@ -90,17 +73,30 @@ def css_string(text: str) -> Markup:
     return Markup(f'"{escaped}"')
 
 
+class _Checklist:
+    """What a step kind's checklist contribution may ask (fcp.language.steps.base.ChecklistContext)."""
+
+    def __init__(self, procedure: Procedure):
+        self.procedure = procedure
+
+    def release_label(self, step_id: str) -> str:
+        step = next((s for s in self.procedure.steps if s.id == step_id), None)
+        return kind_of(step).release_label(step, self.procedure.mission) if step is not None else f"step {step_id}"
+
+
 def checklist_model(result: RunResult) -> dict:
     """What the checklist shows, from the procedure and the report.
 
     Both checklists (Markdown and HTML) render this one model, so that they carry the same items;
     tests/run/test_checklist_browser.py checks that every item of checklist.md is in checklist.html.
+    Each step's item is what every item has, what its kind adds (fcp.language.steps) and its check.
     """
     p = result.procedure
     raw = p.raw
     report = result.report
     records = {r["id"]: r for r in report["steps"]}
     contingencies = {c["id"]: c for c in raw.get("contingencies", [])}
+    context = _Checklist(p)
     phases = []
     for phase in p.phases:
         steps = []
@@ -112,38 +108,9 @@ def checklist_model(result: RunResult) -> dict:
                     "status": record.get("status", "not run"), "go_no_go": step.spec.get("go_no_go"),
                     "remarks": step.spec.get("remarks"), "contingency": _contingency(step.spec.get("contingency"), contingencies),
                     "why": step.spec.get("why"), "recomputed": record.get("recomputed", False), "critical": None}
-            if step.kind == "tc":
-                command = p.mission.commands[step.spec["tc"]]
-                item["tc"] = record.get("tc") or {"command": command.name, "id": command.id, "parameters": []}
-                item["critical"] = command.critical_reason
-                item["verifiers"] = [v.describe() for v in step.verifiers.values()]
-            if step.kind == "manual":
-                item["action"] = step.spec["manual"]
-                item["expect"] = step.spec.get("expect")
-            if step.kind == "verify":
-                v = step.spec["verify"]
-                op = next(k for k in ("eq", "ne", "lt", "le", "gt", "ge") if k in v)
-                symbol = {"eq": "=", "ne": "!=", "lt": "<", "le": "<=", "gt": ">", "ge": ">="}[op]
-                item["expect"] = f"{v['tm']} {symbol} {v[op]}"
-                check = record.get("check")
-                # the window is kept on the checklist of a phase that does not run the step (the
-                # pass checklist of --phase preparation): the limit as computed, else as written
-                within = check.get("limit") if check and check.get("limit") is not None else _static_within(p, v.get("within"))
-                if within is not None:
-                    item["expect"] += f" within {format_value(within) if not isinstance(within, str) else within} s"
-                    if "after" in v:
-                        item["expect"] += f" after {v['after']}"
-                    elif step.follows_tc:
-                        item["expect"] += f" of the release of {_tc_label(p, step.follows_tc)}"
+            item.update(kind_of(step).checklist(step, record, context))
             if "check" in record:
                 item["check"] = record["check"]
-            if step.kind in ("compute", "define") and "outputs" in record:
-                item["outputs"] = record["outputs"]
-                item["inputs"] = record.get("inputs", {})
-            if step.kind == "procedure":
-                item["call"] = {"procedure": step.spec["procedure"], "parameters": record.get("parameters", {}),
-                                "outputs": record.get("outputs", {})}
-                item["substeps"] = [_substep(r) for r in record.get("substeps", [])]
             steps.append(item)
         phases.append({"name": phase, "steps": steps})
     warnings = [c for c in report["checks"] if c["status"] == "failed" and c["severity"] == "warn"]
@@ -169,28 +136,6 @@ def _approval(record: dict) -> dict:
     from fcp.run.approvals import describe
 
     return {"state": record["state"], "text": describe(record), "banner": UNAPPROVED_BANNER}
-
-
-def _static_within(p, within):
-    """A verify step's 'within' without running it: a number, {value, unit}, or an sc entry's value."""
-    if within is None:
-        return None
-    if isinstance(within, (int, float)) and not isinstance(within, bool):
-        return float(within)
-    if isinstance(within, dict):
-        return f"{format_value(within.get('value'))} {within.get('unit')}".removesuffix(" s")
-    entry = p.mission.sc_entries.get(tuple(str(within).split(".")[1:])) if str(within).startswith("sc.") else None
-    if entry is not None and str(entry.unit) == "s":
-        return float(entry.value)
-    return str(within)
-
-
-def _tc_label(p, step_id: str) -> str:
-    """'ZAC20188 (step WOL_MGR.switch_on)' for a tc step, the step id for a procedure step."""
-    step = next((s for s in p.steps if s.id == step_id), None)
-    if step is not None and step.kind == "tc":
-        return f"{p.mission.commands[step.spec['tc']].id} (step {step_id})"
-    return f"step {step_id}"
 
 
 def _header(raw: dict) -> dict:
@@ -237,16 +182,6 @@ def _storage_key(report: dict) -> str:
     if report["tc_stack_sha256"]:
         return f"fcp-checklist/{kind}/stack/{report['tc_stack_sha256']}"
     return f"fcp-checklist/{kind}/stopped/{canonical.sha256(report)}"
-
-
-def _substep(record: dict) -> dict:
-    """A step of a sub-procedure, for the checklist (from its report record)."""
-    item = {"id": record["id"], "kind": record["kind"], "title": record["title"], "status": record.get("status", "not run")}
-    for key in ("tc", "check", "action", "expect", "outputs"):
-        if record.get(key) is not None:
-            item[key] = record[key]
-    item["critical"] = (item.get("tc") or {}).get("critical", {}).get("reason")
-    return item
 
 
 def _plot(plot: dict, path: Path) -> None:

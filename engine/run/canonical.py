@@ -22,6 +22,7 @@ from typing import Any, Literal
 import numpy as np
 import rfc8785
 
+from fcp.language.checks import nonfinite_word
 from fcp.language.timebase import TimePoint
 
 NONFINITE_TEXT = {"nan": "NaN", "inf": "Infinity", "-inf": "-Infinity"}
@@ -38,11 +39,6 @@ class NonFiniteNumber(NotCanonical):
         self.path = path or "(top level)"
         self.number = number
         super().__init__(f"{self.path}: value is {nonfinite_word(number)}, which JSON cannot carry")
-
-
-def nonfinite_word(number: float) -> str:
-    """``NaN``, ``+inf`` or ``-inf``: how messages name a non-finite number."""
-    return "NaN" if math.isnan(number) else ("+inf" if number > 0 else "-inf")
 
 
 def plain(value: Any, nonfinite: Literal["refuse", "text"] = "refuse", _path: str = "") -> Any:

@@ -120,7 +120,7 @@ def run_case(case: Case, procedure_path: Path, golden_dir: Path, update: bool, s
         return Outcome(case, "failed", "the dry run failed", str(exc))
     if result.stopped_by is not None:
         check = result.stopped_by
-        return Outcome(case, "failed", f"stopped by hold check '{check['id']}' ({check['title']}): no TC stack")
+        return Outcome(case, "failed", f"stopped by hold check '{check.id}' ({check.title}): no TC stack")
     if produced is None:
         return Outcome(case, "failed", "the dry run wrote no TC stack")
     if unmarked or json.loads(produced).get("dry_run") is not True:

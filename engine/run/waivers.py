@@ -7,44 +7,55 @@ then passes (or is never reached) is recorded in the report as ``unused`` and sa
 terminal: the operator learns that it did not matter.
 
 What can be waived: ``check`` steps and ``verify`` steps (a TM condition), in this procedure and
-in the procedures it calls (``<call step>.<check id>``).  What cannot: the range check of a TC
-parameter (``<tc step>.<parameter>.range``).  A value outside the range of the TC database is not
-a judgement the operator can overrule: the on-board software refuses it or, encoded anyway,
-reads another value; the fix is in the inputs that produced it.
+in the procedures it calls (``<call step>.<check id>``): the kinds whose ``waivable`` is set
+(fcp.language.steps).  What cannot: the range check of a TC parameter (``<tc step>.<parameter>.range``).
+A value outside the range of the TC database is not a judgement the operator can overrule: the
+on-board software refuses it or, encoded anyway, reads another value; the fix is in the inputs
+that produced it.  Nor can a check whose value is NaN or inf: no reason makes it a value.
 """
 from __future__ import annotations
 
 import difflib
 
 from fcp.errors import InvalidInput, Problem, UsageError
+from fcp.language.checks import CheckResult
+from fcp.language.procedure_model import Procedure
+from fcp.language.steps import KINDS, kind_of
 
-WAIVABLE_KINDS = ("check", "verify")
+WAIVABLE_KINDS = tuple(kind.name for kind in KINDS if kind.waivable)
 
 
-def waivable_checks(procedure) -> list[str]:
+def waivable_checks(procedure: Procedure) -> list[str]:
     """Ids an operator can waive: check and verify steps, and those of the sub-procedures
     (``<call step>.<id>``)."""
     ids: list[str] = []
     for step in procedure.steps:
-        if step.kind in WAIVABLE_KINDS:
+        if kind_of(step).waivable:
             ids.append(step.id)
-        elif step.kind == "procedure" and step.id in procedure.calls:
+        elif step.id in procedure.calls:
             ids.extend(f"{step.id}.{inner}" for inner in waivable_checks(procedure.calls[step.id]))
     return ids
 
 
-def tc_range_checks(procedure) -> dict[str, str]:
+def tc_range_checks(procedure: Procedure) -> dict[str, str]:
     """Ids of the TC parameter range checks (never waivable) -> the range, for messages."""
     out: dict[str, str] = {}
     for step in procedure.steps:
-        if step.kind == "tc" and step.spec.get("tc") in procedure.mission.commands:
-            command = procedure.mission.commands[step.spec["tc"]]
-            for p in command.parameters:
-                if p.minimum is not None or p.maximum is not None:
-                    out[f"{step.id}.{p.name}.range"] = f"[{p.minimum}, {p.maximum}] {p.unit}"
-        elif step.kind == "procedure" and step.id in procedure.calls:
+        out.update(kind_of(step).range_checks(step, procedure.mission))
+        if step.id in procedure.calls:
             out.update({f"{step.id}.{k}": v for k, v in tc_range_checks(procedure.calls[step.id]).items()})
     return out
+
+
+def judge(check: CheckResult, waivable: bool, waivers: dict[str, str], operator: str | None) -> None:
+    """The status of a check just made: passed, failed, or waived when it failed, its kind is
+    waivable and a waiver names it; a waiver of a NaN or inf is refused (said in the report)."""
+    check.status = "passed" if check.passed else "failed"
+    if not check.passed and check.id in waivers and check.problem:
+        check.waiver_refused = f"{check.problem}: a non-finite value cannot be waived"
+    elif not check.passed and waivable and check.id in waivers:
+        check.status = "waived"
+        check.waiver = {"reason": waivers[check.id], "operator": operator}
 
 
 def refuse_duplicates(check_ids: tuple[str, ...] | list[str]) -> None:
@@ -58,7 +69,7 @@ def refuse_duplicates(check_ids: tuple[str, ...] | list[str]) -> None:
         seen.add(check_id)
 
 
-def refuse_inapplicable(procedure, waivers: dict[str, str]) -> None:
+def refuse_inapplicable(procedure: Procedure, waivers: dict[str, str]) -> None:
     """Every waiver names a waivable check of ``procedure``, or the run is refused with all the
     waivers that do not."""
     waivable = waivable_checks(procedure)
@@ -84,10 +95,11 @@ def refuse_inapplicable(procedure, waivers: dict[str, str]) -> None:
         raise InvalidInput(problems)
 
 
-def waiver_records(waivers: dict[str, str], operator: str | None, checks: list[dict], steps: list[dict]) -> list[dict]:
+def waiver_records(waivers: dict[str, str], operator: str | None, checks: list[CheckResult],
+                   steps: list[dict]) -> list[dict]:
     """One record per waiver given, in the order given: ``applied`` (it let a failed check pass)
     or ``unused`` with why (the check passed, its step was skipped, or it was not reached)."""
-    by_id = {c["id"]: c for c in checks}
+    by_id = {c.id: c for c in checks}
     skipped: set[str] = set()
 
     def walk(records, prefix):
@@ -101,7 +113,7 @@ def waiver_records(waivers: dict[str, str], operator: str | None, checks: list[d
     for check_id, reason in waivers.items():
         record = {"check": check_id, "reason": reason, "operator": operator}
         check = by_id.get(check_id)
-        if check is not None and check["status"] == "waived":
+        if check is not None and check.status == "waived":
             record["status"] = "applied"
         else:
             record["status"] = "unused"

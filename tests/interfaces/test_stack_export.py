@@ -499,7 +499,7 @@ def test_ieee754_64_words_are_the_double_in_hex_and_not_a_json_number():
     import struct
 
     from fcp.run import canonical
-    from fcp.run.tc_encoding import encode
+    from fcp.language.tc_encoding import encode
 
     t0 = 4.7e8 + 0.123456
     encoded = encode(t0, "ieee754_64")
