@@ -84,20 +84,20 @@ class RunStack:
 
 def _unrun_step(procedure, step) -> dict | None:
     """The record of a manual, wait or verify step of a phase the run did not reach."""
-    from fcp.run.artefacts import _static_within
+    from fcp.language.steps.base import static_duration
 
     base = {"id": step.id, "kind": step.kind, "title": step.title, "number": step.number, "phase": step.phase,
             "status": "not run"}
     if step.kind == "manual":
         return {**base, "action": step.spec["manual"], "expect": step.spec.get("expect")}
     if step.kind == "wait":
-        wait = _static_within(procedure, step.spec["wait"])
+        wait = static_duration(procedure, step.spec["wait"])
         return {**base, "wait_s": wait} if isinstance(wait, float) else None
     if step.kind == "verify":
         v = step.spec["verify"]
         op = next(k for k in ("eq", "ne", "lt", "le", "gt", "ge") if k in v)
         symbol = {"eq": "==", "ne": "!=", "lt": "<", "le": "<=", "gt": ">", "ge": ">="}[op]
-        within = _static_within(procedure, v.get("within"))
+        within = static_duration(procedure, v.get("within"))
         counted = f"date {v['after']}" if "after" in v else (f"release of step {step.follows_tc}" if step.follows_tc else None)
         check = {"expression": f"{v['tm']} {symbol} {v[op]}", "limit": within if isinstance(within, float) else None,
                  "location": step.location}

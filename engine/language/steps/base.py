@@ -259,3 +259,19 @@ def operator_done(step: Step, ctx: OperatorContext, prompt: str) -> None:
     ctx.end_on(step, answer)
     if answer["answer"] == "skip":
         ctx.deviation(step, f"step {step.id} skipped: {answer.get('reason')}")
+
+
+def static_duration(p: Procedure, value):
+    """A duration as written, without running (a verify step's 'within' on the checklist of a phase
+    that did not run it, a wait the stack export shows): a number of seconds, {value, unit}, or an
+    sc entry's value in s; otherwise the text written."""
+    if value is None:
+        return None
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    if isinstance(value, dict):
+        return f"{format_value(value.get('value'))} {value.get('unit')}".removesuffix(" s")
+    entry = p.mission.sc_entries.get(tuple(str(value).split(".")[1:])) if str(value).startswith("sc.") else None
+    if entry is not None and str(entry.unit) == "s":
+        return float(entry.value)
+    return str(value)

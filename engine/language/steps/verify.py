@@ -8,8 +8,9 @@ from fcp.errors import TelemetryError
 from fcp.language.checks import CONDITIONS, OPS, CheckResult
 from fcp.language.display import format_value
 from fcp.language.expressions import BOOL, SType
-from fcp.language.procedure_model import Procedure, Step
-from fcp.language.steps.base import ChecklistContext, GroundContext, OperatorContext, StepKind, ValidationContext
+from fcp.language.procedure_model import Step
+from fcp.language.steps.base import (ChecklistContext, GroundContext, OperatorContext, StepKind, ValidationContext,
+                                     static_duration)
 from fcp.language.timebase import TimePoint
 from fcp.language.typing_rules import suggest
 from fcp.language.units import SECOND
@@ -111,7 +112,7 @@ class VerifyKind(StepKind):
         check = record.get("check")
         # the window is kept on the checklist of a phase that does not run the step (the
         # pass checklist of --phase preparation): the limit as computed, else as written
-        within = check.get("limit") if check and check.get("limit") is not None else _static_within(ctx.procedure, v.get("within"))
+        within = check.get("limit") if check and check.get("limit") is not None else static_duration(ctx.procedure, v.get("within"))
         if within is not None:
             expect += f" within {format_value(within) if not isinstance(within, str) else within} s"
             if "after" in v:
@@ -120,16 +121,3 @@ class VerifyKind(StepKind):
                 expect += f" of the release of {ctx.release_label(step.follows_tc)}"
         return {"expect": expect}
 
-
-def _static_within(p: Procedure, within):
-    """A verify step's 'within' without running it: a number, {value, unit}, or an sc entry's value."""
-    if within is None:
-        return None
-    if isinstance(within, (int, float)) and not isinstance(within, bool):
-        return float(within)
-    if isinstance(within, dict):
-        return f"{format_value(within.get('value'))} {within.get('unit')}".removesuffix(" s")
-    entry = p.mission.sc_entries.get(tuple(str(within).split(".")[1:])) if str(within).startswith("sc.") else None
-    if entry is not None and str(entry.unit) == "s":
-        return float(entry.value)
-    return str(within)
