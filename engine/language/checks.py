@@ -64,7 +64,7 @@ class CheckResult:
     margin: float | None = None  # > 0 inside the limit; None where it means nothing (eq, ne, NaN)
     passed: bool = False
     problem: str | None = None  # the value or a limit is NaN or inf: no judgement, never waivable
-    reference: Any = None  # within: the date the window counts from (TimePoint)
+    reference: TimePoint | None = None  # within: the date the window counts from
     counted_from: str | None = None  # within: 'release of step X' when counted from a TC's release
     seen: dict | None = None  # within: the TM sample that met the condition; None: never seen
     status: str | None = None

@@ -17,6 +17,7 @@ from jinja2 import (Environment, FileSystemBytecodeCache, FileSystemLoader, Stri
                     select_autoescape)
 from markupsafe import Markup
 
+from fcp.language.checks import CheckResult
 from fcp.language.display import format_value
 from fcp.language.procedure_model import Procedure
 from fcp.language.steps import kind_of
@@ -89,7 +90,8 @@ def checklist_model(result: RunResult) -> dict:
 
     Both checklists (Markdown and HTML) render this one model, so that they carry the same items;
     tests/run/test_checklist_browser.py checks that every item of checklist.md is in checklist.html.
-    Each step's item is what every item has, what its kind adds (fcp.language.steps) and its check.
+    Each step's item is what every item has, what its kind adds (fcp.language.steps) and its check
+    (a CheckResult, read back from the report as the other readers of checks do).
     """
     p = result.procedure
     raw = p.raw
@@ -110,10 +112,10 @@ def checklist_model(result: RunResult) -> dict:
                     "why": step.spec.get("why"), "recomputed": record.get("recomputed", False), "critical": None}
             item.update(kind_of(step).checklist(step, record, context))
             if "check" in record:
-                item["check"] = record["check"]
+                item["check"] = CheckResult.from_json(record["check"])
             steps.append(item)
         phases.append({"name": phase, "steps": steps})
-    warnings = [c for c in report["checks"] if c["status"] == "failed" and c["severity"] == "warn"]
+    warnings = [c for c in map(CheckResult.from_json, report["checks"]) if c.status == "failed" and c.severity == "warn"]
     return {
         "procedure": report["procedure"], "raw": raw, "dry_run": report["dry_run"], "banner": DRY_RUN_BANNER,
         "status": report["status"], "stopped_by": report["stopped_by"], "phases": phases,

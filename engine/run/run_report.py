@@ -55,10 +55,13 @@ def plots_data(p: Procedure, step_outputs: dict[str, dict], evaluate: Callable[[
 
 @dataclass
 class RunState:
-    """What the steps of a run left: its parameters, stack, checks, step records and TM."""
+    """What a run was given and what its steps left: parameters, stack, checks, records and TM."""
 
-    options: Any  # RunOptions (fcp.run.runner)
-    params: dict[str, tuple[Any, str]]
+    dry_run: bool
+    operator: str | None
+    waivers: dict[str, str]  # check id -> reason
+    approval: dict | None  # engine/run/approvals.py: the record of report.json; None: not checked
+    params: dict[str, tuple[Any, str]]  # name -> (value, where it came from)
     stack: list[dict]
     checks: list[CheckResult]
     step_records: list[dict]
@@ -68,34 +71,33 @@ class RunState:
 
 def assemble(p: Procedure, state: RunState, selected: list[str], stopped: CheckResult | None,
              plots: list[dict]) -> RunResult:
-    o = state.options
     header = {"id": p.id, "title": p.title if hasattr(p, "title") else p.raw["title"], "version": p.version,
               "mission": p.mission.name, "spacecraft": p.mission.spacecraft, "sha256": p.sha256,
               "file": Path(p.display).name}
     stack = None
     if stopped is None:
-        stack = tc_stack(p, header, o.dry_run, selected, state.params, state.stack)
+        stack = tc_stack(p, header, state.dry_run, selected, state.params, state.stack)
     status = "stopped" if stopped else "completed"
     exit_code = EXIT_HOLD if stopped else EXIT_OK
     warnings = [c for c in state.checks if c.status == "failed" and c.severity == "warn"]
     report = {
         "schema": "fcp/report", "schema_version": SCHEMA_VERSION,
-        "procedure": header, "dry_run": o.dry_run, "phases": selected, "status": status, "exit_code": exit_code,
+        "procedure": header, "dry_run": state.dry_run, "phases": selected, "status": status, "exit_code": exit_code,
         "stopped_by": None if not stopped else {"check": stopped.id, "value": stopped.worst, "limit": stopped.limit,
                                                 "unit": stopped.unit, "margin": stopped.margin},
-        "operator": o.operator,
+        "operator": state.operator,
         "parameters": {k: {"value": v, "source": src, "unit": str(p.parameters[k].unit)} for k, (v, src) in state.params.items()},
         "telemetry": {"files": [f.provenance() for f in state.tm.files.values()], "items": state.tm.provenance,
                       "simulated": sorted(state.tm.simulated)},
         "spacecraft": _spacecraft_entries(p),
         "steps": [_record_json(r) for r in state.step_records],
         "checks": [c.to_json() for c in state.checks],
-        "waivers": waivers.waiver_records(o.waivers, o.operator, state.checks, state.step_records),
+        "waivers": waivers.waiver_records(state.waivers, state.operator, state.checks, state.step_records),
         "warnings": [c.id for c in warnings],
         "time_scale_warnings": [],  # filled by Runner.run(), once every date has been read
         "tc_stack_sha256": stack["sha256"] if stack else None,
         "plots": [f"plots/{pl['id']}.png" for pl in plots],
-        "approval": o.approval if o.approval is not None else _not_checked(p),
+        "approval": state.approval if state.approval is not None else _not_checked(p),
     }
     report = canonical.plain(report, nonfinite="text")  # a NaN check value is shown as "NaN"
     return RunResult(p, report, stack, plots, dict(state.tm.simulated), exit_code, stopped, state.workdir)

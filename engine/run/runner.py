@@ -320,7 +320,8 @@ class Runner:
         return plots_data(self.p, self.step_outputs, self.evaluate)
 
     def result(self, selected: list[str], stopped: CheckResult | None, plots: list[dict]) -> RunResult:
-        state = RunState(self.o, self.params, self.stack, self.checks, self.step_records, self.tm, self.workdir)
+        state = RunState(self.o.dry_run, self.o.operator, self.o.waivers, self.o.approval, self.params, self.stack,
+                         self.checks, self.step_records, self.tm, self.workdir)
         return assemble(self.p, state, selected, stopped, plots)
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from fcp.errors import InvalidInput
-from fcp.language.checks import Stop
+from fcp.language.checks import CheckResult, Stop
 from fcp.language.procedure_model import Step
 from fcp.language.steps.base import ChecklistContext, GroundContext, OperatorContext, StepKind, ValidationContext
 from fcp.language.typing_rules import suggest
@@ -102,6 +102,6 @@ def _substep(record: dict) -> dict:
     item = {"id": record["id"], "kind": record["kind"], "title": record["title"], "status": record.get("status", "not run")}
     for key in ("tc", "check", "action", "expect", "outputs"):
         if record.get(key) is not None:
-            item[key] = record[key]
+            item[key] = CheckResult.from_json(record[key]) if key == "check" else record[key]
     item["critical"] = (item.get("tc") or {}).get("critical", {}).get("reason")
     return item

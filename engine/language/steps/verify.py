@@ -109,10 +109,10 @@ class VerifyKind(StepKind):
         v = step.spec["verify"]
         op = next(k for k in CONDITIONS if k in v)
         expect = f"{v['tm']} {_SYMBOLS[op]} {v[op]}"
-        check = record.get("check")
+        check = CheckResult.from_json(record["check"]) if "check" in record else None
         # the window is kept on the checklist of a phase that does not run the step (the
         # pass checklist of --phase preparation): the limit as computed, else as written
-        within = check.get("limit") if check and check.get("limit") is not None else static_duration(ctx.procedure, v.get("within"))
+        within = check.limit if check and check.limit is not None else static_duration(ctx.procedure, v.get("within"))
         if within is not None:
             expect += f" within {format_value(within) if not isinstance(within, str) else within} s"
             if "after" in v:
