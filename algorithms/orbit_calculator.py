@@ -237,6 +237,13 @@ def elements_from_state(r_km, v_km_s, mu_km3_s2=MU_EARTH_KM3_S2) -> np.ndarray:
     u = np.arctan2(np.sum(r * q_hat, axis=1), np.sum(r * p_hat, axis=1))
     circular = ecc < 1e-11
     argp = np.where(circular, 0.0, np.arctan2(np.sum(e_vec * q_hat, axis=1), np.sum(e_vec * p_hat, axis=1)))
+    # The perigee of a nearly circular orbit is known to ~eps/e rad only (e_vec is the difference of
+    # two vectors of norm ~1, each rounded to a few eps): within 2^8 eps/e of the node, argp is
+    # rounding noise that differs from one CPU to another (9.0e-13 or 8.5e-13 rad at e = 2e-4 for
+    # one orbit with two BLAS kernels) and would reach the orbit calculator TC as another word. It
+    # is the node: argp = 0, the anomaly counted from the node, which moves the perigee, and the
+    # position, by at most a 2^8 eps (2 micrometres at 30,000 km).
+    argp = np.where(np.abs(argp) * ecc <= 2.0**8 * np.finfo(float).eps, 0.0, argp)
     nu = u - argp
     ecc_anom = 2.0 * np.arctan2(np.sqrt(1.0 - ecc) * np.sin(nu / 2.0), np.sqrt(1.0 + ecc) * np.cos(nu / 2.0))
     mean = ecc_anom - ecc * np.sin(ecc_anom)

@@ -527,7 +527,10 @@ def _table_lp(a, b, what):
     sol = solve_lp(a, b)
     if not sol.feasible or sol.cost <= 0:
         return None
-    return sol.x / np.max(sol.x)
+    x = sol.x / np.max(sol.x)
+    # a basic variable of a degenerate vertex is 0, computed through B^-1 b as rounding noise
+    # (up to ~6e-16 here, other values with other BLAS kernels): ratios 2^-40 of the largest are 0
+    return np.where(x <= 2.0**-40, 0.0, x)
 
 
 def _compress(rows: np.ndarray, used: tuple[str, ...]) -> np.ndarray:
