@@ -30,6 +30,7 @@ from fcp.language.expressions import Compiled, EvaluationError, Namespace
 from fcp.language.params import resolve_parameters
 from fcp.language.procedure import Procedure, Step
 from fcp.language.registry import ALGORITHMS, SIMULATORS
+from fcp.run.quantise import uplinked
 from fcp.run.tc_encoding import EncodingError, encode
 from fcp.tm.telemetry import EventNotFound, Telemetry, write_tm_csv
 from fcp.tm.tm_file import TmFile
@@ -559,7 +560,7 @@ class Runner:
                  "id": command.id, "description": command.description,
                  "service": {"type": command.service[0], "subtype": command.service[1]} if command.service else None,
                  "apid": command.apid,
-                 "release": release, "parameters": parameters, "go_no_go": step.spec.get("go_no_go")}
+                 "release": release, "parameters": [uplinked(p) for p in parameters], "go_no_go": step.spec.get("go_no_go")}
         if command.critical:  # only on critical commands, so that the stacks of the others keep their hash
             entry["critical"] = {"reason": command.critical_reason}
         self.stack.append(entry)

@@ -9,6 +9,7 @@ import numpy as np
 
 from fcp.algorithms import ephemerides
 from fcp.algorithms.quaternion import rotate, to_matrix
+from fcp.run.quantise import quantised
 
 from tests.conftest import REPO
 
@@ -36,6 +37,18 @@ def _q(command, name="q"):
     return np.array(next(p for p in command["parameters"] if p["name"] == name)["value"], dtype=float)
 
 
+def _computed(run, command, name="q"):
+    """The engineering value of a TC parameter bound to a step output (``steps.ID.OUTPUT``), from
+    report.json: the stack carries it quantised to the parameter's encoding (engine/run/quantise.py),
+    which is checked here, and the geometry is checked on the value computed."""
+    p = next(p for p in command["parameters"] if p["name"] == name)
+    _, step, output = p["binding"].split(".")
+    report = json.loads((run / "report.json").read_text())
+    value = np.array(next(s for s in report["steps"] if s["id"] == step)["outputs"][output]["value"], dtype=float)
+    np.testing.assert_array_equal(np.array(p["value"], dtype=float), quantised(value, p["encoding"]))
+    return value
+
+
 def _los(t):
     r = R_CA + V_REL * (t - T_CA)
     return -r / np.linalg.norm(r)
@@ -47,7 +60,7 @@ def test_gsep_reference_attitude_points_x_at_the_earth(invoke, tmp_path):
     assert result.exit_code == 0, result.output
     attitude, options = _stack(tmp_path / "run")["commands"]
     assert options["command"] == "GUID_MGR.set_guiding_options"
-    m = to_matrix(_q(attitude))
+    m = to_matrix(_computed(tmp_path / "run", attitude))
     arc = ephemerides.keplerian_arc(**KEPLER, start_utc="2004-06-01T00:00:00Z", duration_s=480.0, step_s=60.0)
     earth, sun = arc.values[0, :3], arc.values[0, 3:]
     assert np.allclose(m[:, 0], -earth / np.linalg.norm(earth), atol=1e-12)
@@ -111,7 +124,7 @@ def test_shm_threshold_keeps_the_sun_within_5_deg_beyond_it(invoke, tmp_path):
     result = invoke("dry-run", ROSETTA / "FCP-AC0061.yaml", "--param", "start_utc=2009-11-14T00:00:00Z", "--out", tmp_path / "run")
     assert result.exit_code == 0, result.output
     (command,) = _stack(tmp_path / "run")["commands"]
-    distance_km = command["parameters"][0]["value"]
+    distance_km = float(_computed(tmp_path / "run", command, "distance"))
     elements = dict(a_km=3.74e8, e=0.6042, i_rad=math.radians(5.0), raan_rad=math.radians(50.93), argp_rad=0.0,
                     mean_anomaly_rad=math.radians(0.2), epoch_utc="2009-11-13T07:45:00Z")
     arc = ephemerides.keplerian_arc(**elements, start_utc="2009-11-14T00:00:00Z", duration_s=540 * 86400.0, step_s=86400.0)
@@ -138,7 +151,7 @@ def test_spm_entry_attitude_puts_the_max_inertia_axis_on_the_spin(invoke, tmp_pa
                     "--param", "spin_direction=0.3,0.9,0.3", "--out", tmp_path / "run")
     assert result.exit_code == 0, result.output
     (command,) = _stack(tmp_path / "run")["commands"]
-    m = to_matrix(_q(command, "q_entry"))
+    m = to_matrix(_computed(tmp_path / "run", command, "q_entry"))
     inertia = np.array([[17425.3, 29.9, 171.8], [29.9, 1705.2, -1.8], [171.8, -1.8, 17451.7]])
     axis = np.linalg.eigh(inertia)[1][:, 2]
     axis = axis if axis[0] > 0 else -axis
@@ -171,7 +184,8 @@ def test_nsh_plan_table_on_the_checklist_and_initial_sa_angle(invoke, tmp_path):
     ssce = np.degrees(np.arccos(np.sum(e * s, axis=1) / np.linalg.norm(e, axis=1) / np.linalg.norm(s, axis=1)))
     a = 15.0 - math.sqrt(2) * 2.0 / 2  # G4 minus the +-1 deg excursion
     falling = ssce[1] < ssce[0]
-    assert math.isclose(math.degrees(command["parameters"][0]["value"]), ssce[0] - a if falling else ssce[0] + a, abs_tol=1e-9)
+    angle = float(_computed(tmp_path / "run", command, "angle"))
+    assert math.isclose(math.degrees(angle), ssce[0] - a if falling else ssce[0] + a, abs_tol=1e-9)
     checklist = (tmp_path / "run" / "checklist.md").read_text()
     table = [line.strip() for line in checklist.splitlines() if line.strip().startswith(("NSH entry:", "re-orientation "))]
     assert table[0].startswith("NSH entry: 2009-11-14T00:00Z (day 0.0)")

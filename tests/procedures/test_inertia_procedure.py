@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from fcp.algorithms.inertia import inertia_errors
+from fcp.run.quantise import quantised
 
 REPO = Path(__file__).resolve().parents[2]
 AC0044 = REPO / "procedures" / "rosetta" / "FCP-AC0044.yaml"
@@ -43,7 +44,7 @@ def test_evaluation_recovers_the_simulated_inertia(invoke, approve, tmp_path):
     stack = json.loads((tmp_path / "run" / "tc_stack.json").read_text())
     tc = stack["commands"][-1]
     assert tc["command"] == "AOCMS_COMMON.set_sc_inertia_matrix" and tc["parameters"][0]["shape"] == [3, 3]
-    np.testing.assert_allclose(tc["parameters"][0]["value"], _estimate(steps))
+    np.testing.assert_array_equal(tc["parameters"][0]["value"], quantised(_estimate(steps), tc["parameters"][0]["encoding"]))
     plots = {p.name for p in (tmp_path / "run" / "plots").iterdir()}
     assert {"tm_inputs_attitude.png", "tm_inputs_rates.png", "tm_inputs_wheel_momentum.png", "residuals.png"} <= plots
     checklist = (tmp_path / "run" / "checklist.md").read_text()

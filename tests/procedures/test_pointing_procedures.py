@@ -4,6 +4,8 @@ from __future__ import annotations
 import json
 import math
 
+from fcp.run.quantise import quantised
+
 from tests.conftest import REPO
 
 AC0410 = REPO / "procedures" / "rosetta" / "FCP-AC0410.yaml"
@@ -16,8 +18,10 @@ def test_sa_target_angle_is_commanded(invoke, tmp_path):
     stack = json.loads((tmp_path / "run" / "tc_stack.json").read_text())
     (command,) = stack["commands"]
     assert command["command"] == "SADE.rotate_and_hold"
-    assert command["parameters"][0]["value"] == math.atan2(0.3, 0.9)  # Sun in the body XZ plane at 18.4 deg
+    angle = command["parameters"][0]
+    assert angle["value"] == quantised(math.atan2(0.3, 0.9), angle["encoding"])  # Sun in the body XZ plane at 18.4 deg
     report = json.loads((tmp_path / "run" / "report.json").read_text())
+    assert next(s for s in report["steps"] if s["id"] == "sa")["outputs"]["angle"]["value"] == math.atan2(0.3, 0.9)
     aspect = next(c for c in report["checks"] if c["id"] == "solar_aspect")
     assert aspect["worst"] == math.degrees(math.asin(0.1 / math.sqrt(0.91)))  # 6.02 deg < 10 deg
     assert aspect["status"] == "passed"

@@ -7,6 +7,7 @@ import json
 import numpy as np
 
 from fcp.algorithms import thrusters as thr
+from fcp.run.quantise import quantised
 
 from tests.conftest import REPO
 from tests.algorithms.test_thrusters import config
@@ -24,11 +25,11 @@ def test_ac0032_uplinks_the_best_optimum_direction_and_shows_the_map(invoke, tmp
         runs.append(out)
     assert (runs[0] / "tc_stack.json").read_bytes() == (runs[1] / "tc_stack.json").read_bytes()
     (command,) = json.loads((runs[0] / "tc_stack.json").read_text())["commands"]
-    direction = np.array(command["parameters"][0]["value"])
+    direction = np.array(command["parameters"][0]["value"])  # the value as its encoding carries it
     a = config()[:, :8]
     ratio = thr.min_on_ratio(0.005, 0.002, 0.010, 0.05, 1.5)
     best = thr.optimum_directions(a, ratio, step_deg=2.0)[0]
-    np.testing.assert_array_equal(direction, best.direction)
+    np.testing.assert_array_equal(direction, quantised(best.direction, command["parameters"][0]["encoding"]))
     checklist = (runs[0] / "checklist.md").read_text()
     assert "![plots/efficiency_map.png](plots/efficiency_map.png)" in checklist
     assert "optima.azimuth_deg" in checklist and "optima.elevation_deg" in checklist
@@ -52,10 +53,11 @@ def test_ac0310_uplinks_the_ratio_vectors_of_both_configurations(invoke, tmp_pat
     assert result.exit_code == 0, result.output
     (command,) = json.loads((tmp_path / "run" / "tc_stack.json").read_text())["commands"]
     nom, red = (np.array(p["value"]) for p in command["parameters"])
+    assert {p["encoding"] for p in command["parameters"]} == {"mil1750a32"}
     ratio = thr.min_on_ratio(0.005, 0.002, 0.010, 0.05, 1.5)
     for used, sent in (("A" * 12, nom), ("B" * 12, red)):
         expected = thr.vectored_thrust_ratios(config(used), [0.3, -0.5, 0.8], False, ratio)
-        np.testing.assert_array_equal(sent, expected.ratios)
+        np.testing.assert_array_equal(sent, quantised(expected.ratios, "mil1750a32"))
         assert np.max(sent) == 1.0 and np.all(sent[8:] == 0)
 
 
@@ -78,10 +80,12 @@ def test_ac0320_stacks_are_byte_identical_and_carry_the_algorithm_tables(invoke,
     stack = json.loads(outs[0])
     tables = next(c for c in stack["commands"] if c["command"] == "RCS_ORB.set_act_tables")
     sent = {p["name"]: np.array(p["value"]) for p in tables["parameters"]}
+    encoding = {p["name"]: p["encoding"] for p in tables["parameters"]}
     from tests.algorithms.test_thrusters import rcs
     expected = rcs("AABAAAAAAAAA", "BBABBBBBBBBB")
-    np.testing.assert_array_equal(sent["nom_act_table"], expected.nom["act_table"])
-    np.testing.assert_array_equal(sent["red_burn_act_table_xy"], expected.red["burn_act_table_xy"])
+    np.testing.assert_array_equal(sent["nom_act_table"], quantised(expected.nom["act_table"], encoding["nom_act_table"]))
+    np.testing.assert_array_equal(sent["red_burn_act_table_xy"],
+                                  quantised(expected.red["burn_act_table_xy"], encoding["red_burn_act_table_xy"]))
     checklist = (tmp_path / "run0" / "checklist.md").read_text()
     assert "share TDC modules ['TDC1A', 'TDC1B']" in checklist
 
@@ -104,18 +108,20 @@ def test_ac0300_uplinks_the_disturbing_torque_with_its_sign_and_the_size_effect_
     assert result.exit_code == 0, result.output
     stack = {c["command"]: {p["name"]: np.array(p["value"]) for p in c["parameters"]}
              for c in json.loads((tmp_path / "run" / "tc_stack.json").read_text())["commands"]}
+    assert {p["encoding"] for c in json.loads((tmp_path / "run" / "tc_stack.json").read_text())["commands"]
+            for p in c["parameters"] if p["name"] in ("disturb_trq", "ang_acc_coef_mat")} == {"mil1750a32"}
     com = np.array([0.03, 0.01, 1.1])
     np.testing.assert_array_equal(stack["AOCMS.set_burn_disturbing_torque"]["disturb_trq"],
-                                  thr.burn_disturbing_torque(config(com=com), 0.7))
+                                  quantised(thr.burn_disturbing_torque(config(com=com), 0.7), "mil1750a32"))
     from fcp.algorithms.accelerometers import size_effect_matrices
     from tests.algorithms.test_accelerometers import ACC
     for imp in "abc":
         aac, rsc, rpc = size_effect_matrices(ACC["positions"][f"imp_{imp}"]["value"], com,
                                              ACC["sc_to_imp"][f"imp_{imp}"]["value"])
         sent = stack[f"IMP_SWR.set_size_effect_{imp}"]
-        np.testing.assert_array_equal(sent["ang_acc_coef_mat"], aac)
-        np.testing.assert_array_equal(sent["rate_square_coef_mat"], rsc)
-        np.testing.assert_array_equal(sent["rate_product_coef_mat"], rpc)
+        np.testing.assert_array_equal(sent["ang_acc_coef_mat"], quantised(aac, "mil1750a32"))
+        np.testing.assert_array_equal(sent["rate_square_coef_mat"], quantised(rsc, "mil1750a32"))
+        np.testing.assert_array_equal(sent["rate_product_coef_mat"], quantised(rpc, "mil1750a32"))
 
 
 def test_ac0300_needs_the_four_minus_z_thrusters(invoke, tmp_path):
