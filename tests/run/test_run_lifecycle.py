@@ -17,6 +17,7 @@ import sqlite3
 import subprocess
 import sys
 import time
+from collections import Counter
 from pathlib import Path
 
 import pytest
@@ -286,6 +287,48 @@ def test_random_kills_leave_complete_runs_or_nothing(site):
     _next_run(site)
     _assert_settled(site)
     assert len(_runs(site)) >= completed + 1
+
+
+KILLS_UNDER_LOAD = 40
+
+
+@pytest.mark.slow
+def test_sigterm_near_the_end_of_runs_under_load(site):
+    """The bounded CI variant of the random kills above, aimed at the end of the run on a loaded
+    CPU, KILLS_UNDER_LOAD times: there Python's shutdown gives the signals their default action back
+    before it frees its modules, which killed complete, archived runs with -15 (the window
+    engine/run/interrupts.py closes; before, 7 of 200 SIGTERMs sent 0.8 to 3 s into loaded runs hit
+    it, and this loop failed at its first kill). A process spinning on the CPU widens the windows as
+    the shared machine's own load does."""
+    load = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    codes: Counter = Counter()
+    try:
+        start = time.monotonic()
+        _next_run(site, "probe")
+        duration = time.monotonic() - start  # a whole run, start-up and shutdown included
+        rng = random.Random(20260523)
+        for i in range(KILLS_UNDER_LOAD):
+            out = site / "runs" / f"k{i}"
+            process = subprocess.Popen([sys.executable, "-m", "fcp", "run", str(site / "rosetta" / "FCP-AC9200.yaml"),
+                                        "--out", str(out)], cwd=site, env=_env(site),
+                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            time.sleep(rng.uniform(0.5, 1.3) * duration)
+            process.terminate()
+            code = process.wait(timeout=60)
+            codes[code] += 1
+            assert code in (0, 143, -signal.SIGTERM), code
+            if code != 0:
+                assert not out.exists(), f"kill {i}: exit {code}, but {out} is there ({sorted(p.name for p in out.iterdir())})"
+                assert not [p for p in (site / "runs").iterdir() if p.name.startswith(f".k{i}.partial-")]
+            else:
+                assert out.resolve() in {Path(r.output_dir) for r in _runs(site)}, f"kill {i}: exit 0, {out} not archived"
+            _assert_stack_only_in_archived_runs(site)
+    finally:
+        load.kill()
+        load.wait()
+    _next_run(site)
+    _assert_settled(site)
+    print(f"exit codes of the {KILLS_UNDER_LOAD} runs killed: {dict(codes)}")
 
 
 def test_failed_render_leaves_nothing(invoke, site, monkeypatch):
