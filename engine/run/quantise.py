@@ -41,12 +41,9 @@ coarser than the float64 itself.
 """
 from __future__ import annotations
 
-import math
-import struct
-
 import numpy as np
 
-from fcp.algorithms.mil1750a import LARGEST_POSITIVE, decode1750, encode1750, encode1750_array
+from fcp.algorithms.mil1750a import LARGEST_POSITIVE, MOST_NEGATIVE, encode1750_array
 from fcp.run.tc_encoding import encode
 
 ZERO_BELOW = 2.0 ** -40  # rule 1, relative to the largest magnitude of the array
@@ -85,20 +82,19 @@ def quantised(value, encoding: str):
 
 def _scalar_fields(value: float, encoding: str) -> dict:
     flat = np.array([value])
-    word = int(_words(flat, encoding)[0])
-    sent = _decoded(word, encoding)
+    word = _words(flat, encoding)
     # raw, hex (and a 1750A word's mantissa and exponent) as tc_encoding gives them for the word
     fields = {k: v for k, v in encode(float(_raised(flat, encoding)[0]), encoding).items() if k not in ("encoding", "value")}
-    return {**fields, "value": _shortest(sent, word, encoding), "value_sent": sent}
+    return {**fields, "value": float(_shortest(word, encoding)[0]), "value_sent": float(_decoded(word, encoding)[0])}
 
 
 def _array_fields(array: np.ndarray, encoding: str) -> dict:
-    words = [int(w) for w in _words(_zero_small(array.astype(np.float64).ravel()), encoding)]
-    sent = [_decoded(w, encoding) for w in words]
+    words = _words(_zero_small(array.astype(np.float64).ravel()), encoding)
     shape = array.shape
     nest = (lambda xs: np.asarray(xs, dtype=object).reshape(shape).tolist()) if len(shape) > 1 else list
-    return {"value": np.asarray([_shortest(v, w, encoding) for v, w in zip(sent, words)], dtype=np.float64).reshape(shape),
-            "raw": nest(words), "hex": nest([f"0x{w:08X}" for w in words]), "value_sent": nest(sent)}
+    raw = [int(w) for w in words]
+    return {"value": _shortest(words, encoding).reshape(shape), "raw": nest(raw), "hex": nest([f"0x{w:08X}" for w in raw]),
+            "value_sent": nest(_decoded(words, encoding).tolist())}
 
 
 def _zero_small(flat: np.ndarray) -> np.ndarray:
@@ -119,43 +115,58 @@ def _raised(flat: np.ndarray, encoding: str) -> np.ndarray:
 
 
 def _words(flat: np.ndarray, encoding: str) -> np.ndarray:
-    values = _raised(flat, encoding)
+    return _plain_words(_raised(flat, encoding), encoding)
+
+
+def _plain_words(values: np.ndarray, encoding: str) -> np.ndarray:
+    """The words of ``values`` as the encoding gives them (no rule applied), as int64; -1 for a
+    value the encoding cannot carry. What fcp export-stack recomputes from a stack's values."""
     if encoding == "mil1750a32":
-        return encode1750_array(values)[2]
+        fits = (values >= MOST_NEGATIVE) & (values <= LARGEST_POSITIVE)
+        return np.where(fits, encode1750_array(np.where(fits, values, 0.0))[2].astype(np.int64), -1)
     # IEEE round to nearest even: numpy's float64 -> float32 conversion, as struct.pack(">f") does
-    return values.astype(np.float32).view(np.uint32)
+    with np.errstate(over="ignore"):
+        singles = values.astype(np.float32)
+    return np.where(np.isfinite(singles), singles.view(np.uint32).astype(np.int64), -1)
 
 
-def _decoded(word: int, encoding: str) -> float:
+def _decoded(words: np.ndarray, encoding: str) -> np.ndarray:
+    """The values of ``words`` (exact in float64)."""
     if encoding == "mil1750a32":
-        return decode1750(word)
-    return struct.unpack(">f", struct.pack(">I", word))[0]
+        mantissa, exponent = words >> 8, words & 0xFF
+        mantissa = mantissa - ((mantissa & 0x800000) << 1)
+        exponent = exponent - ((exponent & 0x80) << 1)
+        return np.ldexp(mantissa.astype(np.float64), (exponent - 23).astype(np.int32))
+    return words.astype(np.uint32).view(np.float32).astype(np.float64)
 
 
-def _word_of(value: float, encoding: str) -> int | None:
-    """The plain encoding of ``value`` (no rule applied), as fcp export-stack recomputes it."""
+MAX_DIGITS = 17  # a float64 printed with 17 significant digits reads back as itself
+
+
+def _shortest(words: np.ndarray, encoding: str) -> np.ndarray:
+    """For each word, the shortest decimal whose plain encoding is that word.
+
+    Candidates are the centre of the word's interval rounded to n significant digits: the interval
+    is [value, value + last bit) for MIL-STD-1750A (truncation), centred on the value for IEEE
+    single. Rounded to more digits the candidate gets no farther from the centre, so the fewest
+    digits that work are found by bisection over 1..17 (17 always works: the centre itself).
+    Python's decimal formatting and parsing are correctly rounded, hence the same everywhere."""
+    sent = _decoded(words, encoding)
+    centre = sent.copy()
     if encoding == "mil1750a32":
-        return encode1750(value).word
-    try:
-        return struct.unpack(">I", struct.pack(">f", value))[0]
-    except OverflowError:  # beyond the single range: no word
-        return None
+        exponent = (words & 0xFF) - ((words & 0x80) << 1)
+        centre = sent + np.ldexp(0.5, (exponent - 23).astype(np.int32))
+    centre = np.where(sent == 0.0, 0.0, centre)
+    low = np.ones(words.shape, dtype=np.int64)
+    high = np.full(words.shape, MAX_DIGITS, dtype=np.int64)
+    while np.any(low < high):
+        open_ = np.flatnonzero(low < high)
+        middle = (low[open_] + high[open_]) // 2
+        fits = _plain_words(_rounded(centre[open_], middle), encoding) == words[open_]
+        high[open_] = np.where(fits, middle, high[open_])
+        low[open_] = np.where(fits, low[open_], middle + 1)
+    return _rounded(centre, low)
 
 
-def _shortest(sent: float, word: int, encoding: str) -> float:
-    """The shortest decimal whose plain encoding is ``word`` (``sent``, the decoded value, if none
-    shorter is found). Candidates are the centre of the word's interval rounded to 1, 2, ...
-    significant digits: for MIL-STD-1750A the interval is [sent, sent + last bit), for IEEE single
-    it is centred on ``sent``. Python's decimal formatting is correctly rounded, hence the same
-    everywhere."""
-    if sent == 0.0:
-        return 0.0
-    centre = sent
-    if encoding == "mil1750a32":
-        exponent = (word & 0xFF) - ((word & 0x80) << 1)
-        centre = sent + math.ldexp(0.5, exponent - 23)
-    for digits in range(1, 18):
-        candidate = float(f"{centre:.{digits - 1}e}")
-        if _word_of(candidate, encoding) == word:
-            return candidate
-    return sent
+def _rounded(values: np.ndarray, digits: np.ndarray) -> np.ndarray:
+    return np.array([float(f"{v:.{d - 1}e}") for v, d in zip(values.tolist(), digits.tolist())], dtype=np.float64)
