@@ -289,6 +289,35 @@ def test_random_kills_leave_complete_runs_or_nothing(site):
     assert len(_runs(site)) >= completed + 1
 
 
+SHUTDOWN = """
+import os, signal, sys, time
+from fcp.run import interrupts
+interrupts.hold_until_exit = True  # as the fcp command sets it
+with interrupts.handled():
+    pass  # a complete run
+
+
+class Freed:
+    def __del__(self):  # while the interpreter frees the modules, after its atexit callbacks
+        os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(0.2)
+        print("freed", flush=True)
+
+
+freed = Freed()
+sys.exit(0)
+"""
+
+
+def test_a_signal_during_python_shutdown_does_not_change_the_exit_code(site):
+    """Python gives every signal with a Python handler its default action back before it frees its
+    modules: a SIGTERM then ended complete, archived runs with -15 (what the random kills found
+    under load). The signal comes here from the freeing itself, deterministically."""
+    result = subprocess.run([sys.executable, "-c", SHUTDOWN], cwd=site, env=_env(site), capture_output=True,
+                            text=True, timeout=60, check=False)
+    assert (result.returncode, result.stdout) == (0, "freed\n"), result.stderr
+
+
 KILLS_UNDER_LOAD = 40
 
 
