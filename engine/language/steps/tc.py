@@ -14,6 +14,7 @@ from fcp.language.procedure_model import Step
 from fcp.language.steps.base import ChecklistContext, GroundContext, OperatorContext, StepKind, ValidationContext
 from fcp.language.typing_rules import suggest
 from fcp.language.verifiers import parse_verifiers
+from fcp.language.quantise import uplinked
 
 
 class TcKind(StepKind):
@@ -101,7 +102,7 @@ class TcKind(StepKind):
                  "id": command.id, "description": command.description,
                  "service": {"type": command.service[0], "subtype": command.service[1]} if command.service else None,
                  "apid": command.apid,
-                 "release": release, "parameters": parameters, "go_no_go": step.spec.get("go_no_go")}
+                 "release": release, "parameters": [uplinked(p) for p in parameters], "go_no_go": step.spec.get("go_no_go")}
         if command.critical:  # only on critical commands, so that the stacks of the others keep their hash
             entry["critical"] = {"reason": command.critical_reason}
         ctx.stack.append(entry)
