@@ -1,4 +1,4 @@
-"""The errors of Chebyshev segments against their profile (seed 000 §5.2.4.3), part of
+"""The errors of Chebyshev segments against their profile (RO-MMT-TN-2180 §5.2.4.3), part of
 :mod:`fcp.algorithms.chebyshev`: the tests of many spans and degrees at once (probes, chunks and
 batches, as its "Speed" section says), and the evaluation of a segment (:func:`evaluate_segment`,
 :func:`segment_errors`).

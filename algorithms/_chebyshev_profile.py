@@ -1,4 +1,4 @@
-"""The sampled profile a Chebyshev fit works on (seed 000 §5.2.4), part of
+"""The sampled profile a Chebyshev fit works on (RO-MMT-TN-2180 §5.2.4), part of
 :mod:`fcp.algorithms.chebyshev` (conventions and seed slips there; import from there): the records
 of the fit (Constraints, Span, Segment) and their default thresholds, the validated profile with
 the quaternion products its guidance errors use, and the Chebyshev bases of every segment length

@@ -1,4 +1,4 @@
-"""Rosetta's Earth Strobing Mode (seed 003 §6), part of :mod:`fcp.algorithms.contingency` (conventions
+"""Rosetta's Earth Strobing Mode (Keil & Herfort §6), part of :mod:`fcp.algorithms.contingency` (conventions
 there; import from there): the times of the signal peaks of the MGA at the ground station, their
 period, and the gyro bias about the Sun line it gives.
 """
@@ -70,7 +70,7 @@ def esm_peak_times(times, signal, commanded_period, depth_db=15.0, min_counterpa
 
 
 def esm_gyro_bias(times, signal, phase, commanded_period, t_update, depth_db=15.0) -> EsmBias:
-    """Gyro bias about the Sun line from the signal-peak period in ESM (seed 003 §6).
+    """Gyro bias about the Sun line from the signal-peak period in ESM (Keil & Herfort §6).
 
     The seed has the ground "increase the rotation period to 2 hours" from the 6 h of the ESM
     entry: it is the rate that increases (the period goes *down* to 2 h, a sharp peak every 2 h).

@@ -1,4 +1,4 @@
-"""The Sun acquisition sensor of the blinding contingency (seed 003 §4.1, §5.3), part of
+"""The Sun acquisition sensor of the blinding contingency (Keil & Herfort §4.1, §5.3), part of
 :mod:`fcp.algorithms.contingency` (conventions there; import from there): the Sun angle from two
 opposite cell currents, exact or linear, and the Venus Express calibration per solar aspect angle.
 """

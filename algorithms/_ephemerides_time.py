@@ -1,4 +1,4 @@
-"""UTC to TDB for the ephemerides (seed 000 §5.2.2.1), part of :mod:`fcp.algorithms.ephemerides`
+"""UTC to TDB for the ephemerides (RO-MMT-TN-2180 §5.2.2.1), part of :mod:`fcp.algorithms.ephemerides`
 (import from there): TAI - UTC from ERFA's leap-second table, through the one UTC parser of fcp
 (:mod:`fcp.algorithms.timescales`), and TDB seconds since J2000 of UTC dates.
 """

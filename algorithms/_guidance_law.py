@@ -1,4 +1,4 @@
-"""The guidance law of seed 000 §3.3.3.1, part of :mod:`fcp.algorithms.guidance` (conventions there;
+"""The guidance law of RO-MMT-TN-2180 §3.3.3.1, part of :mod:`fcp.algorithms.guidance` (conventions there;
 import from there): the limits of the guiding options, the input checks, the reference attitude
 the on-board guidance holds with its first-order misalignment correction, and the angles the
 restrictions of §3.2 are made of (Sun out of the S/C XZ plane, Sun-S/C-Earth).
@@ -81,7 +81,7 @@ _OPTION_PORTS = {
 )
 def reference_attitude(pointed_axis, x_axis_option, y_axis_option, y_axis_north, earth_to_sc, sun_to_sc,
                        ecliptic_normal, date=None) -> np.ndarray:
-    """Attitude held by the autonomous guidance for the selected guiding options (seed 000 §3.3.3.1).
+    """Attitude held by the autonomous guidance for the selected guiding options (RO-MMT-TN-2180 §3.3.3.1).
 
     The on-board formula, step by step:
 
@@ -156,7 +156,7 @@ def reference_attitude(pointed_axis, x_axis_option, y_axis_option, y_axis_north,
 
 
 def _first_order_frame(name: str, p: np.ndarray, u: np.ndarray, y_sc: np.ndarray, section: str) -> np.ndarray:
-    """Steps 4-7 of seed 000 §3.3.3.1 (also used by §8.2.3): the S/C frame that puts the body axis
+    """Steps 4-7 of RO-MMT-TN-2180 §3.3.3.1 (also used by §8.2.3): the S/C frame that puts the body axis
     ``p`` (close to the S/C XZ plane) on the target direction ``u``, with the first-order correction
     of its small Y component, as the on-board guidance computes it; returned as a quaternion."""
     x, y, z = p
@@ -186,7 +186,7 @@ def _first_order_frame(name: str, p: np.ndarray, u: np.ndarray, y_sc: np.ndarray
 
 def sun_out_of_xz_angle(q_att, sun_to_sc) -> float:
     """Angle (rad, >= 0) of the S/C->Sun direction out of the S/C XZ plane at attitude ``q_att``:
-    ``asin(|y_body|)`` of the S/C-to-Sun unit vector (seed 000 §2.2.1)."""
+    ``asin(|y_body|)`` of the S/C-to-Sun unit vector (RO-MMT-TN-2180 §2.2.1)."""
     s_body = to_matrix(q_att).T @ -_vector("sun_to_sc", sun_to_sc)
     return float(math.asin(min(1.0, abs(float(s_body[1])))))
 

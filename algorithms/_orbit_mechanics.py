@@ -1,4 +1,4 @@
-"""Keplerian orbits as the on-board orbit calculator sees them (seed 004 §4), part of
+"""Keplerian orbits as the on-board orbit calculator sees them (Lopez Merida et al. §4), part of
 :mod:`fcp.algorithms.orbit_calculator` (import from there): the exact and the on-board (Eq. 7) true
 anomaly, osculating elements and states, and the FD reference orbit propagated with J2.
 """
@@ -80,7 +80,7 @@ def true_anomaly(mean_anomaly, e):
 
 
 def onboard_true_anomaly(mean_anomaly, e):
-    """True anomaly as the Galileo FOC on-board software computes it (seed 004 §4, Eq. 7).
+    """True anomaly as the Galileo FOC on-board software computes it (Lopez Merida et al. §4, Eq. 7).
 
     ``nu = M + 2 e sin M + 5/4 e^2 sin 2M`` (rad), the series of the equation of the centre to
     second order in e; its error is O(e^3): ~0.9 deg at e = 0.23, zero at perigee and apogee.
@@ -94,7 +94,7 @@ def onboard_true_anomaly(mean_anomaly, e):
 
 
 class AnomalyError(NamedTuple):
-    """True anomaly error of Eq. 7 over one revolution (seed 004 §4, Fig. 10-11).
+    """True anomaly error of Eq. 7 over one revolution (Lopez Merida et al. §4, Fig. 10-11).
 
     Attributes
     ----------
@@ -172,7 +172,7 @@ def _vectors(name: str, values, count: int | None = None) -> np.ndarray:
 
 
 def elements_from_state(r_km, v_km_s, mu_km3_s2=MU_EARTH_KM3_S2) -> np.ndarray:
-    """Osculating Keplerian elements of a state (seed 004 §4: what the command carries at t0).
+    """Osculating Keplerian elements of a state (Lopez Merida et al. §4: what the command carries at t0).
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""The slew law of seed 000 §4.2.4, part of :mod:`fcp.algorithms.slew` (conventions and the SEED
+"""The slew law of RO-MMT-TN-2180 §4.2.4, part of :mod:`fcp.algorithms.slew` (conventions and the SEED
 SLIP corrections there; import from there): the input checks of a slew, its Euler axis and angle,
 acceleration, minimum slew time and on-time, the piecewise Euler angle profile of NM/GSP and
 NM/FPAP, and the wheel speeds the seed predicts along it.
@@ -33,7 +33,7 @@ def _number(x, name: str, unit: str, *, positive: bool = False, non_negative: bo
 
 def _wheel_inertia(x) -> float:
     """``I_W`` as a number, given as one (kg.m^2) or as the seed gives it: the 3x3 diagonal matrix
-    ``diag(I_W1, I_W2, I_W3)`` with ``I_W1 = I_W2 = I_W3`` (seed 000 §4.2.2.2)."""
+    ``diag(I_W1, I_W2, I_W3)`` with ``I_W1 = I_W2 = I_W3`` (RO-MMT-TN-2180 §4.2.2.2)."""
     try:
         a = np.asarray(x, dtype=float)
     except (TypeError, ValueError):

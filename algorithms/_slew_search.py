@@ -1,4 +1,4 @@
-"""The search of the slew time t_S (seed 000 §4.2.4.6), part of :mod:`fcp.algorithms.slew`: the first
+"""The search of the slew time t_S (RO-MMT-TN-2180 §4.2.4.6), part of :mod:`fcp.algorithms.slew`: the first
 slew time of the grid ``t_S,min + k dt_S`` whose wheel speeds, predicted by conservation of
 angular momentum, stay within ``H_Wmax / I_W`` at every sample, screened by blocks of candidates.
 """

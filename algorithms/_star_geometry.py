@@ -1,4 +1,4 @@
-"""The sensor geometry of the STR/CAM calibration (seed 000 §12.2.4.1), part of
+"""The sensor geometry of the STR/CAM calibration (RO-MMT-TN-2180 §12.2.4.1), part of
 :mod:`fcp.algorithms.star_calibration` (conventions and seed slips there; import from there): the
 sensor axes, the CAM bore-sight and its declination, the predicted CCD coordinates of stars, and
 the CAM pre-processing that picks the stars of each window from the catalogue.
@@ -14,9 +14,9 @@ from fcp.algorithms.quaternion import _unit_quaternion, to_matrix
 from fcp.algorithms.star_catalogue import StarCatalogue, declination_band
 
 
-#: CAM FOV used for the selection: 5 x 5 deg reduced to 4.9 deg for margins (seed 000 §12.2.2)
+#: CAM FOV used for the selection: 5 x 5 deg reduced to 4.9 deg for margins (RO-MMT-TN-2180 §12.2.2)
 CAM_FOV_DEG = 4.9
-#: Stars the CAM tracks at once (seed 000 §12.2.4.1.3) — also the stars kept per STR (§12.2.4.2.1)
+#: Stars the CAM tracks at once (RO-MMT-TN-2180 §12.2.4.1.3) — also the stars kept per STR (§12.2.4.2.1)
 CAM_MAX_STARS = 5
 #: Fewest stars per attitude and sensor fcp accepts (issue 11: fewer is an error naming the attitude)
 MIN_STARS = 3
@@ -37,14 +37,14 @@ def _attitudes(q_cmd) -> np.ndarray:
 def sensor_axes(q_sensor) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Sensor axes ``u, v, w`` (w the bore-sight) in S/C axes: the columns of ``to_matrix(q_sensor)``.
 
-    Seed 000 §12.2.4.2 ``[0 u] = conj(Q) (x) [0 1 0 0] (x) Q`` with the seed's ``Q = qconj(q_sensor)``.
+    RO-MMT-TN-2180 §12.2.4.2 ``[0 u] = conj(Q) (x) [0 1 0 0] (x) Q`` with the seed's ``Q = qconj(q_sensor)``.
     """
     m = to_matrix(_unit(q_sensor, "q_sensor"))
     return m[..., :, 0], m[..., :, 1], m[..., :, 2]
 
 
 def cam_boresight_j2000(q_cmd, q_cam) -> np.ndarray:
-    """CAM bore-sight (CAM Z axis) in J2000, seed 000 §12.2.4.1.1: ``rotate(q_cmd, rotate(q_cam, e_z))``.
+    """CAM bore-sight (CAM Z axis) in J2000, RO-MMT-TN-2180 §12.2.4.1.1: ``rotate(q_cmd, rotate(q_cam, e_z))``.
 
     ``q_cmd`` shape (..., 4), ``q_cam`` shape (4,); result shape (..., 3), unit vectors.
     """
@@ -90,7 +90,7 @@ def predicted_coordinates(q_cmd, q_sensor, u_j2000) -> tuple[np.ndarray, np.ndar
 def select_cam_stars(boresight, catalogue: StarCatalogue, fov_deg: float = CAM_FOV_DEG,
                      n_stars: int = CAM_MAX_STARS, form: str = "direction_cosines",
                      mag_max: float = 11.0) -> np.ndarray:
-    """Catalogue rows of the stars the CAM tracks for one bore-sight (seed 000 §12.2.4.1.3).
+    """Catalogue rows of the stars the CAM tracks for one bore-sight (RO-MMT-TN-2180 §12.2.4.1.3).
 
     Declination pre-selection (:func:`star_catalogue.declination_band`, ``form`` "ra_dec" or
     "direction_cosines"), FOV test ``Z . u > cos(FOV/2)``, then, if more than ``n_stars``, the
@@ -143,7 +143,7 @@ class CamStarWindows:
 def cam_preprocessing(q_cmd, q_cam, catalogue: StarCatalogue | None = None, fov_deg: float = CAM_FOV_DEG,
                       n_stars: int = CAM_MAX_STARS, min_stars: int = MIN_STARS,
                       form: str = "direction_cosines", sensor: str = "CAM", mag_max: float = 11.0) -> CamStarWindows:
-    """CAM data pre-processing for every inertial attitude (seed 000 §12.2.4.1).
+    """CAM data pre-processing for every inertial attitude (RO-MMT-TN-2180 §12.2.4.1).
 
     Parameters
     ----------

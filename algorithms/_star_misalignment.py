@@ -1,4 +1,4 @@
-"""The misalignment estimate of a sensor pair (seed 000 §12.2.4.2, §12.2.4.3, §12.4), part of
+"""The misalignment estimate of a sensor pair (RO-MMT-TN-2180 §12.2.4.2, §12.2.4.3, §12.4), part of
 :mod:`fcp.algorithms.star_calibration` (conventions and seed slips there; import from there):
 innovations, the observation matrix, the STR star selection, the observations of one sensor over
 the holds, the linear dependence of §12.4 and the least-squares estimate of the pair.
@@ -43,7 +43,7 @@ def mean_innovations(xm, ym, xp, yp) -> np.ndarray:
 def observation_matrix(q_sensor, xp, yp) -> np.ndarray:
     """Observation matrix of each star, ``H = [v^T - Yp w^T; -u^T + Xp w^T]``, shape (..., 2, 3).
 
-    Corrected from seed 000 §12.2.4.2, which prints ``+Yp w^T`` and ``-Xp w^T`` (see the module
+    Corrected from RO-MMT-TN-2180 §12.2.4.2, which prints ``+Yp w^T`` and ``-Xp w^T`` (see the module
     docstring): ``dZ = H (dtheta + delta)`` to first order in the rotation, exactly in Xp, Yp.
     ``u, v, w`` in S/C axes (:func:`sensor_axes`).
     """
@@ -143,7 +143,7 @@ def sensor_observations(q_cmd, q_sensor, u_j2000, xm, ym, valid=None, n_stars: i
 
 
 def linear_dependence(h_a, h_b) -> tuple[np.ndarray, np.ndarray]:
-    """Coefficients ``(a_a, a_b)``, each shape (2,), with ``a_a @ h_a + a_b @ h_b = 0`` (seed 000 §12.4).
+    """Coefficients ``(a_a, a_b)``, each shape (2,), with ``a_a @ h_a + a_b @ h_b = 0`` (RO-MMT-TN-2180 §12.4).
 
     For the rows ``L1, L2`` of ``h_a`` and ``L3, L4`` of ``h_b`` (each 1 x 3):
     ``a_a = [+det(L2 L3 L4), -det(L1 L3 L4)]``, ``a_b = [+det(L1 L2 L4), -det(L1 L2 L3)]`` (the
@@ -221,7 +221,7 @@ def estimate_misalignment(obs_a: SensorObservations, obs_b: SensorObservations, 
                           max_condition: float = 1e6, method: str = "pairs") -> MisalignmentEstimate:
     """Stacked least squares ``Delta delta = (H^T H)^-1 H^T Z`` over every attitude.
 
-    ``method="pairs"`` (seed 000 §12.2.4.2.2): star pairs are formed in order (k-th kept star of
+    ``method="pairs"`` (RO-MMT-TN-2180 §12.2.4.2.2): star pairs are formed in order (k-th kept star of
     ``a`` with the k-th of ``b``, the grouping having no influence); per pair ``Z_i = a_a . dZ_a +
     a_b . dZ_b`` and ``H_i = a_a . H_a`` with :func:`linear_dependence` (two rows when the pair is
     rank 2): one scalar per pair, 500 rows for 100 attitudes x 5 pairs.

@@ -1,4 +1,4 @@
-"""Thrust efficiency and vectored thrust (seed 000 §10.3, §10.4), part of :mod:`fcp.algorithms.thrusters`
+"""Thrust efficiency and vectored thrust (RO-MMT-TN-2180 §10.3, §10.4), part of :mod:`fcp.algorithms.thrusters`
 (conventions there; import from there): the minimum commandable on-time ratio, the efficiency map
 over azimuth and elevation with its refined optimum directions, and the thrust ratio vector of a
 thrust direction.
@@ -19,7 +19,7 @@ from fcp.algorithms.ports import Port, declare
 # --- §10.3 minimum on-time ratio, efficiency map ----------------------------------------------------
 
 def inverted_efficiency(min_on_time: float, alpha: float, beta: float) -> float:
-    """t_on such that t_on (t_on + alpha) / (t_on + beta) = min_on_time (seed 000 §9.2.4.3), s."""
+    """t_on such that t_on (t_on + alpha) / (t_on + beta) = min_on_time (RO-MMT-TN-2180 §9.2.4.3), s."""
     for name, v in (("min_on_time", min_on_time), ("alpha", alpha), ("beta", beta)):
         if not np.isfinite(v) or v < 0:
             raise AlgorithmInputError(f"{name}: expected a finite value >= 0 s, got {v}")
@@ -38,7 +38,7 @@ def inverted_efficiency(min_on_time: float, alpha: float, beta: float) -> float:
 )
 def min_on_ratio(min_on_time: float, alpha: float, beta: float, min_frc_ratio: float,
                  ctrl_period: float) -> float:
-    """Minimum commandable on-time ratio (seed 000 §10.3.4 / §10.4.4), closed form.
+    """Minimum commandable on-time ratio (RO-MMT-TN-2180 §10.3.4 / §10.4.4), closed form.
 
     Solves  u (u + alpha) / (u + beta) = min_on_time  for u = min_frc_ratio * ctrl_period * ratio.
     (§10.3.4 prints the model with a minus, "u - (u + alpha)/(u + beta)"; §10.4.4 and §9.2.4.3 give
@@ -52,7 +52,7 @@ def min_on_ratio(min_on_time: float, alpha: float, beta: float, min_frc_ratio: f
 
 
 def grid_angles(step_deg: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
-    """Azimuths step..360 deg and elevations -90+step..90 deg of the map (seed 000 §10.3.4)."""
+    """Azimuths step..360 deg and elevations -90+step..90 deg of the map (RO-MMT-TN-2180 §10.3.4)."""
     if not np.isfinite(step_deg) or step_deg <= 0:
         raise AlgorithmInputError(f"step_deg: expected a value > 0 deg, got {step_deg}")
     n_az, n_el = 360.0 / step_deg, 180.0 / step_deg
@@ -84,7 +84,7 @@ def _efficiency(basis: _BasisSet, forces: np.ndarray, min_ratio: float) -> np.nd
 
 def efficiency_map(config, min_on_ratio: float = 0.0, step_deg: float = 1.0,
                    progress: Callable[[float, float], object] | None = None) -> np.ndarray:
-    """Thrust efficiency map of seed 000 §10.3.4: eff[I, J] = 1 / sum(x) for the LP of the force
+    """Thrust efficiency map of RO-MMT-TN-2180 §10.3.4: eff[I, J] = 1 / sum(x) for the LP of the force
     (cos az cos el, sin az cos el, sin el) with zero torque, 0 where it is not achievable (LP
     infeasible, or a non-zero ratio below ``min_on_ratio``).
 
@@ -125,7 +125,7 @@ class OptimumDirection:
 def optimum_directions(config, min_on_ratio: float = 0.0, step_deg: float = 1.0,
                        eff: np.ndarray | None = None, resolution_deg: float = 1e-3,
                        progress=None, merge_deg: float = 10.0) -> tuple[OptimumDirection, ...]:
-    """Local optimum thrust directions of the efficiency map, refined (seed 000 §10.3.4).
+    """Local optimum thrust directions of the efficiency map, refined (RO-MMT-TN-2180 §10.3.4).
 
     Local maxima of the map (8 neighbours, periodic in azimuth, positive efficiency; plateaus and
     the pole keep one point), each refined by successively finer local grids (11 x 11 around the
@@ -246,7 +246,7 @@ class ThrustRatio:
 
 
 def thrust_ratio_vector(config, direction, min_on_ratio: float = 0.0) -> ThrustRatio:
-    """Thrust ratio vector nom/red_frc_thr_ratio of seed 000 §10.4.4.
+    """Thrust ratio vector nom/red_frc_thr_ratio of RO-MMT-TN-2180 §10.4.4.
 
     LP min 1.x, A x = [direction; 0], x >= 0 (cvxpy + HiGHS), normalised to max(x) = 1. When a
     non-zero ratio is below ``min_on_ratio`` the direction is not achievable: the seed's forcing

@@ -1,4 +1,4 @@
-"""Accelerometer size-effect compensation (seed 000 chapter 11).
+"""Accelerometer size-effect compensation (RO-MMT-TN-2180 chapter 11).
 
 An accelerometer at r from the centre of mass, sensitive axis a, measures
 ``a . (gamma + dw/dt x r + w x (w x r))`` (§11.2.1; the seed prints ``w x r + dw/dt x (w x r)``,
@@ -66,7 +66,7 @@ def size_effect_matrices_general(positions_imp, axes_imp):
     extract={"aac": lambda r: r[0], "rsc": lambda r: r[1], "rpc": lambda r: r[2]},
 )
 def size_effect_matrices(acc_positions_sc, com_sc, sc_to_imp):
-    """(AAC, RSC, RPC) of one IMP, seed 000 §11.2.4 (accelerometers along the IMP axes).
+    """(AAC, RSC, RPC) of one IMP, RO-MMT-TN-2180 §11.2.4 (accelerometers along the IMP axes).
 
     ``acc_positions_sc`` (3, 3): row i the position of accelerometer i (X, Y, Z) in S/C axes, m;
     ``com_sc`` (3,) the CoM in S/C axes, m; ``sc_to_imp`` the seed's T_SC/IMP (3 x 3, orthonormal;

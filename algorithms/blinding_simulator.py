@@ -1,4 +1,4 @@
-"""Simulated TM of the star tracker blinding contingencies (seed 003), for round trips and dry runs.
+"""Simulated TM of the star tracker blinding contingencies (Keil & Herfort), for round trips and dry runs.
 
 Truth -> measurements: the ground station signal strength of a rotationally symmetric beam for a
 true boresight and Earth direction, the SAS cell currents under Lambert's law, the attitude TM of
@@ -49,7 +49,7 @@ def signal_from_directions(earth_sc, boresight, half_power_angle, peak_db=-120.0
 
 def sas_cell_normals(pyramid_angle=SAS_PYRAMID_ANGLE) -> np.ndarray:
     """Normals of the cells facing +x, -x, +y, -y in the SAS frame (rows): the faces make the
-    pyramid angle alpha with the plane perpendicular to the zenith (seed 003 Fig. 5)."""
+    pyramid angle alpha with the plane perpendicular to the zenith (Keil & Herfort Fig. 5)."""
     c, s = math.cos(pyramid_angle), math.sin(pyramid_angle)
     return np.array([[c, 0, s], [-c, 0, s], [0, c, s], [0, -c, s]])
 
@@ -100,7 +100,7 @@ def simulate_blinding_tm(q_nominal, earth_direction, sun_direction, boresight, d
                          half_power_angle=math.radians(0.5), amplitude=math.radians(1.0), slew_duration=1800.0,
                          dt=10.0, gap=600.0, hold=300.0, t_start=0.0, peak_db=-120.0, noise_db=0.05,
                          control_noise=math.radians(0.006), sas_gains=(1, 1, 1, 1), sas_noise=0.0, seed=1) -> dict:
-    """TM of the Mars Express STR-blinding slews (seed 003 §3, Fig. 2) and the SAS after them.
+    """TM of the Mars Express STR-blinding slews (Keil & Herfort §3, Fig. 2) and the SAS after them.
 
     From ``t_start``: the slew about X (``slew_duration``), ``gap``, the slew about Y, then
     ``hold`` at the nominal attitude.  The estimated attitude (TM) is the commanded one times a
@@ -153,7 +153,7 @@ def simulate_esm_tm(commanded_period=7200.0, residual_bias=0.0, strobing_angle=m
                     half_power_angle=math.radians(5.0), duration=4 * 7200.0, dt=10.0, t_start=0.0,
                     first_peak=1800.0, phase_error=0.3, peak_db=-130.0, floor_db=-160.0, noise_db=0.1,
                     seed=1) -> dict:
-    """TM of Rosetta's Earth Strobing Mode at the commanded period (seed 003 §6, Fig. 8).
+    """TM of Rosetta's Earth Strobing Mode at the commanded period (Keil & Herfort §6, Fig. 8).
 
     The MGA boresight (+X) turns on the cone of half angle ``strobing_angle`` about the Sun line,
     through the Earth; the true rate is the commanded ``2 pi / P`` minus ``residual_bias``

@@ -1,4 +1,4 @@
-"""Chebyshev segments of ephemerides and ground guidance profiles (seed 000 chapter 5).
+"""Chebyshev segments of ephemerides and ground guidance profiles (RO-MMT-TN-2180 chapter 5).
 
 The ground uploads the on-board Earth/Sun ephemerides (TC(172,97) ``EPH_MGR``) and the NM/GSP/FPAP
 ground guidance attitude profile (TC(172,100) ``GRD_GUID``) as Chebyshev polynomial segments.
@@ -21,7 +21,7 @@ Conventions
 Profiles
     ``times`` (N,) in s on a **uniform** grid of step ``dt`` (the seed's "by steps of dt"), and
     ``values`` (N, 6) for ``kind="ephemeris"``: ``[X_Ex, X_Ey, X_Ez, X_Sx, X_Sy, X_Sz]``,
-    Earth->S/C then Sun->S/C position in km (the unit of the TC, seed 000 §5.2.2.1); or (N, 4) for
+    Earth->S/C then Sun->S/C position in km (the unit of the TC, RO-MMT-TN-2180 §5.2.2.1); or (N, 4) for
     ``kind="guidance"``: the reference attitude quaternion, scalar first, unit norm, without sign
     jumps (``q`` and ``-q`` are one attitude, but a polynomial cannot follow a jump between them).
 Segments
@@ -420,7 +420,7 @@ def fit_segments(times, values, kind: str, max_order: int = MAX_ORDER_LIMIT,
                  thd_sun: float = THD_SUN_DEFAULT, thd_angle: float = THD_ANGLE_DEFAULT,
                  thd_rate: float = THD_RATE_DEFAULT, acc_limit: float = ACC_LIMIT_DEFAULT,
                  progress: Callable[[float, float], object] | None = None) -> tuple[Segment, ...]:
-    """Seed 000 §5.2.4.2 main processing: Chebyshev segments of an ephemerides or guidance profile.
+    """RO-MMT-TN-2180 §5.2.4.2 main processing: Chebyshev segments of an ephemerides or guidance profile.
 
     Step 2 tests the whole profile at ``max_order``; if it fails, step 3 splits it by
     :func:`segment_dichotomy` and step 4 merges the pieces back by :func:`segment_reassembly`;

@@ -1,4 +1,4 @@
-"""Attitude determination on ground during a star tracker blinding (seed 003, Keil & Herfort).
+"""Attitude determination on ground during a star tracker blinding (Keil & Herfort, Keil & Herfort).
 
 The public face of the subject: Eq. 1 (residual gyro bias), the §3.2 direction from two
 projected angles, Eq. 2 (orbit to direction uncertainty), the Earth direction in the S/C frame
@@ -13,7 +13,7 @@ Conventions (stated once here, again where they matter):
 
 - Frames: ``E`` the *estimated* S/C frame (the attitude the AOCMS reports in TM), ``T`` the true
   S/C frame.  The HGA frame is the S/C frame (nominal boresight +Z, slews about X and Y as in
-  seed 003 Fig. 1); the calibrated boresight ``b`` is a unit vector in it.
+  Keil & Herfort Fig. 1); the calibrated boresight ``b`` is a unit vector in it.
 - ``delta`` is the rotation matrix of T wrt E (columns: T's axes in E), so that
   ``R_true = R_est @ delta``.  The *drift* of Eq. 1 is the rotation of E wrt T (``delta.T``): the
   on-board estimate runs ahead of the truth by it when the frozen bias is too small.
@@ -182,7 +182,7 @@ _DIR = "direction (normalised here)"
 def earth_direction_from_slews(q_x_slew, signal_x, q_y_slew, signal_y, boresight, q_reference,
                                min_counterparts=10) -> EarthDirectionFit:
     """x_det and y_det from the signal strength recorded at the ground station during the slew
-    about X (giving y_det) and about Y (giving x_det), seed 003 §3.
+    about X (giving y_det) and about Y (giving x_det), Keil & Herfort §3.
 
     The signal is a function of the angle between the true boresight and the Earth; during a
     rotation about X every direction's y angle moves by the same amount, so the signal against the
@@ -337,7 +337,7 @@ def _sas_angles(sun_sas: np.ndarray) -> tuple[float, float]:
 )
 def self_consistent_attitude(x_det, y_det, boresight, q_estimated, earth_direction, sun_direction, theta_y,
                              sas_to_sc, elapsed, min_separation=math.radians(10.0), q_reference=None) -> AttitudeSolution:
-    """True attitude from x_det, y_det and the measured SAS angle theta_y (seed 003 §4.3).
+    """True attitude from x_det, y_det and the measured SAS angle theta_y (Keil & Herfort §4.3).
 
     x_det, y_det are measured along the estimated frame's axes, which turn with the unknown drift
     about the boresight (§3.2), so the Earth direction in the true frame and the rotation about it

@@ -4,7 +4,7 @@ A campaign (``fcp campaign``, engine/campaign/design.py) compares the spread of 
 simulated runs with the smallest spread any unbiased estimator can reach on the same data: the
 Cramér–Rao lower bound (CRLB), the inverse of the Fisher information.  Here: one damped sinusoid
 in white Gaussian noise, the model behind the FCP-AC0600 estimators of the solar array flexible
-modes (algorithms/flexible_modes.py, seed 000 §14.3-14.4).
+modes (algorithms/flexible_modes.py, RO-MMT-TN-2180 §14.3-14.4).
 """
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
-"""AOCMS TM parameter fine datation (seed 000 §15, RO-MMT-TN-2180).
+"""AOCMS TM parameter fine datation (RO-MMT-TN-2180 §15, RO-MMT-TN-2180).
 
-On board (seed 000 §15.1), the 1 Hz cycle n has eight 8 Hz cycles k = 1..8:
+On board (RO-MMT-TN-2180 §15.1), the 1 Hz cycle n has eight 8 Hz cycles k = 1..8:
 
 * TIME_DP.CURRENT_FINE_OBT (TM NAWD0500 + NAWD0501) is read from the CDMU clock on the first
   64 Hz cycle of each 1 Hz cycle: it is the true date of the cycle's first 8 Hz cycle;
@@ -31,7 +31,7 @@ import numpy as np
 from .errors import AlgorithmInputError
 from .inputs import finite
 
-#: s: one 8 Hz cycle of the AOCMS sequencer (seed 000 §15.1)
+#: s: one 8 Hz cycle of the AOCMS sequencer (RO-MMT-TN-2180 §15.1)
 CYCLE_S = 0.125
 #: 8 Hz cycles in one 1 Hz cycle, hence samples of an 8 Hz parameter in one packet
 CYCLES_PER_PACKET = 8
@@ -39,7 +39,7 @@ CYCLES_PER_PACKET = 8
 PRECISION_LSB_S = 2.0 ** -16
 #: counts: the largest PRECISION (2 bytes)
 PRECISION_MAX_COUNTS = 2 ** 16 - 1
-#: s: the upper bound of the TM building delay (jitter, "lower than 50 ms, TBC", seed 000 §15.1)
+#: s: the upper bound of the TM building delay (jitter, "lower than 50 ms, TBC", RO-MMT-TN-2180 §15.1)
 JITTER_MAX_S = 0.05
 #: s: the last value of timer B (reset at each 1 Hz cycle, +0.125 s at each 8 Hz cycle)
 TIMER_B_MAX_S = (CYCLES_PER_PACKET - 1) * CYCLE_S
@@ -61,7 +61,7 @@ _finite = partial(finite, not_finite="{name}: expected finite on-board times in 
 
 
 def fine_obt(coarse_s, precision_counts):
-    """TIME_DP.CURRENT_FINE_OBT from its two TM parts (seed 000 §15.1): COARSE_OBT + PRECISION.
+    """TIME_DP.CURRENT_FINE_OBT from its two TM parts (RO-MMT-TN-2180 §15.1): COARSE_OBT + PRECISION.
 
     Parameters
     ----------
@@ -102,7 +102,7 @@ def split_fine_obt(time_dp_fine_obt):
 
 
 def acquisition_time(time_dp_fine_obt, k):
-    """Real acquisition date of the sample of 8 Hz cycle ``k`` of a packet (seed 000 §15.1):
+    """Real acquisition date of the sample of 8 Hz cycle ``k`` of a packet (RO-MMT-TN-2180 §15.1):
     ``TIME_DP.CURRENT_FINE_OBT + (k - 1) * 0.125 s`` (the date SEQUENCEUR_DP.CURRENT_FINE_OBT had
     then, which no operational packet carries).
 
@@ -133,7 +133,7 @@ def sample_times(time_dp_fine_obt, samples: int = CYCLES_PER_PACKET) -> np.ndarr
 
 
 def header_time(time_dp_fine_obt_next, timer_b_s, jitter_s=0.0):
-    """Date of the TM packet header (seed 000 §15.1): ``TIME_DP^(n+1).COARSE_OBT + timer B + Δt``,
+    """Date of the TM packet header (RO-MMT-TN-2180 §15.1): ``TIME_DP^(n+1).COARSE_OBT + timer B + Δt``,
     where TIME_DP^(n+1) is the TIME_DP of the 1 Hz cycle in which the packet is built (the one
     after the cycle of its values), timer B = (j-1) * 0.125 s when it is built in 8 Hz cycle j, and
     Δt the building delay (0 <= Δt < 50 ms)."""
@@ -160,7 +160,7 @@ def _jitter(jitter_s) -> np.ndarray:
 
 
 def acquisition_minus_header(k, precision_next_s, timer_b_s, jitter_s=0.0):
-    """Real acquisition date of sample ``k`` minus the packet header date (seed 000 §15.1):
+    """Real acquisition date of sample ``k`` minus the packet header date (RO-MMT-TN-2180 §15.1):
     ``(k - 9) * 0.125 + TIME_DP^(n+1).PRECISION - timer B - Δt``.
 
     It follows from TIME_DP^n = TIME_DP^(n+1) - 1 s (one 1 Hz cycle) and
@@ -182,7 +182,7 @@ def acquisition_minus_header(k, precision_next_s, timer_b_s, jitter_s=0.0):
 
 
 def header_difference_bounds(k=None, jitter_max_s: float = JITTER_MAX_S) -> tuple[float, float]:
-    """Bounds of :func:`acquisition_minus_header` (seed 000 §15.1), in s.
+    """Bounds of :func:`acquisition_minus_header` (RO-MMT-TN-2180 §15.1), in s.
 
     For one cycle k: from ``(k-9)*0.125 + 0 - 0.875 - jitter_max`` (PRECISION 0, timer B at its
     largest, the longest delay) = ``-2.05 + k*0.125`` with the 50 ms jitter, to
@@ -204,7 +204,7 @@ def header_difference_bounds(k=None, jitter_max_s: float = JITTER_MAX_S) -> tupl
 
 def elaboration_window(time_dp_fine_obt) -> tuple[float, float]:
     """Dates between which any AOCMS parameter updated at 1 Hz or faster was elaborated
-    (seed 000 §15.2): [TIME_DP - 0.125 s, TIME_DP + 0.875 s] (k = 0 to k = 8)."""
+    (RO-MMT-TN-2180 §15.2): [TIME_DP - 0.125 s, TIME_DP + 0.875 s] (k = 0 to k = 8)."""
     return acquisition_time(time_dp_fine_obt, 0), acquisition_time(time_dp_fine_obt, CYCLES_PER_PACKET)
 
 
@@ -222,7 +222,7 @@ def change_cycle(samples, previous) -> int | None:
 
 def best_elaboration_time(time_dp_fine_obt, update_rate_hz: float, storage_rate_hz: float = 1.0,
                           samples=None, previous=None) -> float:
-    """Best estimate of the date at which a parameter of a packet was elaborated (seed 000 §15.2).
+    """Best estimate of the date at which a parameter of a packet was elaborated (RO-MMT-TN-2180 §15.2).
 
     * updated on board at 8 Hz (stored at 1 or 8 Hz): ``TIME_DP + 0.875 s`` (k = 8, the value
       recopied at the end of the 1 Hz cycle);
@@ -256,7 +256,7 @@ def best_elaboration_time(time_dp_fine_obt, update_rate_hz: float, storage_rate_
 
 
 def slow_parameter_changes(time_dp_fine_obt, values, update_rate_hz: float, storage_rate_hz: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
-    """Dates of elaboration of a parameter updated at ``update_rate_hz`` < 1 Hz (seed 000 §15.2):
+    """Dates of elaboration of a parameter updated at ``update_rate_hz`` < 1 Hz (RO-MMT-TN-2180 §15.2):
     the packets are examined over more than 1/f, the first packet where the value changed is
     retained, and it is dated as a 1 Hz parameter with that packet's TIME_DP.
 

@@ -1,10 +1,10 @@
-"""Galileo FOC solar array deployment monitoring and recovery slews (seed 004 §2), SAM monitoring (§3).
+"""Galileo FOC solar array deployment monitoring and recovery slews (Lopez Merida et al. §2), SAM monitoring (§3).
 
 The S/C angular momentum L = I w (Eq. 1) is conserved without external torque.  From the rate TM,
 three estimators are computed with the stowed, one-wing-deployed and deployed inertia matrices;
 the one that keeps the value L had before the deployment (stowed) tells the deployment status:
 after a successful deployment ``L_est,deploy`` matches ``L_est,stowed`` before it; with one wing
-stowed it is ``L_est,1-deploy`` that does (seed 004 §2.2, S/C 261 and 262).
+stowed it is ``L_est,1-deploy`` that does (Lopez Merida et al. §2.2, S/C 261 and 262).
 
 Conventions
 -----------
@@ -62,7 +62,7 @@ def _rates(rates, minimum: int = 1) -> np.ndarray:
 
 
 def angular_momentum_estimators(rates, inertia_stowed, inertia_one_wing, inertia_deployed) -> np.ndarray:
-    """|L_est| = |I w| for the three deployment configurations (seed 004 §2.1, Eq. 1).
+    """|L_est| = |I w| for the three deployment configurations (Lopez Merida et al. §2.1, Eq. 1).
 
     Parameters
     ----------
@@ -93,7 +93,7 @@ def angular_momentum_estimators(rates, inertia_stowed, inertia_one_wing, inertia
 def predicted_rate_after_deployment(rate_before, inertia_before, inertia_after) -> np.ndarray:
     """Rate after a change of inertia with L conserved: ``w_aft = I_aft^-1 I_bef w_bef``.
 
-    About a main inertia axis a this is Eq. 5, ``w_a,aft = I_a,bef w_a,bef / I_a,aft`` (seed 004
+    About a main inertia axis a this is Eq. 5, ``w_a,aft = I_a,bef w_a,bef / I_a,aft`` (Lopez Merida et al.
     §2.1); the matrix form holds for any axis (nutation then follows).  rad/s in and out.
     """
     w = np.asarray(rate_before, dtype=float)
@@ -105,7 +105,7 @@ def predicted_rate_after_deployment(rate_before, inertia_before, inertia_after) 
 
 
 class DeploymentStatus(NamedTuple):
-    """Deployment status over time (seed 004 §2).
+    """Deployment status over time (Lopez Merida et al. §2).
 
     Attributes
     ----------
@@ -172,7 +172,7 @@ INERTIA_PORTS = {
 )
 def deployment_status(rates, inertia_stowed, inertia_one_wing, inertia_deployed, reference_samples, tolerance=0.05,
                       window=9, sample_period_s=1.0) -> DeploymentStatus:
-    """Decision over time: stowed / one wing / both deployed / inconsistent (seed 004 §2).
+    """Decision over time: stowed / one wing / both deployed / inconsistent (Lopez Merida et al. §2).
 
     Parameters
     ----------
@@ -209,7 +209,7 @@ def deployment_status(rates, inertia_stowed, inertia_one_wing, inertia_deployed,
 
 
 class RecoverySlews(NamedTuple):
-    """X-axis slews that light the stowed wing (seed 004 §2.3).
+    """X-axis slews that light the stowed wing (Lopez Merida et al. §2.3).
 
     Attributes
     ----------
@@ -280,7 +280,7 @@ def recovery_slews(sun_body, stowed_side, elevation, max_step) -> RecoverySlews:
 
 
 class SamMonitoring(NamedTuple):
-    """SAM thresholds over a TM window (seed 004 §2.1, §3).
+    """SAM thresholds over a TM window (Lopez Merida et al. §2.1, §3).
 
     Attributes
     ----------
@@ -311,7 +311,7 @@ class SamMonitoring(NamedTuple):
              "z_rate_deviation": Port("1", (), "largest |w_z / target - 1|")},
 )
 def sam_monitoring(rates, sun_body, target_z_rate, sample_period_s=1.0, average_s=1000.0) -> SamMonitoring:
-    """Quantities the SAM thresholds of seed 004 §3 apply to, over a TM window.
+    """Quantities the SAM thresholds of Lopez Merida et al. §3 apply to, over a TM window.
 
     ``rates`` (N, 3) rad/s, ``sun_body`` (N, 3) Sun direction in the body frame (CSS/GYR estimate),
     ``target_z_rate`` the SAM spin rate about -Z (rad/s, signed as w_z), ``average_s`` the 1000 s of
@@ -334,7 +334,7 @@ def sam_monitoring(rates, sun_body, target_z_rate, sample_period_s=1.0, average_
 
 
 class ConsumptionTrend(NamedTuple):
-    """Linear propellant trend over the SAM book-keeping points (seed 004 §3, Fig. 6-7).
+    """Linear propellant trend over the SAM book-keeping points (Lopez Merida et al. §3, Fig. 6-7).
 
     Attributes
     ----------

@@ -1,7 +1,7 @@
-"""Earth, Sun and spacecraft positions for the ephemerides upload TC(172,97) (seed 000 §5.2.2.1).
+"""Earth, Sun and spacecraft positions for the ephemerides upload TC(172,97) (RO-MMT-TN-2180 §5.2.2.1).
 
 The on-board ephemerides are Chebyshev segments of the Earth->S/C and Sun->S/C position vectors in
-km (seed 000 §5.2.3.1).  This module makes the profile ``X = [X_Ex, X_Ey, X_Ez, X_Sx, X_Sy, X_Sz]``
+km (RO-MMT-TN-2180 §5.2.3.1).  This module makes the profile ``X = [X_Ex, X_Ey, X_Ez, X_Sx, X_Sy, X_Sz]``
 those segments are fitted to: :func:`relative_directions` returns exactly the ``values`` that
 ``algorithms.chebyshev.fit_segments(..., kind="ephemeris")`` takes.
 
@@ -313,7 +313,7 @@ def keplerian_positions(elements, tdb_seconds) -> np.ndarray:
 # --------------------------------------------------------------------------------------------
 
 def relative_directions(times_tdb, sc_helio_km) -> np.ndarray:
-    """Earth->S/C and Sun->S/C positions: the profile X of seed 000 §5.2.2.1.
+    """Earth->S/C and Sun->S/C positions: the profile X of RO-MMT-TN-2180 §5.2.2.1.
 
     ``Earth->S/C = sc_helio - (earth_ssb - sun_ssb)`` (both heliocentric) and
     ``Sun->S/C = sc_helio``, DE421 geometric positions (no light-time), J2000 equatorial.

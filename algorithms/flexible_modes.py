@@ -1,4 +1,4 @@
-"""Solar-array flexible modes: prediction and in-flight calibration (seed 000 chapter 14).
+"""Solar-array flexible modes: prediction and in-flight calibration (RO-MMT-TN-2180 chapter 14).
 
 Prediction (§14.2): the free-free frequency and damping ratio of a mode are the cantilever ones
 times ``lambda = sqrt(1 + 2 (eps sqrt(I_SA))^2 / I_SC_without_SA)``, with the modal participation

@@ -1,4 +1,4 @@
-"""Asteroid fly-by mode (AFM) parameters (seed 000 §6, procedure FCP-AC0030).
+"""Asteroid fly-by mode (AFM) parameters (RO-MMT-TN-2180 §6, procedure FCP-AC0030).
 
 Frames: S/C mechanical frame (SC), the asteroid-pointing frame Rast (Z_ast the payload bore-sight,
 §6.2), the fly-by plane frame Ri (X along the relative velocity, Y the plane normal, §6.3), J2000.
@@ -85,7 +85,7 @@ def _quaternion(name: str, q) -> np.ndarray:
     outputs={"q_sc_rast": Port("1", (4,), "Q_SC/Rast, scalar first")},
 )
 def rast_quaternion(z_ast) -> np.ndarray:
-    """``Q_SC/Rast``: the asteroid-pointing frame Rast with respect to the S/C frame (seed 000 §6.2.4).
+    """``Q_SC/Rast``: the asteroid-pointing frame Rast with respect to the S/C frame (RO-MMT-TN-2180 §6.2.4).
 
     ``X_ast = Y_SC x Z_ast / |...|``, ``Y_ast = Z_ast x X_ast`` (Y_ast as close as possible to Y_SC);
     the result is ``mat2qua([X_ast Y_ast Z_ast])`` with the axes as columns, i.e. ``q_SC->Rast``:
@@ -117,7 +117,7 @@ def rast_quaternion(z_ast) -> np.ndarray:
     outputs={"q_ri_j2000": Port("1", (4,), "Q_Ri/J2000, scalar first")},
 )
 def flyby_plane_quaternion(v_rel, los, eps_geom, date=None) -> np.ndarray:
-    """``Q_Ri/J2000``: the fly-by plane frame Ri (seed 000 §6.3.4).
+    """``Q_Ri/J2000``: the fly-by plane frame Ri (RO-MMT-TN-2180 §6.3.4).
 
     ``X = V_rel / |V_rel|``, ``Y = eps_geom LOS x V_rel / |LOS x V_rel|``, ``Z = X x Y``;
     ``M_Ri/J2000`` has X, Y, Z (J2000 components) as rows and ``Q_Ri/J2000 = mat2qua(M_Ri/J2000)``,
@@ -156,7 +156,7 @@ def flyby_plane_quaternion(v_rel, los, eps_geom, date=None) -> np.ndarray:
 
 
 def tracking_angle(d_min, v_rel, t, t_ca, eps_geom) -> float:
-    """In-plane tracking angle alpha(t) of Z_ast from X_Ri (seed 000 §6.4.4, §6.5.4), rad.
+    """In-plane tracking angle alpha(t) of Z_ast from X_Ri (RO-MMT-TN-2180 §6.4.4, §6.5.4), rad.
 
     ``alpha = eps atan(d / (v |t - t_CA|))`` before the closest approach and
     ``eps (pi - atan(d / (v |t - t_CA|)))`` after it: both are ``eps atan2(d, -v (t - t_CA))``.
@@ -212,7 +212,7 @@ def afm_entry_quaternion(q_sc_rast, q_ri_j2000, d_min, v_rel, t_entry, t_ca, eps
 
 
 def afm_exit_quaternion(q_sc_rast, q_ri_j2000, d_min, v_rel, t_exit, t_ca, eps_geom, inclination=0.0) -> np.ndarray:
-    """``Q_AFM_exit``: attitude of the S/C wrt J2000 at AFM exit (seed 000 §6.5.4), for NM/WDP.
+    """``Q_AFM_exit``: attitude of the S/C wrt J2000 at AFM exit (RO-MMT-TN-2180 §6.5.4), for NM/WDP.
 
     ``alpha_n = eps (pi - atan(|D_min| / (|V_rel| |t_exit - t_CA|)))`` (pi/2 < |alpha_n| < pi) and
     ``M_Rast/Ri0 = M_Rast/Ri(alpha_n) . R_x(i)`` with ``R_x(i) = [[1, 0, 0], [0, cos i, -sin i],

@@ -1,4 +1,4 @@
-"""Autonomous attitude guidance laws the ground reproduces (seed 000 §2, §3, §8).
+"""Autonomous attitude guidance laws the ground reproduces (RO-MMT-TN-2180 §2, §3, §8).
 
 * :func:`reference_attitude` — the attitude the on-board guidance holds for a choice of guiding
   options (pointed body "Earth"/"Sun", Y perpendicular to the "ecliptic" or to the "SSCE" plane,
@@ -17,7 +17,7 @@ frame with respect to J2000, ``to_matrix(Q_att) == [X_sc Y_sc Z_sc]`` (columns: 
 J2000), built with :func:`fcp.algorithms.quaternion.mat2qua` as the seed's step 7.  Directions are
 J2000; ``earth_to_sc`` and ``sun_to_sc`` point *from* the body *to* the S/C (the seed's E_i, S_i):
 the S/C-to-Earth direction is ``-earth_to_sc``.  They need not be unit vectors (positions in km are
-normalised here).  Angles in rad, distances in km (the unit of the ephemerides, seed 000 §5).
+normalised here).  Angles in rad, distances in km (the unit of the ephemerides, RO-MMT-TN-2180 §5).
 
 The TC segment tables that used to live here are :mod:`fcp.algorithms.guidance_segments`; their
 names are still importable from this module.  The guidance law itself (the limits, the input
@@ -189,7 +189,7 @@ def guiding_option_restrictions(earth_to_sc_km, sun_to_sc, ecliptic_normal, poin
                                 max_sun_out_of_xz=SUN_OUT_OF_XZ_LIMIT_RAD,
                                 sun_surveillance_limit=SUN_ASPECT_SURVEILLANCE_RAD,
                                 date=None) -> GuidingOptionRestrictions:
-    """Allowed and forbidden guiding-option combinations in NM/GSEP, GLEP and NSH (seed 000 §3.2).
+    """Allowed and forbidden guiding-option combinations in NM/GSEP, GLEP and NSH (RO-MMT-TN-2180 §3.2).
 
     * "SSCE" (with either pointed body) is forbidden when the Sun-S/C-Earth plane is ill defined,
       Sun-S/C-Earth angle below ``min_ssce_angle`` (2 deg, §3.2.1), and when the Earth is closer
@@ -302,7 +302,7 @@ class ShmEarthDistance:
 def shm_min_earth_distance(earth_to_sc_km, sun_to_sc, ecliptic_normal, pointed_axis=(1.0, 0.0, 0.0),
                            y_axis_north=True, max_sun_out_of_xz=SUN_OUT_OF_XZ_LIMIT_RAD,
                            default_au=SHM_DEFAULT_MIN_EARTH_DISTANCE_AU, dates=None, times=None) -> ShmEarthDistance:
-    """Minimum S/C-Earth distance for Earth pointing in SHM over an arc (seed 000 §2.2).
+    """Minimum S/C-Earth distance for Earth pointing in SHM over an arc (RO-MMT-TN-2180 §2.2).
 
     The SHM always uses "ecliptic" and points the Earth beyond the threshold, the Sun otherwise.
     The threshold is the smallest distance ``d`` such that at every date of the arc with an Earth
@@ -366,7 +366,7 @@ def shm_min_earth_distance(earth_to_sc_km, sun_to_sc, ecliptic_normal, pointed_a
 
 
 def shm_default_threshold(arc_thresholds_au, margin_au=0.1, resolution_au=0.1) -> float:
-    """The on-board default covering every arc (seed 000 §2.2.2): the largest per-arc threshold
+    """The on-board default covering every arc (RO-MMT-TN-2180 §2.2.2): the largest per-arc threshold
     plus ``margin_au``, rounded up to ``resolution_au``.  With the seed's arcs (0.29, 0.14 and
     0.8 AU) this gives its 0.9 AU.  The margin and the rounding are fcp's reading of "the upper
     value ... is set to 0.9 AU" (the seed states no rule; representative)."""
@@ -389,7 +389,7 @@ def shm_default_threshold(arc_thresholds_au, margin_au=0.1, resolution_au=0.1) -
     outputs={"q_att": Port("1", (4,), "attitude to command at SpM entry, wrt J2000, scalar first")},
 )
 def spm_entry_attitude(max_inertia_axis, spin_direction, sc_to_earth, date=None) -> np.ndarray:
-    """Attitude to command at SpM entry (seed 000 §8.2.3).
+    """Attitude to command at SpM entry (RO-MMT-TN-2180 §8.2.3).
 
     1. ``X_p = D_i``: the ground-estimated maximum-inertia axis ``[x, y, z]`` (S/C frame) must
        point along the commanded spin direction;
@@ -440,7 +440,7 @@ def spm_entry_attitude(max_inertia_axis, spin_direction, sc_to_earth, date=None)
 )
 def max_inertia_axis(inertia) -> np.ndarray:
     """Principal axis of maximum inertia (S/C frame, unit) of a symmetric inertia matrix (kg.m^2),
-    the input ``[x, y, z]`` of :func:`spm_entry_attitude` (seed 000 §8.2.2), signed towards +X (+Z if
+    the input ``[x, y, z]`` of :func:`spm_entry_attitude` (RO-MMT-TN-2180 §8.2.2), signed towards +X (+Z if
     it is perpendicular to X).  Refused when the two largest principal inertias are equal within
     1e-9 relative: the axis is then not defined."""
     m = np.asarray(inertia, dtype=float)

@@ -1,5 +1,5 @@
 """Ground guidance and ephemerides uploads: from profiles to the fields of TC(172,100) and
-TC(172,97) (seed 000 §5.2.3), and the attitude a set of guidance segments commands.
+TC(172,97) (RO-MMT-TN-2180 §5.2.3), and the attitude a set of guidance segments commands.
 
 The segmentation itself is algorithms/chebyshev.py; this module shifts profiles to on-board time,
 turns segments into the per-segment tables the TCs carry (coefficients zero-padded to
@@ -163,7 +163,7 @@ def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.
                       thd_rate=chebyshev.THD_RATE_DEFAULT, acc_limit=chebyshev.ACC_LIMIT_DEFAULT,
                       max_order=chebyshev.MAX_ORDER_LIMIT, nb_max=chebyshev.NB_MAX_DEFAULT,
                       progress=None, rates=None) -> GuidanceSegments:
-    """Guidance segments of an attitude profile starting at OBT ``t_start`` (seed 000 §5).
+    """Guidance segments of an attitude profile starting at OBT ``t_start`` (RO-MMT-TN-2180 §5).
 
     Parameters
     ----------
@@ -244,7 +244,7 @@ def guidance_segments(times, quaternions, t_start, tc_date, thd_angle=chebyshev.
 def ephemeris_segments(times, values, t_start, tc_date, thd_earth=chebyshev.THD_EARTH_DEFAULT,
                        thd_sun=chebyshev.THD_SUN_DEFAULT, max_order=chebyshev.MAX_ORDER_LIMIT,
                        nb_max=chebyshev.NB_MAX_DEFAULT, progress=None) -> EphemerisSegments:
-    """Ephemerides segments of an arc (seed 000 §5): ``values`` (n, 6) are the Earth->S/C then
+    """Ephemerides segments of an arc (RO-MMT-TN-2180 §5): ``values`` (n, 6) are the Earth->S/C then
     Sun->S/C positions (km) at ``times`` (s from the arc start, which is OBT ``t_start``)."""
     obt = float(t_start) + np.asarray(times, dtype=float)
     segments = chebyshev.fit_segments(obt, values, "ephemeris",

@@ -1,4 +1,4 @@
-"""Simulated IMP gyro telemetry of the solar-array flexible modes calibration (seed 000 §14.5).
+"""Simulated IMP gyro telemetry of the solar-array flexible modes calibration (RO-MMT-TN-2180 §14.5).
 
 Used by dry runs and tests of FCP-AC0600 instead of the Rosace simulator of the seed.  The
 spacecraft rate about the excited axis is a sum of damped sinusoids (one per flexible mode)
@@ -37,7 +37,7 @@ __all__ = [
 
 @dataclass(frozen=True)
 class GyroModel:
-    """IMP gyro noise model (seed 000 Table 14.5-3 and §14.5.1.4).
+    """IMP gyro noise model (RO-MMT-TN-2180 Table 14.5-3 and §14.5.1.4).
 
     Attributes
     ----------
@@ -90,7 +90,7 @@ class FlexibleMode:
     phase_rad: float = 0.0
 
 
-#: Axis of the rate TM carrying each calibrated mode (seed 000 §14.3.1): 0 = X, 1 = Y, 2 = Z.
+#: Axis of the rate TM carrying each calibrated mode (RO-MMT-TN-2180 §14.3.1): 0 = X, 1 = Y, 2 = Z.
 CALIBRATION_AXIS = {"in_plane": 0, "torsion": 1, "out_of_plane": 2}
 
 # Frequencies: nominal free-free values of Table 14.2-3, lambda * f_c unrounded (0.1929, 0.4683,
@@ -331,7 +331,7 @@ def simulate_calibration_tm(mode: str, h_rw_init, delta_h_rw, t_wol: float = 120
                             seed: int = 0, gyro_read_out_noise: float | None = None,
                             gyro_arw: float | None = None,
                             gyro_lsb: float | None = None) -> dict[str, np.ndarray]:
-    """TM of one FCP-AC0600 calibration run: a WOL creating a pure torque (seed 000 §14.3.1).
+    """TM of one FCP-AC0600 calibration run: a WOL creating a pure torque (RO-MMT-TN-2180 §14.3.1).
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""Antenna signal strength against pointing: the direction from two projected angles of seed 003
+"""Antenna signal strength against pointing: the direction from two projected angles of Keil & Herfort
 §3.2 and back, the mirror-symmetry fit of §3.3 and the boresight calibration of §3.1 / §5.2 (public
 through :mod:`fcp.algorithms.contingency`, which builds on them).
 
@@ -55,7 +55,7 @@ def beam_loss_db(offset, half_power_angle, pattern="gaussian"):
     ``gaussian``: ``3 (offset / half_power_angle)^2`` (a Gaussian main lobe, parabolic in dB);
     ``airy``: ``-10 log10((2 J1(u) / u)^2)`` with ``u = 1.6163 offset / half_power_angle`` (uniform
     circular aperture, side lobes and nulls).  Both lose 3 dB at the half-power (3 dB half cone)
-    angle, 0.5 deg for the Mars Express X-band HGA (seed 003 §2).
+    angle, 0.5 deg for the Mars Express X-band HGA (Keil & Herfort §2).
     """
     d = np.asarray(offset, dtype=float)
     h = float(half_power_angle)
@@ -75,7 +75,7 @@ def beam_loss_db(offset, half_power_angle, pattern="gaussian"):
 
 @dataclass(frozen=True)
 class SymmetryFit:
-    """Symmetry axis of a signal-strength curve (seed 003 §3.3)."""
+    """Symmetry axis of a signal-strength curve (Keil & Herfort §3.3)."""
 
     center: float  # the excursion (rad, or s for ESM peaks) of the mirror axis
     sigma: float  # its 1-sigma uncertainty
@@ -150,7 +150,7 @@ def _iterate(e, s, c, min_counterparts, what, max_iterations, unit="rad"):
 
 
 def symmetry_axis(excursion, signal, min_counterparts=10, what="slew", max_iterations=50, unit="rad") -> SymmetryFit:
-    """Mirror axis of the signal strength against the angular excursion (seed 003 §3.3).
+    """Mirror axis of the signal strength against the angular excursion (Keil & Herfort §3.3).
 
     No shape of the branches is assumed, only that the signal falls off monotonically on either
     side of the axis c: each branch's signal is fitted against the distance from c by isotonic
@@ -236,7 +236,7 @@ SIGNAL_PORT = Port("1", (None,), "ground station signal strength (AGC), dB as a 
              "half_power_angle": Port("rad", (), "fitted 3 dB half cone"), "rms_db": Port("1", (), "residual rms (dB)")},
 )
 def boresight_calibration(earth_directions, signal, pattern="gaussian", depth_db=12.0) -> BoresightCalibration:
-    """Electrical boresight in the HGA frame from a raster or spiral scan (seed 003 §3.1, §5.2).
+    """Electrical boresight in the HGA frame from a raster or spiral scan (Keil & Herfort §3.1, §5.2).
 
     The signal at each hold point (raster) or sample (spiral) is fitted to a rotationally symmetric
     pattern about the unknown boresight, ``peak - beam_loss_db(angle(b, e_i), h, pattern)``, by

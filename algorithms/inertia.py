@@ -1,4 +1,4 @@
-"""Spacecraft inertia from a calibration slew: least squares on the angular momentum (seed 000 §13.3).
+"""Spacecraft inertia from a calibration slew: least squares on the angular momentum (RO-MMT-TN-2180 §13.3).
 
 During the slew (NM/GSP, wheels, no external torque) the total angular momentum of the S/C and its
 wheels is constant in the inertial frame.  With the first sample at rest (omega(0) ~ 0) it is the
@@ -11,7 +11,7 @@ Conventions (those of :mod:`fcp.algorithms.quaternion`):
   scalar first: ``to_matrix(q) @ v_sc == v_inertial`` and, in quaternions (Hamilton product),
   ``q [0, v_sc] q* == [0, v_inertial]``.
 - rates and wheel momenta are in S/C axes, rad/s and N.m.s; the inertia in kg.m^2.
-- ``J = [[j1, j4, j5], [j4, j2, j6], [j5, j6, j3]]`` (seed 000 §13.3.1).
+- ``J = [[j1, j4, j5], [j4, j2, j6], [j5, j6, j3]]`` (RO-MMT-TN-2180 §13.3.1).
 """
 from __future__ import annotations
 
@@ -113,7 +113,7 @@ def _series(x, name: str, width: int, what: str) -> np.ndarray:
 
 
 def j_to_matrix(j) -> np.ndarray:
-    """``[[j1, j4, j5], [j4, j2, j6], [j5, j6, j3]]`` from ``j = [j1 .. j6]`` (seed 000 §13.3.4 step 6)."""
+    """``[[j1, j4, j5], [j4, j2, j6], [j5, j6, j3]]`` from ``j = [j1 .. j6]`` (RO-MMT-TN-2180 §13.3.4 step 6)."""
     j1, j2, j3, j4, j5, j6 = np.asarray(j, dtype=float)
     return np.array([[j1, j4, j5], [j4, j2, j6], [j5, j6, j3]])
 
@@ -122,7 +122,7 @@ def omega_matrix(rate) -> np.ndarray:
     """Omega (E2): the 3N x 6 matrix with ``Omega @ j == (J omega_n)`` stacked over the samples.
 
     Row ``3n`` is ``[wx, 0, 0, wy, wz, 0]``, row ``3n+1`` ``[0, wy, 0, wx, 0, wz]``, row ``3n+2``
-    ``[0, 0, wz, 0, wx, wy]`` (seed 000 §13.3.4 step 4).
+    ``[0, 0, wz, 0, wx, wy]`` (RO-MMT-TN-2180 §13.3.4 step 4).
     """
     w = np.asarray(rate, dtype=float)
     n = w.shape[0]
@@ -137,7 +137,7 @@ def omega_matrix(rate) -> np.ndarray:
 def momentum_equations(q_est, h_rw) -> np.ndarray:
     """``h_n`` of E1: the S/C momentum ``J omega_n`` that keeps the total momentum inertially fixed.
 
-    ``[0, h_n] = q_n* (q_0 [0, H_0] q_0*) q_n - [0, H_n]`` (seed 000 §13.3.4 step 3), i.e. the
+    ``[0, h_n] = q_n* (q_0 [0, H_0] q_0*) q_n - [0, H_n]`` (RO-MMT-TN-2180 §13.3.4 step 3), i.e. the
     wheel momentum of the reference sample taken to the inertial frame, brought back to the S/C
     axes of sample n, minus the wheel momentum of sample n; in matrices
     ``h_n = to_matrix(q_n).T @ to_matrix(q_0) @ H_0 - H_n``.
@@ -187,7 +187,7 @@ def _noise_level(w: np.ndarray) -> np.ndarray:
              "samples": Port("1", (), "number of samples N")},
 )
 def estimate_inertia(q_est, rate, h_rw, f_tm: float = 8.0) -> InertiaEstimate:
-    """S/C inertia matrix from the TM of a calibration slew (seed 000 §13.3, E1-E3).
+    """S/C inertia matrix from the TM of a calibration slew (RO-MMT-TN-2180 §13.3, E1-E3).
 
     Parameters
     ----------
@@ -283,7 +283,7 @@ def estimate_inertia(q_est, rate, h_rw, f_tm: float = 8.0) -> InertiaEstimate:
 
 @dataclass(frozen=True)
 class InertiaErrors:
-    """Differences of an inertia matrix from a reference, as seed 000 §13.4.2 states them.
+    """Differences of an inertia matrix from a reference, as RO-MMT-TN-2180 §13.4.2 states them.
 
     Attributes
     ----------
@@ -318,7 +318,7 @@ _CROSS = ((0, 1), (0, 2), (1, 2))
 )
 def inertia_errors(inertia, reference) -> InertiaErrors:
     """Percent error per diagonal term and absolute error per cross term of ``inertia`` w.r.t.
-    ``reference`` (seed 000 §13.4.2: "the absolute error values are assessed for the off-diagonal
+    ``reference`` (RO-MMT-TN-2180 §13.4.2: "the absolute error values are assessed for the off-diagonal
     elements whereas the error percentage is computed for the diagonal ones").
 
     Parameters

@@ -1,4 +1,4 @@
-"""Simulated TM of the inertia calibration slew (seed 000 §13.2, §13.4), for round trips and dry runs.
+"""Simulated TM of the inertia calibration slew (RO-MMT-TN-2180 §13.2, §13.4), for round trips and dry runs.
 
 Used instead of the seed's ROSACE simulator.  The truth is a rigid S/C with three reaction wheels
 and the two solar arrays turning about S/C Y (their own inertia about Y, their rate set by the SADE
@@ -12,13 +12,13 @@ The S/C inertia may drift slowly (the solar arrays' motion, §13.4.2).
 The TM is then measured from the truth (:func:`measure_slew`): gyro rates as the IMP gives them
 (accumulated angle with angular random walk and read-out noise, quantised to its lsb, differenced
 at the TM rate; :class:`fcp.algorithms.gyro_simulator.GyroModel`), scaled by the noise
-amplification factor of the gyro configuration (seed 000 §13.4.4 run 5); wheel speeds with
+amplification factor of the gyro configuration (RO-MMT-TN-2180 §13.4.4 run 5); wheel speeds with
 tachometer noise, turned into the on-board S/C-axes momentum estimate; the gyro-stellar attitude
 estimate with white noise per axis.  Everything random comes from one seeded numpy Generator.
 
 Conventions: quaternions scalar first, S/C w.r.t. inertial (``to_matrix(q) @ v_sc == v_inertial``),
 Hamilton product; rates and momenta in S/C axes (rad/s, N.m.s); wheel quantities in the wheel
-frame ``h_wheel = sc_to_rw @ h_sc`` (seed 000 §14.3.1).
+frame ``h_wheel = sc_to_rw @ h_sc`` (RO-MMT-TN-2180 §14.3.1).
 """
 from __future__ import annotations
 
@@ -39,7 +39,7 @@ __all__ = ["REFERENCE_RATE_MAX", "REFERENCE_STARTS", "REFERENCE_DURATIONS", "REP
            "reference_slew_profile", "simulate_slew", "measure_slew", "simulate_calibration_slew_tm",
            "simulate_pre_slew_tm"]
 
-#: Peak rates of the seed's reference slew about X, Y, Z (rad/s), seed 000 §13.4.1.
+#: Peak rates of the seed's reference slew about X, Y, Z (rad/s), RO-MMT-TN-2180 §13.4.1.
 REFERENCE_RATE_MAX = (1.5e-3, 3.5e-3, 1.5e-3)
 #: Starts of its X, Y, Z single-axis slews from the GSP entry (s): 585, 738.75 and 892.5 s of the
 #: seed's simulation, GSP entered at 584.875 s (Table 13.4-1), taken as 585 s.
@@ -49,7 +49,7 @@ REFERENCE_DURATIONS = (307.5, 307.5, 307.5)
 #: A true inertia like the seed's (kg.m^2): its estimate of §13.4.2 minus its error matrix |dJ|,
 #: with signs chosen by fcp (the seed prints absolute errors) -- REPRESENTATIVE.
 REPRESENTATIVE_TRUE_INERTIA = ((17404.4, 24.7, 168.8), (24.7, 1693.3, 0.8), (168.8, 0.8, 17391.9))
-#: SADE speed levels 4 and 5 (rad/s), seed 000 §13.2.2: 0.05 and 0.3 deg/s.
+#: SADE speed levels 4 and 5 (rad/s), RO-MMT-TN-2180 §13.2.2: 0.05 and 0.3 deg/s.
 SADE_LEVEL_4_RATE = math.radians(0.05)
 SADE_LEVEL_5_RATE = math.radians(0.3)
 #: ``off``: arrays fixed (run 3); ``limited``: tracking at level 4 at most, a steady 0.05 deg/s
@@ -119,7 +119,7 @@ class SlewNoise:
         least squares is not biased by the rate noise (see tests/algorithms/test_inertia.py).
     gyro_factor : float
         Noise amplification factor of the gyro configuration, on the standard deviation
-        (1 for configuration 1; seed 000 §13.4.4 run 5 uses a configuration of factor 16).
+        (1 for configuration 1; RO-MMT-TN-2180 §13.4.4 run 5 uses a configuration of factor 16).
     tacho_noise_rad_s : float
         Wheel tachometer noise, 1 sigma per sample (rad/s) -- REPRESENTATIVE.
     attitude_noise_rad : float
@@ -349,7 +349,7 @@ def simulate_slew(times, quaternions, rates, inertia, h_wheels_0, onboard_inerti
 
 def measure_slew(truth: SlewTruth, sc_to_rw, wheel_inertia: float, noise: SlewNoise = SlewNoise(),
                  seed=0) -> dict[str, np.ndarray]:
-    """The calibration TM of a simulated slew: what the ground gets (seed 000 §13.3.2).
+    """The calibration TM of a simulated slew: what the ground gets (RO-MMT-TN-2180 §13.3.2).
 
     Returns
     -------
@@ -444,7 +444,7 @@ def simulate_calibration_slew_tm(times, quaternions, rates, t_start: float, whee
     ``q_est0``..``q_est3`` (gyro-stellar estimate); ``h_sc_x``..``h_sc_z`` (on-board wheel
     momentum estimate, S/C axes, N.m.s); ``aocms_phase`` (``WDP`` then ``GSP`` from ``t_start``).
 
-    The settings a sensitivity campaign varies (seed 000 Table 13.4-2): ``true_inertia``,
+    The settings a sensitivity campaign varies (RO-MMT-TN-2180 Table 13.4-2): ``true_inertia``,
     ``inertia_change``, ``sade``, ``gyro_factor`` and the gyro model (``gyro_read_out_noise`` rad,
     ``gyro_arw`` deg/sqrt(h), ``gyro_lsb`` rad), ``tacho_noise`` (rad/s), ``attitude_noise`` (rad),
     ``seed``; the slew rates are those of the profile (FCP-AC0044's ``angles``).

@@ -1,4 +1,4 @@
-"""Simulated Galileo FOC TM for the dry runs of the seed 004 procedures (truth -> TM).
+"""Simulated Galileo FOC TM for the dry runs of the Lopez Merida et al. procedures (truth -> TM).
 
 Each simulator returns a dict of channels (``obt`` plus named arrays), as the engine's simulation
 section maps them onto mnemonics.  The models are those of the algorithms they feed, run forward.
@@ -33,7 +33,7 @@ _PROPULSION_TM = {**OBT_CHANNEL, "tank_pressure": channel("bar", "tank pressure"
 def simulate_manoeuvre_tm(duration, propellant_mass_kg, helium_mass_kg, off_modulation, temperature_k=293.15,
                           mass_flow_ref_kg_s=0.45e-3, pressure_ref_bar=22.0, flow_exponent=0.5, t_start=10_000.0,
                           margin=60.0, pressure_noise_bar=0.002, seed=1) -> dict:
-    """TM of a four-thruster orbit control manoeuvre in blow-down (seed 004 §6-7).
+    """TM of a four-thruster orbit control manoeuvre in blow-down (Lopez Merida et al. §6-7).
 
     The true propellant ``propellant_mass_kg`` and pressurant ``helium_mass_kg`` set the tank
     pressure through Eq. 8 inverted; thruster i fires ``1 - off_modulation[i]`` of the time, its
@@ -101,7 +101,7 @@ def simulate_tank_tm(propellant_mass_kg, helium_mass_kg, t_start=10_000.0, seed=
 def simulate_deployment_tm(rate_initial, inertia_stowed, inertia_one_wing, inertia_deployed, t_first=200.0,
                            t_second=-1.0, deploy_duration=60.0, duration=900.0, rate_hz=2.0, noise=2e-4,
                            t_start=1000.0, seed=1) -> dict:
-    """Gyro TM through a solar array deployment, torque-free (seed 004 §2).
+    """Gyro TM through a solar array deployment, torque-free (Lopez Merida et al. §2).
 
     The body-frame angular momentum obeys ``dL/dt = -w x L`` with ``w = I(t)^-1 L``; I(t) goes
     linearly from the stowed to the one-wing inertia over ``deploy_duration`` from ``t_first``
@@ -144,7 +144,7 @@ def simulate_deployment_tm(rate_initial, inertia_stowed, inertia_one_wing, inert
 def simulate_sam_tm(days=2.0, sample_period=10.0, spin_rate=-0.4 * np.pi / 180.0, drift_deg_per_h=3.0,
                     on_time_per_actuation=2.5, propellant_mass_kg=30.0, helium_mass_kg=0.084366,
                     temperature_k=293.15, t_start=100_000.0, seed=1) -> dict:
-    """TM of SAM Sun maintenance with autonomous Sun acquisitions (seed 004 §3, Fig. 5).
+    """TM of SAM Sun maintenance with autonomous Sun acquisitions (Lopez Merida et al. §3, Fig. 5).
 
     The Sun drifts away from -Z at ``drift_deg_per_h``; when its 1000 s average passes 25 deg a
     thruster pair pulses (``on_time_per_actuation`` s each, counters 1 and 2) and the pointing goes
@@ -172,7 +172,7 @@ def simulate_sam_tm(days=2.0, sample_period=10.0, spin_rate=-0.4 * np.pi / 180.0
     sun = np.column_stack([np.sin(d) * np.cos(phase), np.sin(d) * np.sin(phase), -np.cos(d)])
     wz = spin_rate * (1.0 + 0.1 * np.sin(2 * np.pi * (obt - t_start) / 5400.0))
     rates = np.column_stack([rng.normal(0, 1e-5, n), rng.normal(0, 1e-5, n), wz])
-    # the pressure barely moves over a few g (seed 004 §6): the flow of the start pressure is used
+    # the pressure barely moves over a few g (Lopez Merida et al. §6): the flow of the start pressure is used
     rho = pr.hydrazine_density(temperature_k)
 
     def tank_pressure(mass):

@@ -1,6 +1,6 @@
 """MIL-STD-1750A 32-bit floating point, the float format of the Rosetta AOCMS processor module.
 
-Seed 000 §5.2.4.9 "Procedure fvalue1750" truncates every float sent to the AOCMS (Chebyshev
+RO-MMT-TN-2180 §5.2.4.9 "Procedure fvalue1750" truncates every float sent to the AOCMS (Chebyshev
 coefficients of §5.2.4.7, quaternions, gains...) to this format; the TC stack carries both the
 engineering value and the encoded word.
 
@@ -174,7 +174,7 @@ def _normalise_scalar(value: float) -> tuple[int, int]:
 
 
 def encode1750(x: float) -> Float1750:
-    """Encode a real number as a MIL-STD-1750A 32-bit float, truncating as seed 000 §5.2.4.9.
+    """Encode a real number as a MIL-STD-1750A 32-bit float, truncating as RO-MMT-TN-2180 §5.2.4.9.
 
     Parameters
     ----------
@@ -318,7 +318,7 @@ def encode1750_array(x: object) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def fvalue1750(x: object) -> float | np.ndarray:
-    """Seed 000 §5.2.4.9 ``fvalue1750``: the value of ``x`` after truncation to MIL-STD-1750A.
+    """RO-MMT-TN-2180 §5.2.4.9 ``fvalue1750``: the value of ``x`` after truncation to MIL-STD-1750A.
 
     Parameters
     ----------

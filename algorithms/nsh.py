@@ -1,4 +1,4 @@
-"""Solar array re-orientations in NSH with the X axis Earth pointed (seed 000 §7).
+"""Solar array re-orientations in NSH with the X axis Earth pointed (RO-MMT-TN-2180 §7).
 
 In NSH with "X axis Earth pointed" the solar arrays are not tracking: they hold an angle set by the
 ground, and the Sun drifts in the S/C XZ plane with the Sun - S/C - Earth angle (SSCE).  The solar
@@ -82,7 +82,7 @@ class DeadBand:
 def dead_band_admissibility(dead_band_width, g4_max=G4_MAX_RAD,
                             recommended_width=RECOMMENDED_DEAD_BAND_WIDTH_RAD) -> DeadBand:
     """Is the dead-band admissible (``sqrt(2) dtheta / 2 < theta_G4max``, i.e. ``dtheta < sqrt(2)
-    theta_G4max``, about +-10 deg) and within the recommended +-5 deg (seed 000 §7.2.1)?"""
+    theta_G4max``, about +-10 deg) and within the recommended +-5 deg (RO-MMT-TN-2180 §7.2.1)?"""
     w = _angle("dead_band_width", dead_band_width)
     g4 = _angle("g4_max", g4_max)
     excursion = math.sqrt(2.0) * w / 2.0
@@ -161,7 +161,7 @@ def _lookahead(angle: np.ndarray, k: int, first: float, window: float) -> float:
 )
 def sa_reorientation_plan(times, ssce, dead_band_width, g4_max=G4_MAX_RAD, y_axis_north=True, initial_sa_angle=None,
                           start_utc=None, strategy="seed") -> ReorientationPlan:
-    """Dates at which the SA must be re-oriented in NSH, and the SA angle each time (seed 000 §7.2.2).
+    """Dates at which the SA must be re-oriented in NSH, and the SA angle each time (RO-MMT-TN-2180 §7.2.2).
 
     With ``a = theta_G4max - sqrt(2) dtheta / 2``, the SA angle ``theta`` is valid while
     ``|SSCE - theta| <= a``.  When SSCE reaches ``theta + a`` (rising) the arrays are turned to

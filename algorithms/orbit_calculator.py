@@ -1,12 +1,12 @@
-"""Galileo FOC on-board orbit calculator: command generation, on-board emulation and check (seed 004 §4-5).
+"""Galileo FOC on-board orbit calculator: command generation, on-board emulation and check (Lopez Merida et al. §4-5).
 
 The on-board orbit calculator propagates the S/C (and the Sun and the Moon) with a *linear*
 Keplerian model: osculating elements at a reference time t0 (ECI J2000, the sixth element being the
 mean anomaly) plus their time derivatives, computed on ground from the elements at t0 and at
-t1 = t0 + 7 days (seed 004 §4).  On board, the mean anomaly is turned into a true anomaly with the
+t1 = t0 + 7 days (Lopez Merida et al. §4).  On board, the mean anomaly is turned into a true anomaly with the
 series of Eq. 7, ``nu = M + 2 e sin M + 5/4 e^2 sin 2M``, accurate for Galileo's near-circular
 operational orbit and not for the e ~ 0.23 injection orbit of FOC L3: the FD check tool, emulating
-it, found a ~450 km along-track error (seed 004 §4, Fig. 9-11).
+it, found a ~450 km along-track error (Lopez Merida et al. §4, Fig. 9-11).
 
 Conventions
 -----------
@@ -60,7 +60,7 @@ _DAY_S = 86400.0
 # --------------------------------------------------------------------------------------------
 
 class OrbitCommand(NamedTuple):
-    """On-board orbit calculator parameters (seed 004 §4).
+    """On-board orbit calculator parameters (Lopez Merida et al. §4).
 
     Attributes
     ----------
@@ -86,7 +86,7 @@ class OrbitCommand(NamedTuple):
 
 
 def _rates(el0: np.ndarray, el1: np.ndarray, dt: float, mu: float) -> np.ndarray:
-    """Element rates from t0 to t1, the angles defined in [0, 2 pi) (seed 004 §4).
+    """Element rates from t0 to t1, the angles defined in [0, 2 pi) (Lopez Merida et al. §4).
 
     The node and perigee move by much less than half a turn in 7 days: their difference is taken
     in (-pi, pi].  The mean anomaly makes many revolutions (14 for a 12-h orbit): the number of
@@ -149,7 +149,7 @@ def _fd(times, positions, velocities):
 
 
 def generate_command(times, positions, velocities, epoch_tdb_s, interval_s=7 * _DAY_S) -> OrbitCommand:
-    """On-board orbit calculator command from the FD orbit (seed 004 §4).
+    """On-board orbit calculator command from the FD orbit (Lopez Merida et al. §4).
 
     Parameters
     ----------
@@ -159,7 +159,7 @@ def generate_command(times, positions, velocities, epoch_tdb_s, interval_s=7 * _
     epoch_tdb_s : float
         t0 as TDB seconds since J2000 (for the Sun and Moon from DE421).
     interval_s : float
-        t1 - t0, default 7 days (seed 004 §4).
+        t1 - t0, default 7 days (Lopez Merida et al. §4).
 
     Returns
     -------
@@ -185,7 +185,7 @@ def generate_command(times, positions, velocities, epoch_tdb_s, interval_s=7 * _
 
 
 def propagate_command(elements, rates, offsets, exact=False) -> np.ndarray:
-    """On-board propagation of the commanded parameters (the FD check tool's emulation, seed 004 §4).
+    """On-board propagation of the commanded parameters (the FD check tool's emulation, Lopez Merida et al. §4).
 
     ``elements(t) = elements + rates * t``, angles wrapped to [0, 2 pi); true anomaly from Eq. 7
     (:func:`onboard_true_anomaly`), or from Kepler's equation with ``exact=True`` (what a correct
@@ -204,7 +204,7 @@ def propagate_command(elements, rates, offsets, exact=False) -> np.ndarray:
 
 
 class CommandCheck(NamedTuple):
-    """Check of an on-board orbit calculator command against the FD orbit (seed 004 §4).
+    """Check of an on-board orbit calculator command against the FD orbit (Lopez Merida et al. §4).
 
     Attributes
     ----------

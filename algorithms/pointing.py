@@ -1,6 +1,6 @@
 """Pointing of the solar arrays (SADM) and of the high gain antenna (APME) at a given attitude.
 
-Used by FCP-AC0410 "SADE Rotation and Hold" and FCP-AC0450 "APME Rotation and Hold" (seed 000
+Used by FCP-AC0410 "SADE Rotation and Hold" and FCP-AC0450 "APME Rotation and Hold" (RO-MMT-TN-2180
 §4.2.2.5): when a slew would take the SADMs or the HGA out of autonomous tracking or into a
 prohibited zone, they are driven off-line to the target angles of the end-of-slew attitude.
 
@@ -9,13 +9,13 @@ Conventions (representative: the seeds give no mechanism frames; stated here onc
 * the attitude quaternion ``q`` (scalar first) is the S/C body frame with respect to J2000, so a
   J2000 direction ``u`` has body components ``to_matrix(q).T @ u``;
 * SADM: the SA rotate about the S/C +Y axis; at SA angle 0 the SA normal is +X (canonical position,
-  seed 000 §14.2.1).  A rotation by ``beta`` about +Y takes the normal to
+  RO-MMT-TN-2180 §14.2.1).  A rotation by ``beta`` about +Y takes the normal to
   ``(cos beta, 0, -sin beta)``, so the angle facing the Sun direction ``s`` (body frame) is
   ``beta = atan2(-s_z, s_x)``; what remains is the solar aspect angle ``asin(|s_y|)`` out of the SA
   rotation plane, the angle the SA-mounted Sun sensor sees (limit 10 deg, §4.2.2.5);
 * HGA: azimuth about +Z from +X towards +Y, elevation from the XY plane towards +Z:
   ``az = atan2(d_y, d_x)``, ``el = asin(d_z)`` for the Earth direction ``d`` (body frame).  With the
-  Earth in the S/C XZ plane the azimuth is 0 and only the elevation drive moves (seed 000 §8.2.1).
+  Earth in the S/C XZ plane the azimuth is 0 and only the elevation drive moves (RO-MMT-TN-2180 §8.2.1).
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Galileo FOC propellant: PVT method, book-keeping, manoeuvre calibration and off-modulation (seed 004 §6-7).
+"""Galileo FOC propellant: PVT method, book-keeping, manoeuvre calibration and off-modulation (Lopez Merida et al. §6-7).
 
 Conventions
 -----------
@@ -16,7 +16,7 @@ Hydrazine properties (documented correlations, not from the seed)
     (14.4 mmHg) at 25 degC and 1.02 bar at the normal boiling point 386.7 K, tested.
     Both are used from the melting point (274.7 K) to 366 K.
 Tank
-    Volume 0.091815 m^3 at 1 bar (seed 004 §6), growing linearly with pressure,
+    Volume 0.091815 m^3 at 1 bar (Lopez Merida et al. §6), growing linearly with pressure,
     ``V(P) = V_1bar (1 + k (P - 1 bar))``; the coefficient k is a spacecraft value (representative).
 """
 from __future__ import annotations
@@ -38,9 +38,9 @@ __all__ = [
     "corrected_mass_flow", "manoeuvre_duration",
 ]
 
-#: Helium gas constant (seed 004 §6, Eq. 8).
+#: Helium gas constant (Lopez Merida et al. §6, Eq. 8).
 R_HELIUM_J_KG_K = 2077.0
-#: Galileo FOC tank volume at 1 bar (seed 004 §6).
+#: Galileo FOC tank volume at 1 bar (Lopez Merida et al. §6).
 TANK_VOLUME_1BAR_M3 = 0.091815
 #: Standard gravity (m/s^2), for specific impulses.
 G0_M_S2 = 9.80665
@@ -83,7 +83,7 @@ def hydrazine_vapour_pressure_bar(temperature_k):
 
 
 def tank_volume(pressure_bar, volume_1bar_m3=TANK_VOLUME_1BAR_M3, expansion_per_bar=0.0):
-    """Tank volume (m^3) at ``pressure_bar``: ``V_1bar (1 + k (P - 1))`` (seed 004 §6: 0.091815 m^3 at 1 bar)."""
+    """Tank volume (m^3) at ``pressure_bar``: ``V_1bar (1 + k (P - 1))`` (Lopez Merida et al. §6: 0.091815 m^3 at 1 bar)."""
     p = _positive("pressure_bar", pressure_bar)
     return _out(float(volume_1bar_m3) * (1.0 + float(expansion_per_bar) * (p - 1.0)))
 
@@ -116,7 +116,7 @@ def _pvt_inputs(pressure_bar, temperature_k, helium_mass_kg, helium_temperature_
 )
 def pvt_propellant_mass(pressure_bar, temperature_k, helium_mass_kg, helium_temperature_k=None, gas_volume_m3=0.0,
                         tank_volume_1bar_m3=TANK_VOLUME_1BAR_M3, tank_expansion_per_bar=0.0):
-    """Hydrazine mass in the tank by the PVT method (seed 004 §6, Eq. 8).
+    """Hydrazine mass in the tank by the PVT method (Lopez Merida et al. §6, Eq. 8).
 
     ``m = rho_hyd(T) [V_tank(P) - m_He R_He T_hel / ((P - P_vap(T)) 10^5) - V_gas]``
 
@@ -127,7 +127,7 @@ def pvt_propellant_mass(pressure_bar, temperature_k, helium_mass_kg, helium_temp
     temperature_k : float or ndarray
         Tank (propellant) temperature, K.
     helium_mass_kg : float
-        Pressurant mass (seed 004 §6: 0.0898 kg initially used, 0.084366 kg recomputed).
+        Pressurant mass (Lopez Merida et al. §6: 0.0898 kg initially used, 0.084366 kg recomputed).
     helium_temperature_k : float or ndarray, optional
         Helium temperature T_hel, K (default: the tank temperature).
     gas_volume_m3 : float
@@ -155,7 +155,7 @@ def pvt_propellant_mass(pressure_bar, temperature_k, helium_mass_kg, helium_temp
 def pvt_helium_mass_sensitivity(pressure_bar, temperature_k, helium_mass_kg=None, helium_temperature_k=None):
     """d m_hyd / d m_He (kg of propellant per kg of helium) of Eq. 8: ``-rho R_He T_hel / ((P - P_vap) 10^5)``.
 
-    Grows as the pressure drops, i.e. as the propellant is consumed (seed 004 §6): a fixed error on
+    Grows as the pressure drops, i.e. as the propellant is consumed (Lopez Merida et al. §6): a fixed error on
     the initial pressurant mass weighs more and more on the PVT estimate.
     """
     p, t, th, _, vap = _pvt_inputs(pressure_bar, temperature_k, 1.0 if helium_mass_kg is None else helium_mass_kg,
@@ -167,7 +167,7 @@ def thruster_mass_flow(pressure_bar, mass_flow_ref_kg_s, pressure_ref_bar, expon
     """Thruster model mass flow (kg/s) in blow-down: ``m_dot_ref (P / P_ref)^exponent``.
 
     The exponent 0.5 is the injector-orifice law (flow ~ sqrt(pressure drop)); the flight model is
-    the manufacturer's performance table (seed 004 §7.3), which this power law stands in for.
+    the manufacturer's performance table (Lopez Merida et al. §7.3), which this power law stands in for.
     """
     p = _positive("pressure_bar", pressure_bar)
     ref = _positive("mass_flow_ref_kg_s", mass_flow_ref_kg_s)
@@ -176,7 +176,7 @@ def thruster_mass_flow(pressure_bar, mass_flow_ref_kg_s, pressure_ref_bar, expon
 
 
 class BookKeeping(NamedTuple):
-    """Propellant book-keeping from thruster on-times (seed 004 §3, §6).
+    """Propellant book-keeping from thruster on-times (Lopez Merida et al. §3, §6).
 
     Attributes
     ----------
@@ -232,7 +232,7 @@ def book_keeping(initial_mass_kg, on_times_s, pressures_bar, mass_flow_ref_kg_s,
     outputs={"eta": Port("1", (), "calibration factor for the next manoeuvre")},
 )
 def calibration_factor(dv_measured, dv_expected, previous):
-    """Manoeuvre calibration factor for the next manoeuvre (seed 004 §7.1, Eq. 9-10).
+    """Manoeuvre calibration factor for the next manoeuvre (Lopez Merida et al. §7.1, Eq. 9-10).
 
     ``eta_last = dv_measured / dv_expected`` (Eq. 9) and ``eta_i = eta_last * eta_(i-1)`` (Eq. 10):
     the expected dV is the one the duration was computed for with ``previous`` applied to the
@@ -277,7 +277,7 @@ def _on_times(times_on, duration):
 
 
 def off_modulation_percent(time_on, duration):
-    """Off-modulation of a thruster, % of the manoeuvre duration (seed 004 §7.2, Eq. 11).
+    """Off-modulation of a thruster, % of the manoeuvre duration (Lopez Merida et al. §7.2, Eq. 11).
 
     ``(1 - time_on / duration) * 100``; ``time_on`` a float or one value per thruster (s).
     """
@@ -286,7 +286,7 @@ def off_modulation_percent(time_on, duration):
 
 
 def off_modulation_factor(times_on, duration):
-    """Off-modulation factor C_off = sum(time_on_i) / (duration * n) (seed 004 §7.3, Eq. 12).
+    """Off-modulation factor C_off = sum(time_on_i) / (duration * n) (Lopez Merida et al. §7.3, Eq. 12).
 
     The seed writes n = 4, the four thrusters of a manoeuvre longer than 0.9 s; ``times_on`` has one
     on-time per thruster (s) and n is its length.
@@ -299,7 +299,7 @@ def off_modulation_factor(times_on, duration):
 
 
 def corrected_mass_flow(mass_flow, c_off):
-    """Mass flow corrected for the off-modulation, m_dot' = C_off * m_dot (seed 004 §7.3, Eq. 13)."""
+    """Mass flow corrected for the off-modulation, m_dot' = C_off * m_dot (Lopez Merida et al. §7.3, Eq. 13)."""
     flow = _non_negative("mass_flow", mass_flow)
     c = float(_finite("c_off", c_off))
     if not 0.0 < c <= 1.0:
@@ -308,7 +308,7 @@ def corrected_mass_flow(mass_flow, c_off):
 
 
 class ManoeuvrePlan(NamedTuple):
-    """Commanded duration of a manoeuvre (seed 004 §7).
+    """Commanded duration of a manoeuvre (Lopez Merida et al. §7).
 
     Attributes
     ----------
@@ -358,10 +358,10 @@ def manoeuvre_duration(dv_target, sc_mass_kg, pressure_bar, thrust_ref_n, mass_f
                        calibration, c_off, thrust_exponent=1.0, flow_exponent=0.5, single_thruster_limit_s=0.9) -> ManoeuvrePlan:
     """Duration for a dV with the calibration factor and the off-modulation-corrected mass flow.
 
-    Thrust ``eta * n * F_ref (P/P_ref)^a`` (the calibration applied to the thruster model, seed 004
+    Thrust ``eta * n * F_ref (P/P_ref)^a`` (the calibration applied to the thruster model, Lopez Merida et al.
     §7.1), mass flow ``C_off * n * m_dot_ref (P/P_ref)^b`` (Eq. 13); the rocket equation gives
     ``t = m0 / m_dot (1 - exp(-dV m_dot / F))``.  One thruster, unless it would fire longer than
-    ``single_thruster_limit_s``, then four (seed 004 §7.2).
+    ``single_thruster_limit_s``, then four (Lopez Merida et al. §7.2).
     """
     dv = float(_finite("dv_target", dv_target))
     if not dv > 0.0:
@@ -382,7 +382,7 @@ def manoeuvre_duration(dv_target, sc_mass_kg, pressure_bar, thrust_ref_n, mass_f
 
 
 class OffModulation(NamedTuple):
-    """Off-modulation of one manoeuvre (seed 004 §7.2-7.3).
+    """Off-modulation of one manoeuvre (Lopez Merida et al. §7.2-7.3).
 
     Attributes
     ----------
@@ -414,7 +414,7 @@ def off_modulation(times_on, duration) -> OffModulation:
 
 
 class PropellantHistory(NamedTuple):
-    """Book-keeping and PVT propellant masses over a manoeuvre's TM (seed 004 §6, Fig. 16-17).
+    """Book-keeping and PVT propellant masses over a manoeuvre's TM (Lopez Merida et al. §6, Fig. 16-17).
 
     Attributes
     ----------
@@ -493,7 +493,7 @@ def propellant_history(pressures_bar, temperatures_k, on_time_counters_s, mass_b
 
 
 class ActuationBookKeeping(NamedTuple):
-    """Book-keeping per autonomous actuation over a TM window (seed 004 §3, Fig. 6-7).
+    """Book-keeping per autonomous actuation over a TM window (Lopez Merida et al. §3, Fig. 6-7).
 
     Attributes
     ----------

@@ -1,4 +1,4 @@
-"""Attitude quaternions: matrix conversion (seed 000 §3.3.3.2), product, rotation, axis/angle.
+"""Attitude quaternions: matrix conversion (RO-MMT-TN-2180 §3.3.3.2), product, rotation, axis/angle.
 
 Conventions, stated once here and again in each function:
 
@@ -7,13 +7,13 @@ Conventions, stated once here and again in each function:
 - The attitude quaternion of frame B with respect to frame A is the ``q`` whose
   ``to_matrix(q)`` is the matrix whose columns are B's axes expressed in A.  That matrix takes
   components in B to components in A: ``v_A = to_matrix(q) @ v_B == rotate(q, v_B)``, and
-  ``to_matrix(mat2qua(M)) == M`` (seed 000 §3.3.3.2, where M is built from the S/C axes as
+  ``to_matrix(mat2qua(M)) == M`` (RO-MMT-TN-2180 §3.3.3.2, where M is built from the S/C axes as
   columns, §3.3.3.1 step 7).
 - Hamilton product: ``to_matrix(qmul(p, q)) == to_matrix(p) @ to_matrix(q)``; composition of
-  attitudes is ``q_A->C = qmul(q_A->B, q_B->C)`` (seed 000 §4.2.4.6, ``Q_abs = Q_i . Q(t)``).
+  attitudes is ``q_A->C = qmul(q_A->B, q_B->C)`` (RO-MMT-TN-2180 §4.2.4.6, ``Q_abs = Q_i . Q(t)``).
 - A rotation by ``angle`` (rad, right hand) about the unit ``axis`` is
   ``[cos(angle/2), axis sin(angle/2)]``; ``axis_angle`` returns the angle in ``[0, pi]``, flipping
-  ``angle -> 2 pi - angle, axis -> -axis`` when it would exceed pi (seed 000 §4.2.4.2).
+  ``angle -> 2 pi - angle, axis -> -axis`` when it would exceed pi (RO-MMT-TN-2180 §4.2.4.2).
 
 The seed's formulas are already written in this convention (the pivot formulas of §3.3.3.2 are
 the inverse of the standard Hamilton scalar-first matrix); the one matrix printed the other way,
@@ -83,7 +83,7 @@ def _unit_quaternion(q, name: str = "q") -> np.ndarray:
 # ---------------------------------------------------------------- matrix <-> quaternion
 
 def mat2qua(M) -> np.ndarray:
-    """Quaternion of a rotation matrix, by the pivot method of seed 000 §3.3.3.2.
+    """Quaternion of a rotation matrix, by the pivot method of RO-MMT-TN-2180 §3.3.3.2.
 
     Convention: ``M`` has frame B's axes, expressed in frame A, as its columns (the seed's
     "rotation matrix from frame A to frame B", §3.3.3.1 step 7 ``[X_sc Y_sc Z_sc]``); the result
@@ -181,7 +181,7 @@ def qmul(p, q) -> np.ndarray:
 
     Convention: ``to_matrix(qmul(p, q)) == to_matrix(p) @ to_matrix(q)``, so attitudes compose
     left to right along the frame chain: ``q_A->C = qmul(q_A->B, q_B->C)``, e.g. the absolute
-    attitude during a slew ``Q_abs(t) = qmul(Q_i, Q(t))`` (seed 000 §4.2.4.6).  Defined for any
+    attitude during a slew ``Q_abs(t) = qmul(Q_i, Q(t))`` (RO-MMT-TN-2180 §4.2.4.6).  Defined for any
     quaternions (not only unit ones).
 
     Parameters
@@ -240,7 +240,7 @@ def rotate(q, v) -> np.ndarray:
 # ---------------------------------------------------------------- axis / angle
 
 def axis_angle(q) -> tuple[np.ndarray, np.ndarray]:
-    """Euler axis and angle of a unit quaternion, angle in ``[0, pi]`` (seed 000 §4.2.4.2).
+    """Euler axis and angle of a unit quaternion, angle in ``[0, pi]`` (RO-MMT-TN-2180 §4.2.4.2).
 
     Convention: ``from_axis_angle(*axis_angle(q))`` equals ``q`` up to sign, the axis being
     expressed in both frames A and B (it is the one vector that ``q`` leaves unchanged).
@@ -320,7 +320,7 @@ def canonical(q) -> np.ndarray:
 
 @declare(
     summary="Rotation angle between two attitudes",
-    reference="ARCHITECTURE §4 conventions",  # printed by fcp algorithms as before; the conventions are this module's docstring
+    reference="the conventions of fcp.algorithms.quaternion (its module docstring)",
     inputs={"p": Port("1", (4,), "attitude, scalar first"), "q": Port("1", (4,), "attitude, scalar first")},
     outputs={"angle": Port("rad", (), "angle of the rotation from p to q, in [0, pi]")},
 )

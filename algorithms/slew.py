@@ -1,4 +1,4 @@
-"""Large angle attitude slew profiles under reaction-wheel constraints (seed 000 chapter 4).
+"""Large angle attitude slew profiles under reaction-wheel constraints (RO-MMT-TN-2180 chapter 4).
 
 A single-axis slew turns the spacecraft from ``Q_i`` to ``Q_f`` about the constant Euler axis
 ``E`` by ``phi_f`` (§4.2.1).  The Euler acceleration ``phi''`` is bang-coast-bang in NM/GSP
@@ -223,7 +223,7 @@ _SLEW_EXTRACT = {
 )
 def slew_profile(q_initial, q_final, sc_inertia, wheel_inertia, sc_to_wheel, h_w_max, omega_w0,
                  t_w_max, t_ramp=0.0, dt_s=1.0, dt=1.0, sun_direction=None) -> SlewProfile:
-    """Ground-commanded single-axis slew from ``q_initial`` to ``q_final`` (seed 000 §4.2.4).
+    """Ground-commanded single-axis slew from ``q_initial`` to ``q_final`` (RO-MMT-TN-2180 §4.2.4).
 
     Processing, as the seed: Euler axis and angle of ``qmul(qconj(q_initial), q_final)`` with the
     ``phi_f > pi`` flip; ``Omega_Wmax = H_Wmax / I_W``; ``alpha = T_Wmax / max|B I_SC E|``;
@@ -403,7 +403,7 @@ def _result(name, value, limit, unit, description) -> ConstraintResult:
 
 @dataclass(frozen=True)
 class SlewSequence(_ProfileTables):
-    """Single-axis slews one after the other, as one profile on one time grid (seed 000 §13.2.2:
+    """Single-axis slews one after the other, as one profile on one time grid (RO-MMT-TN-2180 §13.2.2:
     "sequencing for instance 3 single-axis rotations" for the inertia calibration).
 
     Each slew starts from the attitude and the wheel speeds the previous one ends with, and

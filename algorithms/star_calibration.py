@@ -1,4 +1,4 @@
-"""STR / CAM misalignments in-flight calibration (seed 000 §12, procedure FCP-AC0220).
+"""STR / CAM misalignments in-flight calibration (RO-MMT-TN-2180 §12, procedure FCP-AC0220).
 
 Conventions (those of :mod:`fcp.algorithms.quaternion`), stated once here:
 

@@ -1,4 +1,4 @@
-"""Ground star catalogue for the CAM star windows (seed 000 §12.2.2, §12.2.4.1.3).
+"""Ground star catalogue for the CAM star windows (RO-MMT-TN-2180 §12.2.2, §12.2.4.1.3).
 
 The CAM tracks stars up to magnitude 11 and the catalogue must put, "as far as possible", five
 stars in the 4.9 deg field whatever the bore-sight direction.  fcp uses the **Hipparcos 2**
@@ -118,7 +118,7 @@ def hipparcos(mag_max: float = 11.0, epoch_jyear: float = 2000.0) -> StarCatalog
 
 def declination_band(catalogue: StarCatalogue, dec_center: float, half_width: float,
                      form: str = "direction_cosines") -> slice:
-    """Stars pre-selected by declination (seed 000 §12.2.4.1.3, first test), as a slice.
+    """Stars pre-selected by declination (RO-MMT-TN-2180 §12.2.4.1.3, first test), as a slice.
 
     ``form="ra_dec"``: ``dec_center - half_width <= dec <= dec_center + half_width``;
     ``form="direction_cosines"``: ``z_min <= u_z <= z_max`` with ``z_min = sin(dec_center -

@@ -1,4 +1,4 @@
-"""Simulator of STR and CAM star measurements for the misalignment calibration (seed 000 §12.3).
+"""Simulator of STR and CAM star measurements for the misalignment calibration (RO-MMT-TN-2180 §12.3).
 
 Truth -> measurements, with the geometry computed exactly (no small-angle formula of the
 estimator is used here):
@@ -11,7 +11,7 @@ estimator is used here):
   the pair estimate is ``delta_a - delta_b``);
 - measured ``X = d_x/d_z``, ``Y = d_y/d_z`` of the star direction in the true sensor frame, plus a
   random bias per star and sensor, uniform within ``+-bias_rad``, constant over a hold, and white
-  noise of ``noise_rad`` (1 sigma) per sample (seed 000 §12.3.1: 17 arcsec and +-17 arcsec).
+  noise of ``noise_rad`` (1 sigma) per sample (RO-MMT-TN-2180 §12.3.1: 17 arcsec and +-17 arcsec).
 
 The STR tracks up to 9 stars: here the brightest ones of ``str_mag_max`` or brighter in its
 square field (16.4 deg, a representative A-STR-like field; the STR's own catalogue is not in the

@@ -1,9 +1,9 @@
 """Rosetta RCS thrusters: configuration matrices, RCS_ORB parameters and vectored-thrust ΔV
-(seed 000 chapters 9 and 10).
+(RO-MMT-TN-2180 chapters 9 and 10).
 
 Conventions: spacecraft geometrical (mechanical) frame, SI units (N, m, N.m, s). A configuration
 matrix ``A`` is 6 x n: rows 0-2 the force of each thruster at full thrust, rows 3-5 its torque
-about the centre of mass (seed 000 §9.2.4.1). A thruster *ratio* vector x (on-time ratios, x >= 0)
+about the centre of mass (RO-MMT-TN-2180 §9.2.4.1). A thruster *ratio* vector x (on-time ratios, x >= 0)
 produces the force ``A[:3] @ x`` and the torque ``A[3:] @ x``.
 
 The seed's "Simplex (f, A, b, LB)" is the linear program  min 1.x  s.t.  A x = b, x >= 0.  Every
@@ -51,7 +51,7 @@ def _used_thr(used_thr, name: str = "used_thr") -> tuple[str, ...]:
 
 
 def select_thrusters(used_thr, thrust, thrust_pos, thrust_dir):
-    """Thrust, positions and directions of the 12 pods of one configuration (seed 000 §9.2.4.1).
+    """Thrust, positions and directions of the 12 pods of one configuration (RO-MMT-TN-2180 §9.2.4.1).
 
     ``used_thr``: 12 values 'A', 'B' or '0' (or a 12-character string such as "AAABBB0AAAAA");
     ``thrust`` (24,) N, ``thrust_pos`` (24, 3) m, ``thrust_dir`` (24, 3): A branch first, then B.
@@ -76,7 +76,7 @@ def numb_thr(used_thr) -> int:
 
 
 def configuration_matrix(thrust, positions, directions, com) -> np.ndarray:
-    """6 x n configuration matrix A_config of seed 000 §9.2.4.1.
+    """6 x n configuration matrix A_config of RO-MMT-TN-2180 §9.2.4.1.
 
     ``thrust`` (n,) N; ``positions`` (n, 3) m and ``directions`` (n, 3) direction cosines of the
     force on the spacecraft, in the spacecraft geometrical frame; ``com`` (3,) m the centre of mass
@@ -133,7 +133,7 @@ def _table_lp(a, b, what):
 
 def _compress(rows: np.ndarray, used: tuple[str, ...]) -> np.ndarray:
     """Move the empty pods' rows to the end (zeros), as the on-board optimisation expects
-    (seed 000 §9.2.4.3). The seed's loop writes ``act_table(j, :) = temp_table(j, :)``: copying row
+    (RO-MMT-TN-2180 §9.2.4.3). The seed's loop writes ``act_table(j, :) = temp_table(j, :)``: copying row
     j instead of row i would drop the rows after an empty pod; row i is meant (slip corrected)."""
     out = np.zeros_like(rows)
     j = 0
@@ -145,7 +145,7 @@ def _compress(rows: np.ndarray, used: tuple[str, ...]) -> np.ndarray:
 
 
 def burn_parameters(config) -> dict:
-    """RCS_ORB parameters for burns (seed 000 §9.2.4.2) of one configuration (6 x 12 A_config).
+    """RCS_ORB parameters for burns (RO-MMT-TN-2180 §9.2.4.2) of one configuration (6 x 12 A_config).
 
     Returns aburn (2 x 4, N.m: X/Y torque of the three other -Z thrusters, the seed's
     A(4:5, 9:12) M with M = ones - I), burn_act_table_xy (4 x 4, columns -X, +X, -Y, +Y: the order
@@ -185,7 +185,7 @@ def burn_parameters(config) -> dict:
 
 def configuration_parameters(config, used_thr, t_on_cold: float, t_on_hot: float,
                              burn_z_thrusters=(3, 4, 5, 6)) -> dict:
-    """RCS_ORB parameters at a thruster configuration change (seed 000 §9.2.4.3), one configuration.
+    """RCS_ORB parameters at a thruster configuration change (RO-MMT-TN-2180 §9.2.4.3), one configuration.
 
     ``config`` the 6 x 12 A_config, ``used_thr`` its nom/red_used_thr, ``t_on_cold/hot`` the
     inverted efficiency models (:func:`inverted_efficiency`), s. Returns numb_thr, thr_frc_conf_mat
@@ -264,7 +264,7 @@ def configuration_parameters(config, used_thr, t_on_cold: float, t_on_hot: float
 
 
 def bfp_deadband_factor(nom_max_neg_trq, nom_max_pos_trq) -> float:
-    """Ocm_mgr.BFP_deadband_factor(3) (seed 000 §9.2.4.3): Z torque in burn (row 2) over Z torque
+    """Ocm_mgr.BFP_deadband_factor(3) (RO-MMT-TN-2180 §9.2.4.3): Z torque in burn (row 2) over Z torque
     with the eight tilted thrusters (row 1), the smaller of the negative and positive ratios."""
     neg = np.asarray(nom_max_neg_trq, dtype=float)
     pos = np.asarray(nom_max_pos_trq, dtype=float)
@@ -327,7 +327,7 @@ _RCS_EXTRACT.update({"bfp_deadband_factor": lambda r: r.bfp_deadband_factor,
     outputs={"torque": Port("N.m", (3,), "disturb_trq, S/C axes (uplinked with the same sign)")},
 )
 def burn_disturbing_torque(config, blow_down_factor: float = 1.0) -> np.ndarray:
-    """Disturbing torque of the four -Z thrusters fired together (seed 000 §10.2.4), N.m, S/C axes:
+    """Disturbing torque of the four -Z thrusters fired together (RO-MMT-TN-2180 §10.2.4), N.m, S/C axes:
     A_config(4:6, :) [0 x 8, 1 x 4] times the blow-down factor, uplinked with the same sign."""
     a = _config(config)
     if a.shape[1] != N_PODS:
@@ -350,7 +350,7 @@ class RcsOrbParameters:
 
 
 def configuration_warnings(nom_used_thr, red_used_thr, tdc=None) -> tuple[str, ...]:
-    """Seed 000 §9.2.1 recommendations: distinct thrusters and distinct TDC modules for the nominal
+    """RO-MMT-TN-2180 §9.2.1 recommendations: distinct thrusters and distinct TDC modules for the nominal
     and the redundant configurations (``tdc`` the TDC number of each pod, the seed's table)."""
     nom, red = _used_thr(nom_used_thr, "nom_used_thr"), _used_thr(red_used_thr, "red_used_thr")
     tdc = [1] * 4 + [2] * 4 + [3] * 4 if tdc is None else [int(t) for t in tdc]
@@ -382,7 +382,7 @@ def configuration_warnings(nom_used_thr, red_used_thr, tdc=None) -> tuple[str, .
 def rcs_orb_parameters(nom_used_thr, red_used_thr, thrust, thrust_pos, thrust_dir, com,
                        min_on_time: float, efficiency_cold, efficiency_hot, tdc=None,
                        burn_z_thrusters=(3, 4, 5, 6)) -> RcsOrbParameters:
-    """All RCS_ORB parameters of seed 000 §9.2.3 for the nominal and redundant configurations.
+    """All RCS_ORB parameters of RO-MMT-TN-2180 §9.2.3 for the nominal and redundant configurations.
 
     ``efficiency_cold``/``efficiency_hot``: (alpha, beta) of the on-board pulse efficiency models, s.
     """
@@ -517,7 +517,7 @@ class TorqueCapability:
 )
 def torque_capability(used_thr, thrust, thrust_pos, thrust_dir, com) -> TorqueCapability:
     """Whether the tilted thrusters of a configuration give a torque of each sign about each axis
-    (torque-only LP, seed 000 §9.2.1/§9.2.4.3), naming the missing axes and signs."""
+    (torque-only LP, RO-MMT-TN-2180 §9.2.1/§9.2.4.3), naming the missing axes and signs."""
     used = _used_thr(used_thr)
     a = configuration_for(used, thrust, thrust_pos, thrust_dir, com)[3:, :N_TILTED]
     basis = _BasisSet(a)

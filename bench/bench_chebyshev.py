@@ -1,4 +1,4 @@
-"""Benchmark: Chebyshev segmentation (seed 000 §5) against the as-written baseline, same run.
+"""Benchmark: Chebyshev segmentation (RO-MMT-TN-2180 §5) against the as-written baseline, same run.
 
     .venv/bin/python bench/bench_chebyshev.py                   # one year at 60 s, both
     .venv/bin/python bench/bench_chebyshev.py --baseline-days 30   # baseline on 30 days only

@@ -1,4 +1,4 @@
-"""Exact fast efficiency map (seed 000 §10.3.4) vs a loop of LPs: time ratios, same optimal costs.
+"""Exact fast efficiency map (RO-MMT-TN-2180 §10.3.4) vs a loop of LPs: time ratios, same optimal costs.
 
 Run: ``.venv/bin/python bench/bench_efficiency_map.py``.  For the representative Rosetta geometry
 (procedures/rosetta/spacecraft.yaml) with 8 and 12 thrusters it times the full 1-deg map (64,800

@@ -19,12 +19,12 @@ from fcp.algorithms.quaternion import canonical, from_axis_angle, qmul  # noqa: 
 from fcp.algorithms.slew import minimum_slew_time, slew_profile  # noqa: E402
 from slew_baseline import slew_profile_loop_baseline  # noqa: E402
 
-# Deployed S/C inertia estimated in flight, seed 000 §13.4.2 (kg.m^2).
+# Deployed S/C inertia estimated in flight, RO-MMT-TN-2180 §13.4.2 (kg.m^2).
 SC_INERTIA = np.array([[17425.3, 29.9, 171.8], [29.9, 1705.2, -1.8], [171.8, -1.8, 17451.7]])
-SC_TO_WHEEL = np.array([[0, 1, 0.82], [0.82, -1, 0], [0.82, 0, -0.82]])   # seed 000 §14.3.1
+SC_TO_WHEEL = np.array([[0, 1, 0.82], [0.82, -1, 0], [0.82, 0, -0.82]])   # RO-MMT-TN-2180 §14.3.1
 WHEEL_INERTIA = 0.108          # kg.m^2, REPRESENTATIVE (68 N.m.s class wheel at 6000 rpm), not in the seed
-H_RW_INIT = np.array([8.74, 11.02, 11.41])                               # N.m.s, seed 000 §14.5.1
-H_W_MAX, T_W_MAX = 30.0, 0.1   # N.m.s, N.m: seed 000 §4.2.2.5 typical values with margins
+H_RW_INIT = np.array([8.74, 11.02, 11.41])                               # N.m.s, RO-MMT-TN-2180 §14.5.1
+H_W_MAX, T_W_MAX = 30.0, 0.1   # N.m.s, N.m: RO-MMT-TN-2180 §4.2.2.5 typical values with margins
 AXIS = np.array([1.0, 2.0, 3.0]) / np.sqrt(14.0)   # representative oblique Euler axis
 ANGLE = np.radians(120.0)
 Q_INITIAL = canonical(from_axis_angle(np.array([0.0, 0.6, 0.8]), 0.7))   # representative

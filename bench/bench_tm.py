@@ -37,8 +37,8 @@ from fcp.resources import data_dir  # noqa: E402
 
 F_TM_HZ = 8.0
 T_WOL_OBT_S = 100_000.0
-H_RW_INIT = (8.74, 11.02, 11.41)  # seed 000 §14.5.1, N.m.s
-DELTA_H_RW = (0.82, 0.0, -0.82)  # seed 000 §14.5.1, out of plane
+H_RW_INIT = (8.74, 11.02, 11.41)  # RO-MMT-TN-2180 §14.5.1, N.m.s
+DELTA_H_RW = (0.82, 0.0, -0.82)  # RO-MMT-TN-2180 §14.5.1, out of plane
 COLUMNS = {"NACW0P00": "rate_x", "NACW0P01": "rate_y", "NACW0P02": "rate_z", "NACW0G06": "h_rw_a",
            "NACW0G0I": "h_rw_b", "NACW0G0U": "h_rw_c", "AOCMS_PHASE": "aocms_phase", "RCS_ORB_STATUS": "rcs_orb"}
 RUNS = 5  # whole processes per TM length (medians)

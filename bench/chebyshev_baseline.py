@@ -1,4 +1,4 @@
-"""Baseline for bench_chebyshev.py: seed 000 §5.2.4 transcribed as written, no optimisation.
+"""Baseline for bench_chebyshev.py: RO-MMT-TN-2180 §5.2.4 transcribed as written, no optimisation.
 
 Used ONLY as the reference of the benchmark (not imported by fcp).  Every fit builds H by the
 seed's recurrence and solves ``INV(H^T H) H^T M`` explicitly (§5.2.4.7), every test loops over the

@@ -1,4 +1,4 @@
-"""Baseline for bench_slew.py: the seed 000 §4.2.4.6 slew-time search, one sample at a time.
+"""Baseline for bench_slew.py: the RO-MMT-TN-2180 §4.2.4.6 slew-time search, one sample at a time.
 
 A straightforward transcription of the seed's loops in plain Python (``math`` on scalars, which is
 faster than numpy on 3-vectors): for each slew time ``t_S``, walk ``t = 0, dt, ...`` computing

@@ -16,7 +16,7 @@ AC0600 = REPO / "procedures" / "rosetta" / "FCP-AC0600.yaml"
 # mnemonic -> simulator channel, as the procedure's simulation section maps them
 AC0600_TM = {"NACW0P00": "rate_x", "NACW0P01": "rate_y", "NACW0P02": "rate_z", "NACW0G06": "h_rw_a",
              "NACW0G0I": "h_rw_b", "NACW0G0U": "h_rw_c", "AOCMS_PHASE": "aocms_phase", "RCS_ORB_STATUS": "rcs_orb"}
-H_RW_INIT = (8.74, 11.02, 11.41)  # seed 000 §14.5.1, N.m.s
+H_RW_INIT = (8.74, 11.02, 11.41)  # RO-MMT-TN-2180 §14.5.1, N.m.s
 
 
 AC0600_TCS = ("ZAC20035", "ZAC20038", "ZAC20041", "ZAC20188")  # the stack's TCs, in release order

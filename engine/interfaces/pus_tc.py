@@ -8,7 +8,7 @@ One packet per stack command, in stack order:
 - PUS-C TC secondary header: version 2, acknowledgement flags, service type and message subtype
   (tc.yaml ``service``), the source ID;
 - application data: the parameters in tc.yaml order, each as the big-endian word of its declared
-  encoding (``encoding``: MIL-STD-1750A 32-bit words for the Rosetta AOCMS, seed 000 §5.2.4.9,
+  encoding (``encoding``: MIL-STD-1750A 32-bit words for the Rosetta AOCMS, RO-MMT-TN-2180 §5.2.4.9,
   IEEE 754 single for Galileo, unsigned/two's complement integers, 8-bit booleans and enums);
   the words are the stack's own (encoded by engine/language/tc_encoding.py when the stack was computed)
   and are checked against a fresh encoding of the engineering value before being packed;
@@ -16,7 +16,7 @@ One packet per stack command, in stack order:
 
 Arrays are sent row-major. Parameters with a free first dimension (``shape: [null, ...]``, one row
 per segment) form a PUS repeated group: the repeat counter N, then N repetitions of one row of
-each of them in tc.yaml order — the layout of seed 000 §5.2.3 ("nb_segments; and for each
+each of them in tc.yaml order — the layout of RO-MMT-TN-2180 §5.2.3 ("nb_segments; and for each
 segment: tc_date, segment_start_time, ..."). The counter is the parameter declared
 ``repeat_counter: true`` (its value must equal the number of rows); a command that declares none
 gets an unsigned 16-bit N right before the group.

@@ -224,7 +224,7 @@ def _load_mission(folder: Path, signature: tuple) -> Mission:
 
 
 def _check_datation(mnemonics: dict, smap, problems: list) -> None:
-    """TM fine datation (seed 000 §15): one TIME_DP coarse and one precision mnemonic, integers,
+    """TM fine datation (RO-MMT-TN-2180 §15): one TIME_DP coarse and one precision mnemonic, integers,
     wherever a parameter has 8 samples per packet; those are stored at 8 Hz."""
     roles: dict[str, list[str]] = {"time_dp_coarse": [], "time_dp_precision": []}
     for m, d in mnemonics.items():

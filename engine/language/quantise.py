@@ -30,7 +30,7 @@ for values that sit on a boundary by construction. Two rules take care of those:
    each representable value is a boundary: 1.0 computed as 0.9999999999999991 would be sent as
    0.99999988, a whole last bit away. Before truncating, a value is raised by 2^-39 of its
    magnitude (1/65536 to 1/131072 of a last bit): a value that close below a representable value
-   is sent as that value; every other value truncates as seed 000 §5.2.4.9 says. IEEE single
+   is sent as that value; every other value truncates as RO-MMT-TN-2180 §5.2.4.9 says. IEEE single
    precision rounds to nearest: its boundaries are half-way between representable values, where
    no value of the procedures sits by construction, so it needs no such rule.
 

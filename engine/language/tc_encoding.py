@@ -14,7 +14,7 @@ def encode(value, encoding: str | None, values: dict[str, int] | None = None) ->
     """``{"encoding", "raw", "hex", "value"}``: the encoded word and the value it really carries.
 
     ``value`` is what the spacecraft gets back after decoding; for MIL-STD-1750A it is the value
-    truncated to the format (seed 000 §5.2.4.9), which may differ from the engineering value in the
+    truncated to the format (RO-MMT-TN-2180 §5.2.4.9), which may differ from the engineering value in the
     last bits.
     """
     if encoding is None:

@@ -1,4 +1,4 @@
-"""On-board time and UTC as distinct types (ARCHITECTURE.md §4): never mixed silently.
+"""On-board time and UTC as distinct types (fcp.algorithms.quaternion (conventions)): never mixed silently.
 
 A :class:`TimePoint` is a date in one time base, ``obt`` (on-board time, seconds) or ``utc``
 (continuous UTC seconds: POSIX seconds plus the leap seconds inserted since 1972, written ISO 8601

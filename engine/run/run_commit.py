@@ -1,5 +1,5 @@
 """Committing a run folder: the order of writes that makes a failed or killed run leave nothing
-that holds a TC stack, and every archived run a folder (ARCHITECTURE.md §5).
+that holds a TC stack, and every archived run a folder (the failure semantics of docs/operators.md).
 
 1. ``.<out>.partial-<pid>/`` is created beside ``--out`` with a marker file ``.fcp-uncommitted``
    (pid, host; later the archive and run number); the report, checklists and plots are rendered

@@ -1,4 +1,4 @@
-"""TM fine datation applied to a TM file (seed 000 §15; the arithmetic is fcp.algorithms.datation).
+"""TM fine datation applied to a TM file (RO-MMT-TN-2180 §15; the arithmetic is fcp.algorithms.datation).
 
 Packet-structured TM carries, per packet (one row of a CSV, one packet of a CCSDS file), the
 packet header time (the row's ``obt``), TIME_DP.CURRENT_FINE_OBT as its two TM parts (the

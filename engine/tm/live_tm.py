@@ -256,7 +256,7 @@ class LiveTm(TmSource):
         if self._rows_in_telemetry != self._times.size:
             snapshot = self._snapshot()
             dated = self._parser.dated(snapshot)
-            # packet-structured TM dated per sample (seed 000 §15) has rows of its own: Telemetry
+            # packet-structured TM dated per sample (RO-MMT-TN-2180 §15) has rows of its own: Telemetry
             # finds the sampled rows itself (one scan per poll of such a file)
             self._telemetry = self._telemetry_of(snapshot) if dated is snapshot else Telemetry([dated])
             self._rows_in_telemetry = self._times.size

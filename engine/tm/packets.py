@@ -6,7 +6,7 @@ TM CSV is accepted (``--tm``, ``--tm-live``, ``fcp replay --out``).  It becomes 
 :class:`~.telemetry.TmFile` as a CSV: one row per packet, dated by the packet time of its
 secondary header (OBT, CUC coarse + fine), its fields as mnemonics of tm.yaml (engineering value
 = raw * scale + offset, enum codes mapped to their words), and the eight samples of an 8 Hz
-parameter dated each from TIME_DP.CURRENT_FINE_OBT (seed 000 §15, engine/tm/datation.py), not by
+parameter dated each from TIME_DP.CURRENT_FINE_OBT (RO-MMT-TN-2180 §15, engine/tm/datation.py), not by
 the header.  Where a CSV says ``line N``, a packet file says ``packet N (byte offset B)``
 (N from 1, in file order).
 
@@ -353,7 +353,7 @@ def encode_packet(layout: Layout, count: int, header_values: dict, values: dict)
 
 
 def encode_tm_file(tm_file: TmFile, layouts: dict[int, Layout], tm: dict[str, TmDefinition]):
-    """Packets of a TM file at 8 Hz (a dry run's simulated TM), as the AOCMS builds them (seed 000
+    """Packets of a TM file at 8 Hz (a dry run's simulated TM), as the AOCMS builds them (RO-MMT-TN-2180
     §15.1): 1 Hz cycle n starts at TIME_DP^n = t_first + n (on the 2^-16 s grid); a packed field
     takes the samples at TIME_DP + (k-1) * 0.125 s, any other field its last sample at or before
     TIME_DP + 0.875 s (the recopy at the end of the 8th cycle); the header is dated

@@ -6,7 +6,7 @@ A TM file is CSV with a header row; the first column is ``obt`` (on-board time, 
 are separate mnemonics).  An empty cell means "not sampled in this row" (mnemonics may have
 different rates); a cell ``nan`` is a NaN value and is refused when used.
 
-Packet-structured TM (seed 000 §15) may carry, instead of a column ``NAME`` of a parameter with
+Packet-structured TM (RO-MMT-TN-2180 §15) may carry, instead of a column ``NAME`` of a parameter with
 8 samples per packet, its columns ``NAME[1]`` .. ``NAME[8]`` with the TIME_DP columns: each sample
 is then dated from TIME_DP.CURRENT_FINE_OBT, not by the row's (the packet header's) time
 (engine/tm/datation.py); a CCSDS packet file is read into the same table (engine/tm/packets.py).

@@ -44,7 +44,7 @@ class TmFile:
     lines: np.ndarray  # file line number of each row (1-based, header is line 1)
     columns: dict[str, Column]
     datation: dict | None = None
-    """packet-structured TM: what engine/tm/datation.py dated per sample (seed 000 §15)"""
+    """packet-structured TM: what engine/tm/datation.py dated per sample (RO-MMT-TN-2180 §15)"""
     record: str = "line"
     """what ``lines`` count: file lines of a CSV, packets (1-based) of a CCSDS packet file"""
     sequence_gaps: tuple = ()

@@ -1,4 +1,4 @@
-"""Accelerometer size effects (seed 000 chapter 11): the seed's positions and T_SC/IMP, the
+"""Accelerometer size effects (RO-MMT-TN-2180 chapter 11): the seed's positions and T_SC/IMP, the
 general form for any sensitive axes, and a rotating-S/C round trip through the §11.2.1 measurement
 equation: truth -> accelerometer velocity increments -> correction -> linear acceleration."""
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Chebyshev segments of ephemerides and guidance profiles (seed 000 chapter 5).
+"""Chebyshev segments of ephemerides and guidance profiles (RO-MMT-TN-2180 chapter 5).
 
 Every returned segment is re-evaluated from its 1750A coefficients at every sample with formulas
 independent of the module (half-angle directions, scipy's Rotation, numpy's chebder against the
@@ -136,7 +136,7 @@ def in_segment(times, segment):
 
 
 def chebyshev_time(t, segment):
-    """tau of seed 000 §5.2.4.7 step 2, written from the issue's formula."""
+    """tau of RO-MMT-TN-2180 §5.2.4.7 step 2, written from the issue's formula."""
     length = segment.end - segment.start
     return (2.0 * (t - segment.start) - length) / length
 

@@ -1,4 +1,4 @@
-"""Star tracker blinding contingencies (seed 003): every equation with the seed's numbers where it
+"""Star tracker blinding contingencies (Keil & Herfort): every equation with the seed's numbers where it
 prints them, and round trips on simulated data (truth -> ground station signal / SAS currents /
 attitude TM -> algorithm -> truth)."""
 from __future__ import annotations
@@ -17,7 +17,7 @@ DEG = math.pi / 180.0
 MDEG = 1e-3 * DEG
 AU_KM = 149_597_870.7
 HOUR = 3600.0
-#: seed 003 §3.1: calibrated boresight of the Mars Express HGA in its frame
+#: Keil & Herfort §3.1: calibrated boresight of the Mars Express HGA in its frame
 SEED_BORESIGHT = np.array([-0.00205937, 0.000215615, 0.999998])
 BEAM = 0.5 * DEG  # 3 dB half cone of the X-band HGA (§2)
 

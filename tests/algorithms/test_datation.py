@@ -1,4 +1,4 @@
-"""TM fine datation (seed 000 §15): the table of §15.1 and its worked example, the bounds of the
+"""TM fine datation (RO-MMT-TN-2180 §15): the table of §15.1 and its worked example, the bounds of the
 header-vs-acquisition difference, the best elaboration dates of §15.2, all against a model of the
 on-board clocks (CDMU date, TIME_DP, SEQUENCEUR_DP, timer B, TM building jitter)."""
 from __future__ import annotations
@@ -30,7 +30,7 @@ NS = 1e-9  # s: dates compared to the nanosecond (the seed prints 8 decimals)
 
 
 class OnBoard:
-    """The AOCMS clocks of seed 000 §15.1, cycle by cycle: the CDMU date advances by 0.125 s per
+    """The AOCMS clocks of RO-MMT-TN-2180 §15.1, cycle by cycle: the CDMU date advances by 0.125 s per
     8 Hz cycle; TIME_DP is read from it at the first cycle of each 1 Hz cycle; SEQUENCEUR_DP is
     TIME_DP at the first cycle and incremented by 0.125 s at the others; timer B is reset at
     each 1 Hz cycle and incremented at each 8 Hz cycle."""
@@ -58,7 +58,7 @@ class OnBoard:
         return float(np.floor(self.time_dp(n + 1, 1))) + self.timer_b(n + 1, built_in_cycle) + jitter
 
 
-# the table of seed 000 §15.1 (page 154), 1 Hz cycles n and n+1, 8 Hz cycles 1..8 and 1..2
+# the table of RO-MMT-TN-2180 §15.1 (page 154), 1 Hz cycles n and n+1, 8 Hz cycles 1..8 and 1..2
 SEED_CDMU = [5.16494082, 5.28994082, 5.41494082, 5.53994082, 5.66494082, 5.78994082, 5.91494082, 6.03994082,
              6.16494082, 6.28994082]
 SEED_TIME_DP = [5.16494082] * 8 + [6.16494082] * 2

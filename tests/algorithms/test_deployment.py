@@ -1,4 +1,4 @@
-"""Galileo FOC solar array deployment monitoring (seed 004 §2) and SAM monitoring (§3)."""
+"""Galileo FOC solar array deployment monitoring (Lopez Merida et al. §2) and SAM monitoring (§3)."""
 from __future__ import annotations
 
 import math
@@ -42,7 +42,7 @@ def test_simulator_conserves_momentum_and_follows_eq5():
 
 
 def test_one_wing_stowed_signature_recovered_from_simulated_tm():
-    """Seed 004 §2.2: with one wing stowed, L_est,1-deploy after the deployment matches
+    """Lopez Merida et al. §2.2: with one wing stowed, L_est,1-deploy after the deployment matches
     L_est,stowed before it, and L_est,deploy does not."""
     tm = sim.simulate_deployment_tm(RATE0, STOWED, ONE, BOTH, t_first=200.0, t_second=-1.0, seed=3)
     rates = np.column_stack([tm["rate_x"], tm["rate_y"], tm["rate_z"]])
@@ -76,7 +76,7 @@ def test_rate_window_too_short_is_refused():
 
 
 def test_recovery_slews_reproduce_seed_004():
-    """Seed 004 §2.3: three 10 deg slews for S/C 262 (stowed -Y), 10, 10, 5 deg for 261 (+Y)."""
+    """Lopez Merida et al. §2.3: three 10 deg slews for S/C 262 (stowed -Y), 10, 10, 5 deg for 261 (+Y)."""
     sun = np.array([0.0, 0.0, -1.0])  # SAM: -Z to the Sun
     s262 = dp.recovery_slews(sun, -1, 30 * DEG, 10 * DEG)
     np.testing.assert_allclose(np.degrees(np.abs(s262.angles)), [10, 10, 10])
@@ -101,7 +101,7 @@ def test_sam_monitoring_thresholds():
 
 
 def test_consumption_trend_reproduces_seed_004_averages():
-    """Seed 004 §3: 367 g in ~67 days (5.5 g/day) for 261, 656 g in ~144 days (4.6 g/day) for 262."""
+    """Lopez Merida et al. §3: 367 g in ~67 days (5.5 g/day) for 261, 656 g in ~144 days (4.6 g/day) for 262."""
     for grams, days, rate in ((367.0, 67.0, 5.5), (656.0, 144.0, 4.6)):
         t = np.linspace(0.0, days * 86400.0, 40)
         m = 30.0 - grams / 1000.0 * t / t[-1] + np.random.default_rng(2).normal(0, 0.002, 40)

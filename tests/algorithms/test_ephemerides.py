@@ -1,4 +1,4 @@
-"""Ephemerides inputs of TC(172,97) (seed 000 §5.2.2.1): DE421, UTC->TDB, S/C trajectories."""
+"""Ephemerides inputs of TC(172,97) (RO-MMT-TN-2180 §5.2.2.1): DE421, UTC->TDB, S/C trajectories."""
 from __future__ import annotations
 
 import datetime as dt

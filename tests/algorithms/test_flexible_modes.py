@@ -1,4 +1,4 @@
-"""Solar-array flexible modes (seed 000 chapter 14): the printed tables, §14.3.1 and §14.5.2
+"""Solar-array flexible modes (RO-MMT-TN-2180 chapter 14): the printed tables, §14.3.1 and §14.5.2
 numbers, round trips on the IMP gyro simulator, the seed estimator's bias, and bad inputs."""
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""algorithms/flyby.py (seed 000 §6): simulated fly-by geometry -> AFM parameters -> the commanded
+"""algorithms/flyby.py (RO-MMT-TN-2180 §6): simulated fly-by geometry -> AFM parameters -> the commanded
 Z_ast points at the asteroid at AFM entry and exit."""
 from __future__ import annotations
 

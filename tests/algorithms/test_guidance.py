@@ -1,4 +1,4 @@
-"""algorithms/guidance.py: reference attitude (seed 000 §3.3.3.1), guiding-option restrictions
+"""algorithms/guidance.py: reference attitude (RO-MMT-TN-2180 §3.3.3.1), guiding-option restrictions
 (§3.2), SHM minimum Earth distance (§2), SpM entry attitude (§8)."""
 from __future__ import annotations
 
@@ -213,7 +213,7 @@ def test_segment_tables_still_importable_from_guidance():
 
 
 def test_max_inertia_axis_is_the_largest_eigenvector():
-    inertia = np.array([[17425.3, 29.9, 171.8], [29.9, 1705.2, -1.8], [171.8, -1.8, 17451.7]])  # seed 000 §13.4.2
+    inertia = np.array([[17425.3, 29.9, 171.8], [29.9, 1705.2, -1.8], [171.8, -1.8, 17451.7]])  # RO-MMT-TN-2180 §13.4.2
     axis = guidance.max_inertia_axis(inertia)
     assert axis[0] > 0 and math.isclose(float(np.linalg.norm(axis)), 1.0)
     assert np.allclose(inertia @ axis, float(axis @ inertia @ axis) * axis, rtol=1e-12)

@@ -1,4 +1,4 @@
-"""Inertia calibration (seed 000 §13): the estimator, its convention, the slew simulator, the round
+"""Inertia calibration (RO-MMT-TN-2180 §13): the estimator, its convention, the slew simulator, the round
 trip at the reference noise levels, the trends of Table 13.4-2 and the degenerate inputs."""
 from __future__ import annotations
 
@@ -12,13 +12,13 @@ from fcp.algorithms.inertia import (estimate_inertia, inertia_errors, j_to_matri
                                     omega_matrix)
 from fcp.algorithms.quaternion import from_axis_angle, qconj, to_matrix
 
-# spacecraft.yaml: sc.rwa.sc_to_rw (seed 000 §14.3.1), sc.slew.wheel_inertia (representative)
+# spacecraft.yaml: sc.rwa.sc_to_rw (RO-MMT-TN-2180 §14.3.1), sc.slew.wheel_inertia (representative)
 SC_TO_RW = np.array([[0, 1, 0.82], [0.82, -1, 0], [0.82, 0, -0.82]])
 WHEEL_INERTIA = 0.108
 WHEEL_SPEEDS = np.array([80.9, 102.0, 105.6])  # rad/s, FCP-AC0044's dry run
 H0 = np.linalg.solve(SC_TO_RW, WHEEL_INERTIA * WHEEL_SPEEDS)
 TRUE = np.array(sim.REPRESENTATIVE_TRUE_INERTIA)
-# seed 000 §13.4.2: the estimate of the reference run and its error |dJ| (kg.m^2)
+# RO-MMT-TN-2180 §13.4.2: the estimate of the reference run and its error |dJ| (kg.m^2)
 SEED_ESTIMATE = np.array([[17425.3, 29.9, 171.8], [29.9, 1705.2, -1.8], [171.8, -1.8, 17451.7]])
 SEED_ERROR = np.array([[20.9, 5.2, 3.0], [5.2, 11.9, 2.6], [3.0, 2.6, 59.8]])
 # on-board matrix of the dry runs: the seed's estimate (sc.slew.sc_inertia); the controller uses it
@@ -28,7 +28,7 @@ ONBOARD = SEED_ESTIMATE
 SEED_DRIFT = np.array([[0.0006 * 17404.4, 1.2, 4.5], [1.2, 0.00002 * 1693.3, 0.7], [4.5, 0.7, 0.0006 * 17391.9]])
 
 PERCENT = 1.0  # %, diagonal round-trip bound of the issue
-GOAL_KGM2 = 50.0  # kg.m^2, the cross-products goal of seed 000 §13.1
+GOAL_KGM2 = 50.0  # kg.m^2, the cross-products goal of RO-MMT-TN-2180 §13.1
 
 
 def _errors(estimate, truth=TRUE):

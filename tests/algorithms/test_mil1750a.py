@@ -1,4 +1,4 @@
-"""MIL-STD-1750A 32-bit floats (seed 000 §5.2.4.9 fvalue1750): layout, truncation, range, errors."""
+"""MIL-STD-1750A 32-bit floats (RO-MMT-TN-2180 §5.2.4.9 fvalue1750): layout, truncation, range, errors."""
 from __future__ import annotations
 
 import math
@@ -44,7 +44,7 @@ def _random_values(n: int, seed: int) -> np.ndarray:
 
 
 def _seed_fvalue1750(value: float) -> tuple[float, float, int]:
-    """Seed 000 §5.2.4.9 transcribed step by step, with the corrections of algorithms/mil1750a.py:
+    """RO-MMT-TN-2180 §5.2.4.9 transcribed step by step, with the corrections of algorithms/mil1750a.py:
     ``log`` of ``abs(value)``, ``-2**k`` normalised as ``-1 * 2**k`` for every k, and the negative
     branch ``u = 1 + y`` (the seed prints ``1 - y``).  An independent reference for the module."""
     if value == 0:

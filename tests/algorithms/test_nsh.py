@@ -1,4 +1,4 @@
-"""algorithms/nsh.py (seed 000 §7): SA re-orientation step, dead-band admissibility, plan."""
+"""algorithms/nsh.py (RO-MMT-TN-2180 §7): SA re-orientation step, dead-band admissibility, plan."""
 from __future__ import annotations
 
 import math

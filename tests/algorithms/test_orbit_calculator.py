@@ -1,4 +1,4 @@
-"""Galileo FOC on-board orbit calculator (seed 004 §4-5): Eq. 7, command generation and check."""
+"""Galileo FOC on-board orbit calculator (Lopez Merida et al. §4-5): Eq. 7, command generation and check."""
 from __future__ import annotations
 
 import math
@@ -17,7 +17,7 @@ DEG = math.pi / 180.0
 ARCSEC = DEG / 3600.0
 DAY = 86400.0
 
-# FOC L3 injection orbit (seed 004 §1, §4: e ~ 0.23, 12-h period) and Galileo's nominal orbit;
+# FOC L3 injection orbit (Lopez Merida et al. §1, §4: e ~ 0.23, 12-h period) and Galileo's nominal orbit;
 # the angles are representative.
 LEOP = (26191.0, 0.2328, 49.8 * DEG, 52.0 * DEG, 56.0 * DEG, 100.0 * DEG)
 NOMINAL = (29599.8, 0.0002, 56.0 * DEG, 30.0 * DEG, 0.0, 100.0 * DEG)
@@ -48,7 +48,7 @@ def test_onboard_true_anomaly_is_eq7():
 
 
 def test_eq7_error_at_e_023_reproduces_seed_004():
-    """Seed 004 §4: 0.93 deg at uplink = 425.36 km at r ~ 26,200 km; max ~0.9 deg, 450 km by the
+    """Lopez Merida et al. §4: 0.93 deg at uplink = 425.36 km at r ~ 26,200 km; max ~0.9 deg, 450 km by the
     check tool; zero at perigee and apogee, largest at nu = 111 and 249 deg."""
     result = oc.anomaly_error_over_orbit(26_200.0, 0.23)
     assert result.max_difference == pytest.approx(0.9 * DEG, abs=0.03 * DEG)
@@ -117,7 +117,7 @@ def test_command_angles_wrapped_and_rates_reproduce_t1(leop_command):
 
 
 def test_leop_orbit_command_check_reproduces_450_km(leop_command):
-    """Seed 004 §4 (Fig. 9): harmonic errors of the orbital period, along-track maxima ~450 km,
+    """Lopez Merida et al. §4 (Fig. 9): harmonic errors of the orbital period, along-track maxima ~450 km,
     against a 10 km acceptance threshold at interval start."""
     orbit, command = leop_command
     check = oc.check_command(command, orbit.times, orbit.positions, orbit.velocities, T0_TDB)
@@ -129,7 +129,7 @@ def test_leop_orbit_command_check_reproduces_450_km(leop_command):
 
 
 def test_nominal_orbit_command_within_thresholds():
-    """Seed 004 §4 (Fig. 8): about 5 km along-track at most for the nominal orbit."""
+    """Lopez Merida et al. §4 (Fig. 8): about 5 km along-track at most for the nominal orbit."""
     orbit = oc.fd_orbit(*NOMINAL, 7 * DAY, 600.0)
     command = oc.generate_command(orbit.times, orbit.positions, orbit.velocities, T0_TDB)
     check = oc.check_command(command, orbit.times, orbit.positions, orbit.velocities, T0_TDB, uplink_offset_s=1800.0)

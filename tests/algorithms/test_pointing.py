@@ -56,7 +56,7 @@ def test_hga_angles_rebuild_the_earth_direction():
         assert np.allclose(rebuilt, body_direction(q, earth), atol=1e-12)
 
 
-def test_earth_in_the_xz_plane_gives_zero_azimuth():  # seed 000 §8.2.1
+def test_earth_in_the_xz_plane_gives_zero_azimuth():  # RO-MMT-TN-2180 §8.2.1
     a = antenna_angles([1.0, 0.0, 0.0, 0.0], [1.0, 0.0, -1.0])
     assert a.azimuth == pytest.approx(0.0) and a.elevation == pytest.approx(-math.pi / 4)
 

@@ -1,4 +1,4 @@
-"""Galileo FOC propellant (seed 004 §6-7): PVT (Eq. 8), helium-mass sensitivity, book-keeping,
+"""Galileo FOC propellant (Lopez Merida et al. §6-7): PVT (Eq. 8), helium-mass sensitivity, book-keeping,
 calibration (Eq. 9-10), off-modulation (Eq. 11-13) and the manoeuvre duration."""
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ KG = 1.0
 GRAM = 1e-3 * KG
 BAR = 1.0
 KELVIN = 1.0
-HE_OLD, HE_NEW = 0.0898, 0.084366  # seed 004 §6
+HE_OLD, HE_NEW = 0.0898, 0.084366  # Lopez Merida et al. §6
 T_TANK = 293.15 * KELVIN  # representative tank temperature
 
 
@@ -43,7 +43,7 @@ def test_eq8_by_hand():
 
 
 def test_helium_mass_error_reproduces_seed_004_late_recovery():
-    """Seed 004 §6: with 0.084366 kg the PVT gives 15.729 kg (book-keeping 15.35 kg), about 5 kg
+    """Lopez Merida et al. §6: with 0.084366 kg the PVT gives 15.729 kg (book-keeping 15.35 kg), about 5 kg
     (30 %) more than with 0.0898 kg; the end-of-recovery tank pressure is ~7 bar (§7.2)."""
     p = optimize.brentq(lambda x: pr.pvt_propellant_mass(x, T_TANK, HE_NEW) - 15.729, 6.0, 30.0)
     assert p == pytest.approx(7.0 * BAR, abs=0.5 * BAR)
@@ -54,7 +54,7 @@ def test_helium_mass_error_reproduces_seed_004_late_recovery():
 
 
 def test_helium_mass_error_grows_as_propellant_is_consumed():
-    pressures = np.array([21.0, 15.0, 10.0, 7.0])  # seed 004 §7.2: 21 bar at the start, 7 at the end
+    pressures = np.array([21.0, 15.0, 10.0, 7.0])  # Lopez Merida et al. §7.2: 21 bar at the start, 7 at the end
     new = pr.pvt_propellant_mass(pressures, T_TANK, HE_NEW)
     old = pr.pvt_propellant_mass(pressures, T_TANK, HE_OLD)
     assert np.all(np.diff(new) < 0)                 # less propellant at lower pressure

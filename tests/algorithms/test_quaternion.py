@@ -1,4 +1,4 @@
-"""Quaternion conventions (those of fcp.algorithms.quaternion, seed 000 §3.3.3.2), each against scipy's Rotation.
+"""Quaternion conventions (those of fcp.algorithms.quaternion, RO-MMT-TN-2180 §3.3.3.2), each against scipy's Rotation.
 
 scipy stores quaternions scalar LAST: ``[x, y, z, w]``; ours are scalar first.  Its
 ``Rotation.as_matrix()`` is our ``to_matrix`` (columns = rotated frame's axes), its ``r1 * r2``
@@ -51,7 +51,7 @@ def rotations():
 
 
 def seed_pivot_branch(m):
-    """i0 of seed 000 §3.3.3.2 steps 1-2, recomputed independently of the module."""
+    """i0 of RO-MMT-TN-2180 §3.3.3.2 steps 1-2, recomputed independently of the module."""
     d = np.diagonal(m, axis1=-2, axis2=-1)
     pivots = np.abs(np.stack([1 + d[:, 0] + d[:, 1] + d[:, 2], 1 + d[:, 0] - d[:, 1] - d[:, 2],
                               1 - d[:, 0] + d[:, 1] - d[:, 2], 1 - d[:, 0] - d[:, 1] + d[:, 2]], -1))

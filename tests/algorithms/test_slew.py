@@ -1,4 +1,4 @@
-"""Slew profiles of seed 000 chapter 4: the corrected piecewise profiles (continuity, boundary
+"""Slew profiles of RO-MMT-TN-2180 chapter 4: the corrected piecewise profiles (continuity, boundary
 values, bounds), the t_S search (wheel bound at every sample, minimal on the dt_S grid), the
 attitude and wheel-speed conventions (momentum conservation round trip), the §4.2.2.5
 constraints on cases computed by hand, seeded random slews, and bad-input messages."""
@@ -21,15 +21,15 @@ RAD = 1.0
 DEG = math.pi / 180.0
 ATTITUDE_TOL = 1e-9 * RAD
 
-# Rosetta data.  Deployed S/C inertia estimated in flight, seed 000 §13.4.2 (kg.m^2):
+# Rosetta data.  Deployed S/C inertia estimated in flight, RO-MMT-TN-2180 §13.4.2 (kg.m^2):
 SC_INERTIA = np.array([[17425.3, 29.9, 171.8], [29.9, 1705.2, -1.8], [171.8, -1.8, 17451.7]])
-SC_TO_WHEEL = np.array([[0, 1, 0.82], [0.82, -1, 0], [0.82, 0, -0.82]])   # seed 000 §14.3.1 (B)
+SC_TO_WHEEL = np.array([[0, 1, 0.82], [0.82, -1, 0], [0.82, 0, -0.82]])   # RO-MMT-TN-2180 §14.3.1 (B)
 WHEEL_INERTIA = 0.108    # kg.m^2 REPRESENTATIVE (68 N.m.s class wheel at 6000 rpm): not in the seed
-H_RW_INIT = np.array([8.74, 11.02, 11.41])                               # N.m.s, seed 000 §14.5.1
+H_RW_INIT = np.array([8.74, 11.02, 11.41])                               # N.m.s, RO-MMT-TN-2180 §14.5.1
 OMEGA_W0 = H_RW_INIT / WHEEL_INERTIA                                     # rad/s, wheel frame
-H_W_MAX = 30.0           # N.m.s, seed 000 §4.2.2.5 (typical, with margin)
-T_W_MAX = 0.1            # N.m,   seed 000 §4.2.2.5 (typical, with margin)
-T_RAMP = {"GSP": 0.0, "FPAP": 15.0}                                      # s, seed 000 §4.2.2.2
+H_W_MAX = 30.0           # N.m.s, RO-MMT-TN-2180 §4.2.2.5 (typical, with margin)
+T_W_MAX = 0.1            # N.m,   RO-MMT-TN-2180 §4.2.2.5 (typical, with margin)
+T_RAMP = {"GSP": 0.0, "FPAP": 15.0}                                      # s, RO-MMT-TN-2180 §4.2.2.2
 HAND_INERTIA = np.diag([1000.0, 2000.0, 3000.0])                         # kg.m^2, hand cases
 OBLIQUE = np.array([1.0, 2.0, 3.0]) / math.sqrt(14.0)                    # representative axis
 Q_INITIAL = canonical(from_axis_angle(np.array([0.0, 0.6, 0.8]), 0.7))   # representative
@@ -537,8 +537,8 @@ def test_slew_sequence_chains_single_axis_slews_on_one_grid():
     from fcp.algorithms.quaternion import angle_between, from_axis_angle, qmul
     from fcp.algorithms.slew import slew_sequence
 
-    inertia = [[17425.3, 29.9, 171.8], [29.9, 1705.2, -1.8], [171.8, -1.8, 17451.7]]  # seed 000 §13.4.2
-    b = [[0, 1, 0.82], [0.82, -1, 0], [0.82, 0, -0.82]]  # seed 000 §14.3.1
+    inertia = [[17425.3, 29.9, 171.8], [29.9, 1705.2, -1.8], [171.8, -1.8, 17451.7]]  # RO-MMT-TN-2180 §13.4.2
+    b = [[0, 1, 0.82], [0.82, -1, 0], [0.82, 0, -0.82]]  # RO-MMT-TN-2180 §14.3.1
     angles = np.radians([30.0, 20.0, 30.0])
     seq = slew_sequence([1, 0, 0, 0], np.eye(3), angles, inertia, 0.108, b, 30.0, [80.9, 102.0, 105.6], 0.1,
                         sun_direction=[1, 0, 0])

@@ -1,4 +1,4 @@
-"""STR / CAM misalignments (seed 000 chapter 12): catalogue coverage, the CAM pre-processing, the
+"""STR / CAM misalignments (RO-MMT-TN-2180 chapter 12): catalogue coverage, the CAM pre-processing, the
 seed's formulas in fcp's quaternion convention, §12.4, round trips on the star simulator, the
 seed slips (observation matrix, CAM A/CAM B coefficients) and bad inputs."""
 from __future__ import annotations
@@ -17,8 +17,8 @@ from fcp.algorithms.star_catalogue import declination_band, from_arrays, hipparc
 
 ARCSEC = sim.ARCSEC
 DEG = np.pi / 180.0
-SEED_MISALIGNMENT = np.array([0.0, -0.1, 0.2]) * DEG  # seed 000 §12.3.1
-NOISE = 17 * ARCSEC   # seed 000 §12.3.1, as the issue reads it (1 sigma per sample)
+SEED_MISALIGNMENT = np.array([0.0, -0.1, 0.2]) * DEG  # RO-MMT-TN-2180 §12.3.1
+NOISE = 17 * ARCSEC   # RO-MMT-TN-2180 §12.3.1, as the issue reads it (1 sigma per sample)
 BIAS = 17 * ARCSEC    # per-star random bias within +-17 arcsec
 TARGET = 0.005 * DEG  # issue 11: per axis
 
@@ -247,7 +247,7 @@ def test_round_trip_without_noise_is_exact_to_second_order(catalogue):
 
 
 def test_round_trip_seed_case_str_a(catalogue):
-    """Seed 000 §12.3: (0, -0.1, +0.2) deg, 100 attitudes x 5 stars, 17 arcsec noise, +-17 arcsec bias.
+    """RO-MMT-TN-2180 §12.3: (0, -0.1, +0.2) deg, 100 attitudes x 5 stars, 17 arcsec noise, +-17 arcsec bias.
 
     The seed's per-pair elimination: X and Y within 0.005 deg.  Z is the roll about the CAM
     bore-sight (+Z): the CAM sees it only through stars 2.4 deg off-axis, so with +-17 arcsec

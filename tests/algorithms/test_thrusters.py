@@ -1,4 +1,4 @@
-"""Thrusters (seed 000 chapters 9, 10): the representative 2x12 geometry has the properties seed 000
+"""Thrusters (RO-MMT-TN-2180 chapters 9, 10): the representative 2x12 geometry has the properties RO-MMT-TN-2180
 §9.1/§9.2.1 states; the exact LP core equals HiGHS on every direction of a coarse map; actuation
 tables and ratio vectors satisfy A x = b, x >= 0, max(x) = 1."""
 from __future__ import annotations

@@ -90,7 +90,7 @@ def test_every_public_module_of_the_algorithms_is_on_a_reference_page():
 
 
 def test_pages_name_the_source_documents_by_title():
-    """Only the resolution note of docs/sources.md uses the project's file numbers ("seed 000");
+    """Only the resolution note of docs/sources.md uses the project's file numbers ("RO-MMT-TN-2180");
     no page cites a file outside the repository."""
     for page in [REPO / "README.md", *DOCS.rglob("*.md")]:
         text = page.read_text(encoding="utf-8")

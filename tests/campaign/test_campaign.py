@@ -303,7 +303,7 @@ compare:
     assert message == "bad.yaml:5:10: the campaign has 2000000 samples: at most 1,000,000 (fewer grid values or repeats)"
 
 
-# -- seed 000 Table 13.4-2 with FCP-AC0044 (issue 11) -----------------------------------------------
+# -- RO-MMT-TN-2180 Table 13.4-2 with FCP-AC0044 (issue 11) -----------------------------------------------
 INERTIA_SPEC = REPO / "campaigns" / "FCP-AC0044-table-13.4-2.yaml"
 
 

@@ -17,7 +17,7 @@ SIMULATOR_ARGUMENTS = {
                                            "delta_h_rw": [0.5, -0.5, 0.2]},
     "thrusters.rcs_orb_tm": {"ctrl_period": 1.0},
 }
-# Galileo FOC (seed 004), issue 13
+# Galileo FOC (Lopez Merida et al.), issue 13
 _I3 = [[430.0, 0, 0], [0, 380.0, 0], [0, 0, 320.0]]
 SIMULATOR_ARGUMENTS.update({
     "leop_simulator.manoeuvre_tm": {"duration": 20.0, "propellant_mass_kg": 40.0, "helium_mass_kg": 0.084366,
@@ -27,7 +27,7 @@ SIMULATOR_ARGUMENTS.update({
                                      "inertia_deployed": _I3, "duration": 20.0},
     "leop_simulator.sam_tm": {"days": 0.1},
 })
-# spacecraft inertia calibration (seed 000 §13), issue 11
+# spacecraft inertia calibration (RO-MMT-TN-2180 §13), issue 11
 _SC_TO_RW = [[0, 1, 0.82], [0.82, -1, 0], [0.82, 0, -0.82]]
 SIMULATOR_ARGUMENTS.update({
     "inertia_simulator.pre_slew_tm": {"q_attitude": [1, 0, 0, 0], "wheel_speeds": [80.9, 102.0, 105.6],
@@ -38,7 +38,7 @@ SIMULATOR_ARGUMENTS.update({
         "t_before": 1.0, "t_after": 1.0},
 })
 
-# STR / CAM misalignments (seed 000 §12), issue 11: one hold, no CAM star (empty windows)
+# STR / CAM misalignments (RO-MMT-TN-2180 §12), issue 11: one hold, no CAM star (empty windows)
 _Q1 = [1.0, 0.0, 0.0, 0.0]
 SIMULATOR_ARGUMENTS.update({
     "star_simulator.calibration_tm": {"q_cmd": [_Q1], "hold_start": [0.0], "t_start": 0.0, "window_duration": 100.0,
@@ -139,7 +139,7 @@ def test_help_shows_every_command_summary_whole(invoke):
         summary = " ".join(inspect.getdoc(command.callback).split("\n\n")[0].split())
         assert f"{name} {summary}" in text, name
 
-# star tracker blinding contingencies (seed 003), issue 12
+# star tracker blinding contingencies (Keil & Herfort), issue 12
 SIMULATOR_ARGUMENTS.update({
     "blinding_simulator.slews_tm": {"q_nominal": [1.0, 0, 0, 0], "earth_direction": [0, 0, 1.0],
                                     "sun_direction": [0.6, 0, 0.8], "boresight": [0, 0, 1.0],

@@ -126,7 +126,7 @@ def test_pus_round_trip_gives_back_every_engineering_value(runs, tmp_path, key):
             if p["encoding"] != "ieee754_64":
                 assert tc.raw[p["name"]] == p["raw"]
             for g, v in zip(flat(got), flat(value)):
-                if p["encoding"] == "mil1750a32":  # truncation on the 24-bit mantissa (seed 000 §5.2.4.9)
+                if p["encoding"] == "mil1750a32":  # truncation on the 24-bit mantissa (RO-MMT-TN-2180 §5.2.4.9)
                     assert abs(g - v) <= 2.0**-22 * abs(v), p["name"]
                 elif p["encoding"] == "ieee754_32":  # rounding to single precision
                     assert abs(g - v) <= 2.0**-24 * abs(v), p["name"]
@@ -155,7 +155,7 @@ def test_pus_round_trip_gives_back_every_engineering_value(runs, tmp_path, key):
 
 def test_pus_segments_are_one_repeated_group(runs, tmp_path):
     """TC(172,100): nb_segments then, per segment, tc_date, start, end, degree, the 4 x 8
-    coefficients and the acceleration flag (seed 000 §5.2.3.2), read here byte by byte."""
+    coefficients and the acceleration flag (RO-MMT-TN-2180 §5.2.3.2), read here byte by byte."""
     out = tmp_path / "ac0040.pus"
     assert export(runs["ac0040"], "pus", out)[0] == 0
     entry = _stack(runs["ac0040"])["commands"][0]

@@ -677,7 +677,7 @@ def test_declared_simulator_channels_are_what_the_simulators_return():
             "torsion", [8.74, 11.02, 11.41], [2.0, -2.0, 0.0]),
         "thrusters.rcs_orb_tm": thrusters.simulate_rcs_orb_tm(1.0),
     }
-    # Galileo FOC (seed 004), issue 13: the simulators' own arguments, as fcp algorithms tests them
+    # Galileo FOC (Lopez Merida et al.), issue 13: the simulators' own arguments, as fcp algorithms tests them
     from tests.cli.test_author_commands import SIMULATOR_ARGUMENTS
 
     made.update({name: SIMULATORS[name].function(**arguments) for name, arguments in SIMULATOR_ARGUMENTS.items()

@@ -11,7 +11,7 @@ from fcp.algorithms.gyro_simulator import DEFAULT_CALIBRATION_MODES
 
 from tests.conftest import AC0600
 
-T_CALIB = 100.0  # s: the DFT grid is 1/T_calib = 0.01 Hz (seed 000 §14.3.4)
+T_CALIB = 100.0  # s: the DFT grid is 1/T_calib = 0.01 Hz (RO-MMT-TN-2180 §14.3.4)
 MODE_ROWS = {"out_of_plane": (0, 1), "in_plane": (2,), "torsion": (3,)}  # rows of Table 14.2-3
 
 

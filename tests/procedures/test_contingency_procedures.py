@@ -1,4 +1,4 @@
-"""The star tracker blinding contingency procedures (seed 003) end to end: the Mars Express
+"""The star tracker blinding contingency procedures (Keil & Herfort) end to end: the Mars Express
 STR-blinding slews (FCP-MX0100) and Rosetta's ESM recovery (FCP-AC0512) recover the simulated
 truth; bad inputs stop with one clear message, through the CLI as an operator meets it."""
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Galileo FOC procedures (seed 004) end to end through the CLI: holds, waivers and bad inputs."""
+"""Galileo FOC procedures (Lopez Merida et al.) end to end through the CLI: holds, waivers and bad inputs."""
 from __future__ import annotations
 
 import json
@@ -7,14 +7,14 @@ from tests.conftest import REPO
 
 GALILEO = REPO / "procedures" / "galileo-foc"
 GA0501 = GALILEO / "FCP-GA0501.yaml"
-# FOC L3 injection orbit (seed 004: e ~ 0.23, 12-h period); angles representative
+# FOC L3 injection orbit (Lopez Merida et al.: e ~ 0.23, 12-h period); angles representative
 LEOP = ["--param", "epoch_utc=2014-08-23T19:10:00Z", "--param", "uplink_utc=2014-08-23T19:41:40Z",
         "--param", "a=26191", "--param", "e=0.2328", "--param", "i=49.8", "--param", "raan=52",
         "--param", "argp=56", "--param", "mean_anomaly=100"]
 
 
 def test_leop_orbit_command_is_rejected_by_the_along_track_check(invoke, tmp_path):
-    """Seed 004 §4: with e ~ 0.23 the on-board Eq. 7 puts the S/C ~100-450 km off along-track."""
+    """Lopez Merida et al. §4: with e ~ 0.23 the on-board Eq. 7 puts the S/C ~100-450 km off along-track."""
     result = invoke("dry-run", GA0501, *LEOP, "--out", tmp_path / "run")
     assert result.exit_code == 3, result.output
     assert "STOPPED by hold check 'along_track_at_uplink'" in result.output

@@ -1,4 +1,4 @@
-"""Procedures of issue 9 (seed 000 §2, §3, §6, §7, §8): the commanded quaternions decoded from the
+"""Procedures of issue 9 (RO-MMT-TN-2180 §2, §3, §6, §7, §8): the commanded quaternions decoded from the
 TC stack are checked against geometry simulated independently (DE421, a simulated encounter)."""
 from __future__ import annotations
 
@@ -71,7 +71,7 @@ def test_gsep_reference_attitude_points_x_at_the_earth(invoke, tmp_path):
 
 
 def test_gsep_ssce_near_the_earth_is_stopped(invoke, tmp_path):
-    # S/C 30,000 km from the Earth: SSCE forbidden (seed 000 §3.2.2, 40,000 km)
+    # S/C 30,000 km from the Earth: SSCE forbidden (RO-MMT-TN-2180 §3.2.2, 40,000 km)
     start = "2005-03-04T12:00:00Z"
     tdb = ephemerides.utc_to_tdb_seconds(start) + 60.0 * np.arange(9)
     sun, earth = ephemerides.sun_earth_positions(tdb)

@@ -1,4 +1,4 @@
-"""FCP-AC0044 evaluation (seed 000 §13.3): dry runs on the simulated slew TM, end to end."""
+"""FCP-AC0044 evaluation (RO-MMT-TN-2180 §13.3): dry runs on the simulated slew TM, end to end."""
 from __future__ import annotations
 
 import json
@@ -54,7 +54,7 @@ def test_evaluation_recovers_the_simulated_inertia(invoke, approve, tmp_path):
 
 def test_simulation_settings_vary_from_the_command_line(invoke, tmp_path):
     # what a campaign varies: a lower Y slew (angles) gives a larger J22 error than the
-    # reference (seed 000 Table 13.4-2, run 6); the preparation's rate check is not run with
+    # reference (RO-MMT-TN-2180 Table 13.4-2, run 6); the preparation's rate check is not run with
     # --phase evaluation
     errors = {}
     for name, extra in (("reference", ()), ("low_y", ("--param", "angles=30,3,30"))):

@@ -20,8 +20,8 @@ AC0040 = REPO / "procedures" / "rosetta" / "FCP-AC0040.yaml"
 AC0044 = REPO / "procedures" / "rosetta" / "FCP-AC0044.yaml"
 Q_FINAL = from_axis_angle(np.array([0.3, 0.5, 0.8]) / np.linalg.norm([0.3, 0.5, 0.8]), math.radians(60))
 WHEELS = [80.9, 102.0, 105.6]  # rad/s: the seed's H_RWinit (§14.5.1) over the representative I_W
-J_SC = [[17425.3, 29.9, 171.8], [29.9, 1705.2, -1.8], [171.8, -1.8, 17451.7]]  # seed 000 §13.4.2
-B = [[0, 1, 0.82], [0.82, -1, 0], [0.82, 0, -0.82]]  # seed 000 §14.3.1
+J_SC = [[17425.3, 29.9, 171.8], [29.9, 1705.2, -1.8], [171.8, -1.8, 17451.7]]  # RO-MMT-TN-2180 §13.4.2
+B = [[0, 1, 0.82], [0.82, -1, 0], [0.82, 0, -0.82]]  # RO-MMT-TN-2180 §14.3.1
 
 
 def _args(phase="gsp", **extra):
@@ -67,7 +67,7 @@ def test_uploaded_segments_reproduce_the_slew(invoke, tmp_path, phase, t_ramp):
         truth = profile.quaternions[:-1][inside]
         dots = np.abs(np.sum(q * truth, axis=1)).clip(max=1.0)
         worst = max(worst, float(np.max(2 * np.arccos(dots))))
-    assert worst <= math.radians(0.01)  # thd_angle, seed 000 §5.2.2.2
+    assert worst <= math.radians(0.01)  # thd_angle, RO-MMT-TN-2180 §5.2.2.2
     report = json.loads((tmp_path / "run" / "report.json").read_text())
     slew_step = next(s for s in report["steps"] if s["id"] == "slew")
     assert slew_step["inputs"]["t_ramp"]["value"] == t_ramp
@@ -106,7 +106,7 @@ def test_inertia_calibration_slew_reaches_the_rates(invoke, tmp_path):
     checks = {c["id"]: c for c in report["checks"]}
     assert checks["rate_x_reached"]["worst"] >= 0.05 and checks["rate_y_reached"]["worst"] >= 0.2
     assert checks["rate_z_reached"]["worst"] >= 0.05
-    assert checks["segments_accuracy"]["limit"] == 0.1  # relaxed accuracy, seed 000 §13.2.1
+    assert checks["segments_accuracy"]["limit"] == 0.1  # relaxed accuracy, RO-MMT-TN-2180 §13.2.1
     checklist = (tmp_path / "run" / "checklist.md").read_text()
     for constraint in ("SADE maximum speed level to level 4", "Inhibit the linear range Sun pointing", "HGA to a fixed position"):
         assert constraint in checklist

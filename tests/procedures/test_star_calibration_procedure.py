@@ -1,4 +1,4 @@
-"""FCP-AC0220 (STR / CAM misalignments, seed 000 §12) through the engine and the real `fcp`
+"""FCP-AC0220 (STR / CAM misalignments, RO-MMT-TN-2180 §12) through the engine and the real `fcp`
 command: the packet TM round trip, the plausibility warning, and a degenerate star field."""
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Thruster / ΔV procedures (seed 000 chapters 9-11): TCs from the algorithms, byte-identical
+"""Thruster / ΔV procedures (RO-MMT-TN-2180 chapters 9-11): TCs from the algorithms, byte-identical
 stacks from run to run, the efficiency map on the checklist, clear errors through fcp dry-run."""
 from __future__ import annotations
 

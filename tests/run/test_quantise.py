@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from fcp.algorithms.mil1750a import encode1750, fvalue1750
 from fcp.language.quantise import ZERO_BELOW, quantised, uplinked
-from fcp.run.tc_encoding import encode
+from fcp.language.tc_encoding import encode
 
 
 def _scalar(value: float, encoding: str) -> dict:

@@ -14,7 +14,7 @@ from fcp.run.archive import RunArchive
 
 from tests.conftest import AC0600, pass_tm
 
-SEED_H_RW_REF = {  # seed 000 §14.5.1: H_RWinit (8.74, 11.02, 11.41) + delta H_RW, N.m.s
+SEED_H_RW_REF = {  # RO-MMT-TN-2180 §14.5.1: H_RWinit (8.74, 11.02, 11.41) + delta H_RW, N.m.s
     "out_of_plane": (9.56, 11.02, 10.59),
     "in_plane": (8.74, 11.84, 12.23),
     "torsion": (10.74, 9.02, 11.41),

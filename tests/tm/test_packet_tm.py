@@ -1,5 +1,5 @@
 """TM as CCSDS space packets (engine/tm/packets.py) and packet-structured CSV, with the fine datation of
-seed 000 §15 (engine/tm/datation.py): packets written here with struct per CCSDS 133.0-B (not with
+RO-MMT-TN-2180 §15 (engine/tm/datation.py): packets written here with struct per CCSDS 133.0-B (not with
 the library fcp reads them with) and read back through fcp, in process and as `fcp run`.
 
 The truth: the calibration pass TM of FCP-AC0600 simulated at 8 Hz.  Packet n of YAC00001 holds

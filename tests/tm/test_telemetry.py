@@ -23,7 +23,7 @@ from fcp.language.timebase import OBT, UTC, TimePoint, format_utc, parse_utc
 REPO = Path(__file__).resolve().parents[2]
 TM_DEFS = load_mission((REPO / "procedures" / "rosetta").resolve()).tm
 
-F_TM_HZ = 8.0  # IMP ORB rate storage, seed 000 §14.3.1
+F_TM_HZ = 8.0  # IMP ORB rate storage, RO-MMT-TN-2180 §14.3.1
 PERIOD_S = 1.0 / F_TM_HZ
 T0_OBT_S = 1000.0
 PHASES = ", ".join(load_mission((REPO / "procedures" / "rosetta").resolve()).tm["AOCMS_PHASE"].values)  # as the database lists them
