@@ -43,9 +43,9 @@ def test_the_wheel_has_one_top_level_package(installed):
     for inside in ("fcp/__main__.py", "fcp/cli/app.py", "fcp/algorithms/slew.py", "fcp/procedures/rosetta/tc.yaml",
                    "fcp/templates/checklist.html.j2", "fcp/schemas/procedure.schema.json", "fcp/language/units.txt"):
         assert inside in names, inside
-    # every subpackage of engine/ (the package fcp in the repository) is in the wheel
-    for package in sorted(p.parent for p in (REPO / "engine").glob("*/__init__.py")):
-        assert f"fcp/{package.name}/__init__.py" in names, package.name
+    # every subpackage of engine/ (the package fcp in the repository), at any depth, is in the wheel
+    for package in sorted(p.parent.relative_to(REPO / "engine") for p in (REPO / "engine").glob("*/**/__init__.py")):
+        assert f"fcp/{package.as_posix()}/__init__.py" in names, package.as_posix()
 
 
 def test_installed_wheel_validates_and_dry_runs_outside_the_repository(installed, tmp_path):
