@@ -3,6 +3,7 @@ the repository (no checkout folder on the path)."""
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import zipfile
@@ -16,9 +17,14 @@ REPO = Path(__file__).resolve().parents[2]
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory):
     """``pip wheel .`` then the wheel unpacked by pip into a folder of its own (its dependencies
-    are this environment's)."""
+    are this environment's). The wheel is built from a copy of the checkout without its build/
+    folder: setuptools copies modules into build/lib and never removes one deleted from the
+    source, so a wheel built in a checkout that has one can ship modules that no longer exist."""
     work = tmp_path_factory.mktemp("wheel")
-    built = subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(work / "dist"), str(REPO)],
+    source = work / "source"
+    shutil.copytree(REPO, source, ignore=shutil.ignore_patterns(
+        ".git", ".venv", "build", "*.egg-info", "__pycache__", "fcp-runs", "site", ".pytest_cache"))
+    built = subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(work / "dist"), str(source)],
                            capture_output=True, text=True, check=False)
     if built.returncode != 0:
         pytest.fail(f"pip wheel failed:\n{built.stderr[-2000:]}")

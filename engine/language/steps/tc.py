@@ -14,7 +14,6 @@ from fcp.language.procedure_model import Step
 from fcp.language.steps.base import ChecklistContext, GroundContext, OperatorContext, StepKind, ValidationContext
 from fcp.language.typing_rules import suggest
 from fcp.language.verifiers import parse_verifiers
-from fcp.language.quantise import uplinked
 
 
 class TcKind(StepKind):
@@ -85,6 +84,10 @@ class TcKind(StepKind):
 
     # -- ground run ---------------------------------------------------------------------------------
     def run(self, step: Step, ctx: GroundContext, record: dict) -> None:
+        # the quantisation imports the MIL-STD-1750A encoder: imported here, where a TC is stacked,
+        # so that fcp validate loads no algorithm module (tests/cli/test_startup.py)
+        from fcp.language.quantise import uplinked
+
         command = ctx.p.mission.commands[step.spec["tc"]]
         parameters = []
         for p in command.parameters:
