@@ -128,6 +128,7 @@ def test_slew_profile_moves_the_boresight_as_in_fig_2():
     assert c.slew_excursion(py.quaternions, q_nominal)[quarter, 0] == pytest.approx(1.0 * DEG, abs=1e-12)  # +x first
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("pattern", ["gaussian", "airy"])
 def test_round_trip_earth_direction_small_fraction_of_the_beam(pattern):
     q_nominal, earth, sun, sas = _geometry()
@@ -148,6 +149,7 @@ def test_round_trip_earth_direction_small_fraction_of_the_beam(pattern):
     assert fit.used_x < fit.fit_x.total and fit.used_y < fit.fit_y.total  # samples without counterpart left out
 
 
+@pytest.mark.slow
 def test_uncertainty_matches_the_scatter_of_repeated_round_trips():
     q_nominal, earth, sun, sas = _geometry()
     b = SEED_BORESIGHT / np.linalg.norm(SEED_BORESIGHT)
@@ -313,6 +315,7 @@ def test_venus_express_calibration_per_solar_aspect_absorbs_misalignment_and_dis
 
 # ------------------------------------------------------------------ §4.3 rotational degree of freedom
 
+@pytest.mark.slow
 def test_self_consistent_attitude_recovers_the_drift_and_the_bias():
     q_nominal, earth, sun, sas = _geometry()
     b = SEED_BORESIGHT / np.linalg.norm(SEED_BORESIGHT)
@@ -333,6 +336,7 @@ def test_self_consistent_attitude_recovers_the_drift_and_the_bias():
     assert sol.amplification == pytest.approx(1 / math.sin(38 * DEG), rel=1e-12)  # 1.62
 
 
+@pytest.mark.slow
 def test_theta_y_error_amplified_by_one_over_sin_separation():
     # the Sun moves by sin(separation) per unit rotation about the Earth; with theta_y's plane
     # containing that motion and the Sun near the SAS zenith the amplification is exactly 1/sin
@@ -391,6 +395,7 @@ def test_esm_too_short_a_record_is_refused():
         c.esm_gyro_bias(tm["obt"], tm["mga_agc"], tm["phase"], 7200.0, t_update=9000.0)
 
 
+@pytest.mark.slow
 def test_estimated_not_commanded_attitude_rules_out_the_control_error():
     # §3.2: the forth and back paths differ by the control error (6 mdeg); the excursion taken from
     # the estimated attitude TM removes it, the commanded one leaves it in the fit
@@ -437,6 +442,7 @@ def test_esm_noise_only_stretches_give_no_peak():
     np.testing.assert_allclose(peaks, [3000.0, 17400.0, 24600.0], atol=2.0)
 
 
+@pytest.mark.slow
 def test_slews_reference_per_sample_when_the_guidance_moves():
     q_nominal, earth, sun, sas = _geometry()
     (qx, sx), (qy, sy) = _slews(sim.simulate_blinding_tm(q_nominal, earth, sun, [0, 0, 1.0], DRIFT, sas, seed=1))

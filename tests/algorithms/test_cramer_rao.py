@@ -44,6 +44,7 @@ def test_jacobian_matches_finite_differences():
         assert np.allclose(jac[:, k], numeric, rtol=1e-5, atol=1e-6 * np.max(np.abs(numeric)))
 
 
+@pytest.mark.slow
 def test_monte_carlo_of_the_least_squares_fit_reaches_the_bound():
     # the nonlinear least-squares fit is the maximum-likelihood estimator under white Gaussian
     # noise, efficient at this SNR: its spread over many noise draws is the bound, within the

@@ -122,6 +122,7 @@ def test_the_bounds_over_every_cycle_are_minus_2_05_to_0_875():
     assert header_difference_bounds(0)[0] == low and header_difference_bounds(8)[1] == high
 
 
+@pytest.mark.slow
 def test_the_bounds_hold_on_simulated_packets_and_are_approached():
     """Random CDMU dates, building cycles and jitters: every acquisition-minus-header difference
     lies within the bounds; the on-board extremes reach them."""

@@ -30,6 +30,7 @@ def test_eq5_about_a_main_axis():
     np.testing.assert_allclose(after, [0.0, 0.0, 320.0 * 3.0 * DEG / 740.0], atol=1e-15)
 
 
+@pytest.mark.slow
 def test_simulator_conserves_momentum_and_follows_eq5():
     tm = sim.simulate_deployment_tm(RATE0, STOWED, ONE, BOTH, t_first=100.0, t_second=100.0, noise=0.0, duration=400.0)
     rates = np.column_stack([tm["rate_x"], tm["rate_y"], tm["rate_z"]])
@@ -41,6 +42,7 @@ def test_simulator_conserves_momentum_and_follows_eq5():
     assert np.linalg.norm(BOTH @ predicted) == pytest.approx(h_before, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_one_wing_stowed_signature_recovered_from_simulated_tm():
     """Lopez Merida et al. §2.2: with one wing stowed, L_est,1-deploy after the deployment matches
     L_est,stowed before it, and L_est,deploy does not."""
@@ -54,6 +56,7 @@ def test_one_wing_stowed_signature_recovered_from_simulated_tm():
     assert np.all(after[:, 2] / result.reference - 1 > 0.05)
 
 
+@pytest.mark.slow
 def test_both_wings_deployed_recovered_from_simulated_tm():
     tm = sim.simulate_deployment_tm(RATE0, STOWED, ONE, BOTH, t_first=200.0, t_second=230.0, seed=4)
     rates = np.column_stack([tm["rate_x"], tm["rate_y"], tm["rate_z"]])
@@ -61,6 +64,7 @@ def test_both_wings_deployed_recovered_from_simulated_tm():
     assert result.final_status_name == "both"
 
 
+@pytest.mark.slow
 def test_thruster_torque_gives_inconsistent():
     tm = sim.simulate_deployment_tm(RATE0, STOWED, ONE, BOTH, t_first=200.0, t_second=230.0, seed=4)
     rates = np.column_stack([tm["rate_x"], tm["rate_y"], tm["rate_z"]])

@@ -207,6 +207,7 @@ def _check(est_f, est_xi, mode: FlexibleMode):
 SEEDS = (0, 1, 2)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", SEEDS)
 @pytest.mark.parametrize("f2", [0.43, 0.47, 0.51])
 @pytest.mark.parametrize("f1", [0.17, 0.185, 0.20, 0.22, 0.23])  # 0.23: beyond 0.22, as asked
@@ -221,6 +222,7 @@ def test_out_of_plane_round_trip_two_modes(f1, f2, seed):
     assert damping_ratio(rate, F_TM, est.frequencies[1], 2.8e-3) == est.damping_ratios[1]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", SEEDS)
 @pytest.mark.parametrize("f", [0.60, 0.68, 0.76, 0.86, 0.96])
 def test_in_plane_round_trip(f, seed):
@@ -230,6 +232,7 @@ def test_in_plane_round_trip(f, seed):
     _check(est.frequencies[0], damping_ratio(rate, F_TM, est.frequencies[0], 6.4e-3), mode)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", SEEDS)
 @pytest.mark.parametrize("f", [0.51, 0.535, 0.555, 0.58, 0.60])
 def test_torsion_round_trip(f, seed):
@@ -239,6 +242,7 @@ def test_torsion_round_trip(f, seed):
     _check(est.frequencies[0], est.damping_ratios[0], mode)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode", MODES)
 def test_default_calibration_tm_round_trip(mode):
     modes = DEFAULT_CALIBRATION_MODES[mode]
@@ -248,6 +252,7 @@ def test_default_calibration_tm_round_trip(mode):
         _check(f, xi, truth)
 
 
+@pytest.mark.slow
 def test_seed_method_bias_off_bin():
     # 0.195 Hz lies half-way between DFT bins (1/T_calib = 0.01 Hz): the seed cannot be better
     # than 0.005 Hz = 2.6 %, the damped-sinusoid fit is off-grid.
@@ -262,6 +267,7 @@ def test_seed_method_bias_off_bin():
     assert default_err < seed_err / 100
 
 
+@pytest.mark.slow
 def test_seed_method_bias_on_bin_sine():
     # 0.19 Hz is on a bin, but the rate recorded from the excitation is a decaying sine whose DFT
     # is imaginary at its peak: abs(real(DFT)) peaks elsewhere (cf. the 0.17 Hz of Table 14.5-1).
@@ -274,6 +280,7 @@ def test_seed_method_bias_on_bin_sine():
     assert default_f == pytest.approx(truth.frequency_hz, rel=1e-3)
 
 
+@pytest.mark.slow
 def test_seed_damping_bias_on_nominal_out_of_plane():
     # The seed finds 6.3e-3 for 7.5e-3 (§14.5.2.2); on the simulator it is biased low as well.
     truth = DEFAULT_CALIBRATION_MODES["out_of_plane"][0]
@@ -288,6 +295,7 @@ def test_seed_damping_bias_on_nominal_out_of_plane():
     assert np.mean(np.abs(seed_err)) > 3 * np.mean(np.abs(default_err))
 
 
+@pytest.mark.slow
 def test_damped_sinusoid_fit_noise_free_is_exact():
     t = np.arange(801) / F_TM
     modes = [FlexibleMode(0.2, 7.5e-3, 2e-4, 0.3), FlexibleMode(0.47, 2.8e-3, 5e-5, 1.0)]
@@ -298,6 +306,7 @@ def test_damped_sinusoid_fit_noise_free_is_exact():
         assert got.amplitude_rad_s == pytest.approx(truth.amplitude_rad_s, rel=1e-7)
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None, derandomize=True)
 @given(f=st.floats(0.05, 1.5), xi=st.floats(1e-3, 3e-2), phase=st.floats(0.0, 2 * math.pi))
 def test_damped_sinusoid_fit_recovers_any_single_mode(f, xi, phase):
@@ -309,6 +318,7 @@ def test_damped_sinusoid_fit_recovers_any_single_mode(f, xi, phase):
 
 # ------------------------------------------------------------------- the seed method, exactly
 
+@pytest.mark.slow
 def test_seed_frequencies_truncation_zeroing_and_second_mode_rule():
     t = np.arange(801) / F_TM   # N = T_calib f_tm + 1 = 801, odd: the last point is dropped
     rate = (10 * np.cos(2 * np.pi * 0.02 * t) + 4 * np.cos(2 * np.pi * 0.2 * t)
@@ -542,6 +552,7 @@ def test_wheel_momentum_variation_is_linear(a, b):
 
 # ------------------------------------------- the refinement solver against scipy's least_squares
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", SEEDS)
 @pytest.mark.parametrize("mode", MODES)
 def test_bounded_least_squares_reaches_scipys_optimum(mode, seed):

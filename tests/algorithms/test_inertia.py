@@ -92,6 +92,7 @@ def exact_truth():
                              onboard_inertia=ONBOARD, sade="off")
 
 
+@pytest.mark.slow
 def test_simulator_conserves_the_inertial_momentum(reference_truth):
     h = reference_truth.momentum_inertial
     assert np.abs(h - h[0]).max() < 1e-9 * np.linalg.norm(h[0])
@@ -99,6 +100,7 @@ def test_simulator_conserves_the_inertial_momentum(reference_truth):
     np.testing.assert_allclose(np.abs(reference_truth.rate).max(axis=0), sim.REFERENCE_RATE_MAX, rtol=0.02)
 
 
+@pytest.mark.slow
 def test_round_trip_noise_free_recovers_the_inertia_exactly(exact_truth):
     # true rates, attitudes and wheel momenta, arrays fixed: E1-E3 in our quaternion convention
     # give the inertia to rounding
@@ -172,6 +174,7 @@ def run1():
     return truth, _mean_errors(truth)
 
 
+@pytest.mark.slow
 def test_trend_lower_y_rate_larger_j22_error(run1):
     # run 6: Y peak rate 1.5e-3 instead of 3.5e-3 rad/s
     _, (diag_ref, _) = run1
@@ -190,6 +193,7 @@ def test_trend_noisier_gyro_configuration_larger_errors(run1):
     assert diag4.mean() > diag.mean() and cross4.mean() > cross.mean()
 
 
+@pytest.mark.slow
 def test_trend_sade_off_better_unlimited_much_worse_on_j22(run1):
     # run 3 (SADE off) improves J22, run 4 (no speed limitation: level 4/5 oscillations about Y)
     # degrades it beyond the 3 % requirement, as in the seed (4.8 %)
@@ -200,6 +204,7 @@ def test_trend_sade_off_better_unlimited_much_worse_on_j22(run1):
     assert diag_unlimited[1] > 3.0
 
 
+@pytest.mark.slow
 def test_trend_separated_slower_slews_larger_diagonal_errors(run1):
     # run 2: X, Y, Z slews one after the other, X and Z peak rates lowered to 1e-3 rad/s: the seed's
     # J11 and J33 errors grow (0.1 -> 0.5 %, 0.3 -> 0.6 %).  At the reference noise J33's error is
@@ -217,6 +222,7 @@ def test_trend_separated_slower_slews_larger_diagonal_errors(run1):
     assert diag_noisy[0] > diag_noisy_ref[0] and diag_noisy[2] > diag_noisy_ref[2]
 
 
+@pytest.mark.slow
 def test_inertia_drift_limits_the_precision():
     # §13.4.2: the arrays' motion changes the inertia during the run; the estimate sits between
     # the initial and final matrices (ten times the seed's drift, to stand out of the noise)
@@ -231,6 +237,7 @@ def test_inertia_drift_limits_the_precision():
 
 # ---------------------------------------------------------------- degenerate inputs
 
+@pytest.mark.slow
 def test_slew_without_y_rate_names_the_axis():
     truth = _truth(rate_max=(1.5e-3, 0.0, 1.5e-3))
     tm = sim.measure_slew(truth, SC_TO_RW, WHEEL_INERTIA, sim.SlewNoise(), seed=0)
@@ -251,6 +258,7 @@ def test_exactly_still_axis_named_too():
         estimate_inertia(q, w, np.zeros((20, 3)))
 
 
+@pytest.mark.slow
 def test_rotation_about_one_fixed_axis_is_not_separable():
     profile = sim.reference_slew_profile(rate_max=(1e-3, 1e-3, 1e-3), starts=(0, 0, 0))
     truth = sim.simulate_slew(profile.times, profile.quaternions, profile.rates, TRUE, H0, sade="off")
@@ -304,6 +312,7 @@ def test_simulator_bad_settings():
         sim.simulate_slew(profile.times, profile.quaternions, profile.rates, -TRUE, H0)
 
 
+@pytest.mark.slow
 def test_calibration_slew_tm_channels_and_gyro_model():
     profile = sim.reference_slew_profile(dt=1.0)
     tm = sim.simulate_calibration_slew_tm(profile.times, profile.quaternions, profile.rates, 1000.0, WHEEL_SPEEDS,

@@ -294,6 +294,7 @@ def test_property_normalised_words_round_trip(exponent, negative, low_bits):
     assert (f.word, f.mantissa, f.exponent) == (word, mantissa, exponent)
 
 
+@pytest.mark.slow
 @property_settings
 @given(st.lists(in_range_floats, min_size=1, max_size=50))
 def test_property_vectorised_equals_scalar(values):

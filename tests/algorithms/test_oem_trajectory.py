@@ -80,6 +80,7 @@ def test_lagrange_and_hermite_agree_with_scipy():
     np.testing.assert_allclose(hermite, krogh(at - nodes[2])[0], rtol=1e-11)
 
 
+@pytest.mark.slow
 def test_our_interpolation_gives_the_oem_readers_own(tmp_path):
     # the reader's interpolator (astropy dates, ~1.5 ms a date) and fcp's vectorised one: same
     # windows (8 states for LAGRANGE 7, 4 for HERMITE 7), same positions
@@ -380,6 +381,7 @@ def test_the_oem_trajectory_dataclass_is_frozen(tmp_path):
         s.center = "EARTH"
 
 
+@pytest.mark.slow
 def test_the_tdb_approximation_is_within_50_us_of_erfa():
     # fcp's TDB - TT (one periodic term) against ERFA's full series, 1995-2035: the DATING tolerance above
     import erfa

@@ -220,6 +220,7 @@ def test_slew_time_is_the_minimum_when_the_wheels_have_room():
     assert profile.t_on == pytest.approx(profile.t_slew / 2, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_search_matches_a_plain_scan_of_the_grid():
     # The block/screening search returns the first grid point that a plain scan, one candidate at
     # a time with the seed's printed C(Q) matrix, finds.

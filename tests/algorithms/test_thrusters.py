@@ -131,6 +131,7 @@ def test_min_on_ratio_refuses_a_zero_period():
 
 # --- exact LP core vs HiGHS ------------------------------------------------------------------------
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n", [8, 12])
 def test_efficiency_map_equals_highs_on_every_direction_of_a_coarse_map(n):
     a = config()[:, :n]
@@ -147,6 +148,7 @@ def test_efficiency_map_equals_highs_on_every_direction_of_a_coarse_map(n):
                 assert eff[i, j] == pytest.approx(1.0 / res.fun, rel=1e-9), (azimuth, elevation)
 
 
+@pytest.mark.slow
 def test_efficiency_map_of_a_reduced_configuration_equals_highs_including_infeasible_directions():
     a = config("AA0AA0AAAAAA")[:, :8]       # pods 3 and 6 empty: zero columns
     eff = thr.efficiency_map(a, step_deg=20.0)
@@ -182,6 +184,7 @@ def test_step_must_divide_180():
         thr.efficiency_map(config()[:, :8], step_deg=7.0)
 
 
+@pytest.mark.slow
 def test_solve_lp_matches_highs_and_satisfies_the_constraints_exactly():
     a = config()[:, :8]
     for torque in TORQUES:
@@ -277,6 +280,7 @@ def rcs(nom="A" * 12, red="B" * 12, **kw):
 AXIS_TARGETS = [(-1, 0), (-1, 1), (-1, 2), (1, 0), (1, 1), (1, 2)]   # -X -Y -Z +X +Y +Z
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("nom", ["A" * 12, "AABAAAAAAAAA"])
 def test_every_actuation_table_gives_the_demanded_pure_torque_at_highs_optimum(nom):
     p = rcs(nom).nom

@@ -79,6 +79,7 @@ def test_without_a_collector_the_notice_is_a_warning_for_library_users():
         eph.utc_to_tdb_seconds("2040-01-01T00:00:00Z")
 
 
+@pytest.mark.slow
 def test_a_dry_run_in_2040_warns_on_the_terminal_in_the_report_and_the_checklist(invoke, tmp_path):
     result = invoke("dry-run", AC0172, "--param", "source=keplerian", "--param", "start_utc=2040-06-01T00:00:00Z",
                     "--param", "obt_at_start=8000000", "--param", "t_upload=7990000", "--out", tmp_path / "run")
@@ -94,6 +95,7 @@ def test_a_dry_run_in_2040_warns_on_the_terminal_in_the_report_and_the_checklist
     assert f"- **time scales** — {notice}" in (tmp_path / "run" / "checklist.md").read_text()
 
 
+@pytest.mark.slow
 def test_a_dry_run_within_the_table_has_no_time_scale_warning(invoke, tmp_path):
     result = invoke("dry-run", AC0172, "--param", "source=keplerian", "--param", "start_utc=2004-06-01T00:00:00Z",
                     "--param", "obt_at_start=8000000", "--param", "t_upload=7990000", "--out", tmp_path / "run")

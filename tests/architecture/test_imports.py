@@ -77,6 +77,7 @@ def lint(stage_dir: Path | None = None) -> subprocess.CompletedProcess:
     return subprocess.run([str(linter), "--no-cache"], capture_output=True, text=True, cwd=REPO, env=env)
 
 
+@pytest.mark.slow
 def test_every_contract_is_kept():
     result = lint()
     assert result.returncode == 0, result.stdout + result.stderr
@@ -87,6 +88,7 @@ def test_the_import_graph_has_no_cycle(tmp_path):
     assert cycles(stage(tmp_path)) == []
 
 
+@pytest.mark.slow
 def test_an_upward_import_breaks_the_layers_and_is_named(tmp_path):
     staged = stage(tmp_path)
     units = staged / "fcp" / "language" / "units.py"
@@ -96,6 +98,7 @@ def test_an_upward_import_breaks_the_layers_and_is_named(tmp_path):
     assert "fcp.language.units -> fcp.run.runner" in result.stdout
 
 
+@pytest.mark.slow
 def test_the_algorithms_importing_the_engine_breaks_a_contract(tmp_path):
     staged = stage(tmp_path)
     quaternion = staged / "fcp" / "algorithms" / "quaternion.py"

@@ -49,6 +49,7 @@ def small_run(tmp_path_factory):
     return spec, out, json.loads((out / "campaign.json").read_text(encoding="utf-8"))
 
 
+@pytest.mark.slow
 def test_small_fcp_ac0600_campaign_tabulates_errors_against_the_bound(small_run):
     spec, out, document = small_run
     assert [r["index"] for r in document["samples"]] == list(range(12))
@@ -81,6 +82,7 @@ def test_small_fcp_ac0600_campaign_tabulates_errors_against_the_bound(small_run)
     assert float(samples[4]["frequency_error"]) == document["samples"][4]["compare"]["frequency"]["error"]
 
 
+@pytest.mark.slow
 def test_a_sample_rerun_alone_gives_the_same_numbers(tmp_path):
     # both through the fcp command, which runs BLAS single-threaded: the numbers are bit-identical
     # for the same fcp, numpy/BLAS and thread setting (a multi-threaded BLAS changes the last digits)
@@ -93,6 +95,7 @@ def test_a_sample_rerun_alone_gives_the_same_numbers(tmp_path):
     assert json.loads(alone.stdout) == document["samples"][1]
 
 
+@pytest.mark.slow
 def test_an_existing_dask_cluster_gives_the_same_numbers(small_run, tmp_path):
     # the cluster's worker is a thread of this process, which computed small_run too (same BLAS)
     distributed = pytest.importorskip("distributed")
@@ -108,6 +111,7 @@ def test_an_existing_dask_cluster_gives_the_same_numbers(small_run, tmp_path):
     assert "frequency           Hz" in done.stdout  # the readable table
 
 
+@pytest.mark.slow
 def test_an_unreachable_scheduler_is_one_message(tmp_path):
     spec = small_spec(tmp_path)
     done = fcp("campaign", spec, "--scheduler", "tcp://127.0.0.1:9", "--connect-timeout", "1", "--out", tmp_path / "x")
@@ -137,6 +141,7 @@ def test_a_failing_sample_is_reported_with_its_seed_and_the_others_kept(tmp_path
     assert rows[(0, "frequency")]["n"] == 1
 
 
+@pytest.mark.slow
 def test_the_command_names_the_failed_sample_and_how_to_rerun_it(tmp_path):
     spec = small_spec(tmp_path, repeats=1)
     data = yaml.safe_load(spec.read_text(encoding="utf-8"))
@@ -225,6 +230,7 @@ def _spawn(args, cwd):
                          dimensions=(50, 200))
 
 
+@pytest.mark.slow
 def test_progress_bar_on_a_terminal(tmp_path):
     spec = small_spec(tmp_path, repeats=1)
     child = _spawn(["campaign", spec, "--scheduler", "synchronous", "--out", tmp_path / "out"], tmp_path)
@@ -237,6 +243,7 @@ def test_progress_bar_on_a_terminal(tmp_path):
     assert child.exitstatus == 0
 
 
+@pytest.mark.slow
 def test_ctrl_c_cancels_the_local_cluster_cleanly(tmp_path):
     spec = small_spec(tmp_path, repeats=200)
     out = tmp_path / "out"
@@ -266,6 +273,7 @@ compare:
 """
 
 
+@pytest.mark.slow
 def test_a_sample_stopped_by_a_hold_check_is_a_failed_sample(tmp_path):
     path = tmp_path / "hold.yaml"
     path.write_text(_HOLD_SPEC, encoding="utf-8")
@@ -307,6 +315,7 @@ compare:
 INERTIA_SPEC = REPO / "campaigns" / "FCP-AC0044-table-13.4-2.yaml"
 
 
+@pytest.mark.slow
 def test_table_13_4_2_campaign_reproduces_the_seeds_trends(tmp_path):
     """The shipped inertia campaign, 3 samples per run instead of 20: the direction of each trend of
     Table 13.4-2 that the slew simulator models (errors of the FCP-AC0044 estimate against the

@@ -145,6 +145,7 @@ def test_version_option(invoke):
         assert result.exit_code == 0 and result.output == f"fcp {__version__}\n"
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="RLIMIT_FSIZE is POSIX")
 @pytest.mark.parametrize("command", ["dry-run", "run"])
 def test_file_size_limit_as_a_full_disk_gives_exit_1_and_nothing(quick, tmp_path, command):

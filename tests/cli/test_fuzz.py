@@ -212,6 +212,7 @@ def test_random_text_is_refused_cleanly(tmp_path, text):
     check_procedure_file(fresh_dir(tmp_path) / "FCP-AC0600.yaml", text)
 
 
+@pytest.mark.slow
 @fuzz_settings(max_examples=80)
 @given(text=mutated_text(BASE_YAML, yaml_scalar))
 def test_mutated_procedure_gives_a_procedure_or_clean_problems(tmp_path, text):
@@ -267,6 +268,7 @@ def test_the_expression_lines_are_found():
     assert len(EXPRESSION_LINES) >= 30
 
 
+@pytest.mark.slow
 @fuzz_settings(max_examples=50)
 @given(text=procedure_with_random_expressions())
 def test_random_expressions_are_typed_or_refused_cleanly(tmp_path, text):
@@ -547,6 +549,7 @@ def mutated_pass_tm(draw, text: str) -> str:
     return "\n".join([header, *rows]) + "\n"
 
 
+@pytest.mark.slow
 @fuzz_settings(max_examples=15)
 @given(data=st.data())
 def test_fcp_run_on_mutated_tm_exits_cleanly_without_partial_output(tmp_path, pass_tm, data):

@@ -41,6 +41,7 @@ def _fcp(target: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess:
                           check=False, timeout=300)
 
 
+@pytest.mark.slow
 def test_the_wheel_has_one_top_level_package(installed):
     wheel, _ = installed
     names = zipfile.ZipFile(wheel).namelist()

@@ -3,6 +3,8 @@
 Speed itself is measured by bench/bench_commands.py (ratios, never timed assertions here)."""
 from __future__ import annotations
 
+import pytest
+
 import json
 import subprocess
 import sys
@@ -56,6 +58,7 @@ def test_the_fcp_command_sets_the_default_before_numpy_loads():
     assert _probe("algorithms", env={**env, "OMP_NUM_THREADS": "2"})["threads"] is None
 
 
+@pytest.mark.slow
 def test_dry_run_of_fcp_ac0600_imports_no_scipy(tmp_path):
     """The FCP-AC0600 estimator runs on numpy alone (issue 7: scipy.optimize was a quarter of the
     dry run); plots still import matplotlib."""

@@ -99,6 +99,7 @@ def crc16_ccitt_false(data: bytes) -> int:
     return crc
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("key", list(CASES))
 def test_pus_round_trip_gives_back_every_engineering_value(runs, tmp_path, key):
     out = tmp_path / f"{key}.pus"
@@ -198,6 +199,7 @@ def test_pus_bad_files_give_one_clear_message(runs, rosetta, tmp_path):
         decode_packets(bytes(wrong.pack()), rosetta)
 
 
+@pytest.mark.slow
 def test_pus_refuses_a_tc_the_database_cannot_encode(tmp_path):
     """A TC parameter with no encoding in its TC database (here a copy of the Galileo mission whose
     OBOC.set_sc_orbit t0 lost its encoding): the stack is computed, but no packet can carry it."""
@@ -214,6 +216,7 @@ def test_pus_refuses_a_tc_the_database_cannot_encode(tmp_path):
 
 
 # -- Yamcs ------------------------------------------------------------------------------------------
+@pytest.mark.slow
 @pytest.mark.parametrize("key", list(CASES))
 def test_ycs_stack_loads_against_the_xtce_of_export_mdb(runs, tmp_path, key):
     """What Yamcs does with a stack: every command is found by its alias in the mission database
@@ -399,6 +402,7 @@ def test_archived_runs_by_number_and_a_run_without_stack(tmp_path, invoke, appro
     assert not list(tmp_path.glob("run2.pus*")) and not list(tmp_path.glob("run99.pus*"))
 
 
+@pytest.mark.slow
 def test_stopped_dry_run_folder_and_unknown_run(tmp_path):
     run = tmp_path / "stop"
     assert fcp("dry-run", AC0600, "--param", "mode=torsion", "--param", "delta_h_sc=0,3,0", "--out", run).returncode == 3
@@ -411,6 +415,7 @@ def test_stopped_dry_run_folder_and_unknown_run(tmp_path):
     assert not (tmp_path / "x.py").exists() and not (tmp_path / "x.pus").exists()
 
 
+@pytest.mark.slow
 def test_altered_stack_and_existing_output_are_refused(runs, tmp_path):
     run = tmp_path / "altered"
     shutil.copytree(runs["ac0600"], run)
@@ -427,6 +432,7 @@ def test_altered_stack_and_existing_output_are_refused(runs, tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["altered", "exists.ycs"]
 
 
+@pytest.mark.slow
 def test_a_changed_tc_database_is_refused_for_pus(runs, tmp_path):
     """A stack routed to another APID than the database now says is never packed silently."""
     mission = _mission_copy(tmp_path / "procedures", "rosetta", "apid: 769\n", "apid: 770\n")

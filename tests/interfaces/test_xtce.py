@@ -60,18 +60,21 @@ def _errors(schema, path: Path) -> list[str]:
     return [f"{e.path}: {e.reason}" for e in schema.iter_errors(str(path))]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mission", MISSIONS)
 def test_export_is_valid_xtce_1_2(mission, tmp_path, schema):
     path, _ = _export(mission, tmp_path)
     assert _errors(schema, path) == []
 
 
+@pytest.mark.slow
 def test_the_xsd_check_catches_an_invalid_document(tmp_path, schema):
     path, _ = _export("rosetta", tmp_path)
     path.write_text(path.read_text().replace("<ValidRange ", "<ValidRangeX ", 1))
     assert _errors(schema, path) != []
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mission", MISSIONS)
 def test_export_then_import_gives_the_same_databases(mission, tmp_path):
     """fcp export-mdb, fcp import-mdb into a temporary procedures folder (real subprocesses), then
@@ -136,6 +139,7 @@ def _golden(pattern: str) -> list[dict]:
     return [json.loads(p.read_text()) for p in sorted((REPO / "tests" / "golden").glob(pattern))]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("procedure", ["FCP-AC0600", "FCP-AC0040"])
 def test_rosetta_xtce_carries_every_tc_of_the_stacks(procedure, tmp_path, schema):
     """The Rosetta XTCE for the dry-run stacks of FCP-AC0600 and FCP-AC0040 (segment arrays): every
@@ -369,6 +373,7 @@ def test_export_never_overwrites_without_force(tmp_path):
     assert not (tmp_path / "rosetta.fcp.yaml").exists()
 
 
+@pytest.mark.slow
 def test_import_with_force_replaces_the_databases_of_a_working_mission(tmp_path):
     """Into a copy of the Rosetta folder (spacecraft.yaml and procedures kept): the verifiers are
     checked against its spacecraft database, and the procedures still validate afterwards."""

@@ -89,6 +89,7 @@ def test_the_documents_validate_as_with_jsonschema(path, name):
 BROKEN = [d for d in DOCUMENTS if d[0].name in ("FCP-AC0600.yaml", "FCP-AC0410.yaml")] + DOCUMENTS[-4:]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path,name", BROKEN, ids=[p.name for p, _ in BROKEN])
 def test_broken_documents_get_jsonschemas_errors(path, name):
     data = load_yaml(path)[0]

@@ -179,6 +179,7 @@ def parsed_pool() -> list:
     return pool
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("operation", ["mul", "div"])
 def test_products_and_quotients_as_pint(operation):
     for (a, pa), (b, pb) in itertools.product(parsed_pool(), repeat=2):

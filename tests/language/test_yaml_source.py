@@ -92,6 +92,7 @@ def test_an_alias_inside_its_own_anchor_is_refused():
 YAML_FILES = sorted((REPO / "procedures").rglob("*.yaml"))
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not yaml_source.yaml.__with_libyaml__, reason="PyYAML built without libyaml")
 @pytest.mark.parametrize("path", YAML_FILES, ids=lambda p: p.name)
 def test_libyaml_gives_the_same_values_and_marks(path):
@@ -134,6 +135,7 @@ def test_both_parsers_apply_the_core_schema(monkeypatch, libyaml):
     assert smap.locate(("c",)) == (3, 4)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("libyaml", [True, False], ids=["libyaml", "pure-python"])
 @pytest.mark.parametrize("depth", [101, 5000])
 def test_nesting_is_bounded(monkeypatch, libyaml, depth):

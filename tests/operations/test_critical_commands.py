@@ -82,6 +82,7 @@ def test_checklists_mark_the_critical_tc_with_its_reason(invoke, tmp_path):
     assert html.count("is-critical") == 2  # the CSS rule and step 11
 
 
+@pytest.mark.slow
 def test_dry_run_summary_lists_the_critical_tcs(invoke, tmp_path):
     result = invoke("dry-run", AC0600, "--param", "mode=out_of_plane", "--out", tmp_path / "run")
     assert result.exit_code == 0
@@ -89,6 +90,7 @@ def test_dry_run_summary_lists_the_critical_tcs(invoke, tmp_path):
     assert result.output.count("CRITICAL") == 1 and line in result.output
 
 
+@pytest.mark.slow
 def test_run_summary_lists_the_critical_tcs(invoke, approve, tmp_path):
     approve(AC0600)
     tm = pass_tm(tmp_path / "pass.csv", "in_plane", (0.0, 0.82, 0.82))

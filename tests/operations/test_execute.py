@@ -134,6 +134,7 @@ def run_answers(tmp_path: Path, tm: Path, answers: list[dict], *extra, name="run
 
 
 # -- the whole procedure, go at every point --------------------------------------------------------
+@pytest.mark.slow
 def test_execute_go_at_every_point_in_a_terminal_and_the_answers_file_gives_the_same_as_run(pass_csv, tmp_path):
     child = spawn(["execute", "--allow-unapproved", AC0600, "--param", "mode=out_of_plane", "--tm", pass_csv, "--operator", "J. Doe",
                    "--out", tmp_path / "run"], tmp_path)
@@ -241,6 +242,7 @@ def test_skip_is_a_deviation_and_a_missing_answer_names_the_step(pass_csv, tmp_p
 
 
 # -- kill -9 and resume -----------------------------------------------------------------------------
+@pytest.mark.slow
 def test_kill_9_mid_execution_then_resume_loses_nothing(pass_csv, tmp_path):
     child = spawn(["execute", "--allow-unapproved", AC0600, "--param", "mode=out_of_plane", "--tm", pass_csv, *FAST, "--operator", "J. Doe",
                    "--out", tmp_path / "run"], tmp_path)
@@ -494,6 +496,7 @@ def replay_and_execute(tmp_path, live):
     return result, replay_err
 
 
+@pytest.mark.slow
 def test_execute_follows_tm_replayed_from_the_simulator_with_the_real_follower(tmp_path):
     """The rehearsal an operator runs: fcp replay writes the simulated pass TM progressively
     (accelerated), fcp execute follows the growing file through engine/tm/live_tm.py (no stand-in),

@@ -53,6 +53,7 @@ def start_replay(tmp_path: Path, out: Path, *args) -> subprocess.Popen:
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
+@pytest.mark.slow
 def test_a_replay_followed_live_gives_the_dry_runs_simulated_tm(tmp_path):
     out = tmp_path / "pass.csv"
     process = start_replay(tmp_path, out, "--phase", "execution", "--speed", "1000")
@@ -76,6 +77,7 @@ def test_a_replay_followed_live_gives_the_dry_runs_simulated_tm(tmp_path):
     assert os.listdir(tmp_path / "tmp") == []  # the dry run's temporary folder was removed
 
 
+@pytest.mark.slow
 def test_ctrl_c_leaves_complete_lines_only(tmp_path):
     out = tmp_path / "pass.csv"
     process = start_replay(tmp_path, out, "--phase", "execution", "--speed", "100")
@@ -127,6 +129,7 @@ def test_rows_are_written_when_their_time_has_come_in_whole_lines(tmp_path):
     same_rows(read_tm_csv(stopped_out, DEFS), dry_run_tm("execution"), n)
 
 
+@pytest.mark.slow
 def test_every_phase_in_order_without_repeating_the_boundary_sample(tmp_path):
     tm = simulated_tm(str(AC0600), ["mode=torsion"])
     preparation, execution = dry_run_tm("preparation"), dry_run_tm("execution")
@@ -163,6 +166,7 @@ def test_an_existing_file_is_not_overwritten(invoke):
     assert Path("tm.csv").read_text() == "keep me\n"
 
 
+@pytest.mark.slow
 def test_a_dry_run_stopped_before_the_phase_or_a_procedure_without_simulation(invoke):
     hold = ["--param", "mode=torsion", "--param", "delta_h_sc=0,3,0", "--speed", "1e9"]
     stopped = invoke("replay", AC0600, *hold, "--out", "tm.csv")

@@ -37,6 +37,7 @@ def reports(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode", sorted(MODE_ROWS))
 def test_simulated_truths_are_the_predicted_nominal_frequencies(reports, mode):
     predicted = reports[mode]["prediction"]["outputs"]["f_nominal"]["value"]

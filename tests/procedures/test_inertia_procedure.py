@@ -1,6 +1,8 @@
 """FCP-AC0044 evaluation (RO-MMT-TN-2180 §13.3): dry runs on the simulated slew TM, end to end."""
 from __future__ import annotations
 
+import pytest
+
 import json
 import os
 import subprocess
@@ -29,6 +31,7 @@ def _estimate(steps) -> np.ndarray:
     return np.array(steps["inertia"]["outputs"]["inertia"]["value"])
 
 
+@pytest.mark.slow
 def test_evaluation_recovers_the_simulated_inertia(invoke, approve, tmp_path):
     result = invoke("dry-run", AC0044, *BASE, "--out", tmp_path / "run")
     assert result.exit_code == 0, result.output
@@ -52,6 +55,7 @@ def test_evaluation_recovers_the_simulated_inertia(invoke, approve, tmp_path):
     _evaluation_on_recorded_slew_tm(invoke, approve, tmp_path, steps)
 
 
+@pytest.mark.slow
 def test_simulation_settings_vary_from_the_command_line(invoke, tmp_path):
     # what a campaign varies: a lower Y slew (angles) gives a larger J22 error than the
     # reference (RO-MMT-TN-2180 Table 13.4-2, run 6); the preparation's rate check is not run with
@@ -65,6 +69,7 @@ def test_simulation_settings_vary_from_the_command_line(invoke, tmp_path):
     assert errors["low_y"][1] > errors["reference"][1]
 
 
+@pytest.mark.slow
 def test_slew_without_y_rate_through_dry_run(tmp_path):
     env = dict(os.environ, FCP_ARCHIVE=str(tmp_path / "archive.sqlite"))
     process = subprocess.run(

@@ -57,6 +57,7 @@ def parameter_values(command) -> dict:
             if not isinstance(p["value"], str) and not (isinstance(p["value"], list) and p["value"] and isinstance(p["value"][0], str))}
 
 
+@pytest.mark.slow
 def test_ac0172_oem_on_the_arc_grid_kvn_and_xml_give_the_csv_stack_bit_for_bit(tmp_path):
     import oem
 
@@ -75,6 +76,7 @@ def test_ac0172_oem_on_the_arc_grid_kvn_and_xml_give_the_csv_stack_bit_for_bit(t
     assert stacks[1] == stacks[0] and stacks[2] == stacks[0]
 
 
+@pytest.mark.slow
 def test_ac0172_interpolated_oem_gives_the_csv_stack_within_the_interpolation_error(tmp_path):
     # the OEM every 12 h (LAGRANGE 5), starting 5 h 17 min before the arc: no arc date is a state
     # date.  Position change over the arc (in-process, same reader): about 1e-3 km here, mostly the
@@ -105,6 +107,7 @@ def test_ac0172_interpolated_oem_gives_the_csv_stack_within_the_interpolation_er
         assert np.all(np.abs(a[name] - b[name]) <= bound), name
 
 
+@pytest.mark.slow
 def test_ac0021_geocentric_hermite_oem_gives_the_heliocentric_csv_attitude(tmp_path):
     # GSEP transition: positions every 60 s over 480 s.  The OEM is geocentric ICRF every 10 min
     # (HERMITE 5, geocentric velocities); DE421 brings it to the Sun.  The attitude depends on the
@@ -138,6 +141,7 @@ def test_ac0021_geocentric_hermite_oem_gives_the_heliocentric_csv_attitude(tmp_p
     assert values[1].keys() == values[0].keys()
 
 
+@pytest.mark.slow
 def test_ac0061_three_segment_oem_gives_the_csv_threshold(tmp_path):
     # 540 days at 1 day: three segments (heliocentric, barycentric ICRF, heliocentric HERMITE), TDB,
     # every 2 days; the SHM threshold (AU) moves by the position error over 1 au at most
@@ -169,6 +173,7 @@ def test_ac0061_three_segment_oem_gives_the_csv_threshold(tmp_path):
     assert math.isclose(values[1][name], values[0][name], rel_tol=0, abs_tol=2 * error / 1.495978707e8 + 1e-15)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("edit, message", [
     (None, "{path}: the arc date 2004-06-11T01:00:00.000Z (867600 s after the arc start) is outside the trajectory, "
            "which covers segment 1 (line 5) from 2004-06-01T00:00:00.000000 to 2004-06-11T00:00:00.000000 UTC (give a "

@@ -46,6 +46,7 @@ def _uploaded_segments(stack: dict) -> list[Segment]:
     return segments
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("phase,t_ramp", [("gsp", 0.0), ("fpap", 15.0)])
 def test_uploaded_segments_reproduce_the_slew(invoke, tmp_path, phase, t_ramp):
     result = invoke("dry-run", AC0040, *_args(phase), "--out", tmp_path / "run")
@@ -98,6 +99,7 @@ def test_commanded_attitude_discontinuity_holds(invoke, approve, tmp_path):
     assert "deg(steps.previous.angle) = 0.05 deg, limit le 0.01 deg" in result.output
 
 
+@pytest.mark.slow
 def test_inertia_calibration_slew_reaches_the_rates(invoke, tmp_path):
     result = invoke("dry-run", AC0044, "--param", "q_initial=1,0,0,0", "--param", "t_start=200000",
                     "--param", "t_upload=199000", "--param", "sun_direction=1,0,0", "--out", tmp_path / "run")

@@ -85,6 +85,7 @@ def test_dry_run_with_too_few_stars_names_the_attitude(tmp_path):
     assert not list(tmp_path.glob("fcp-runs/*/tc_stack.json"))
 
 
+@pytest.mark.slow
 def test_run_on_recorded_tm_warns_on_an_implausible_misalignment(tmp_path):
     """A 1 deg STR A misalignment: the estimate and the TC follow it, flagged by the warn check."""
     mapping = yaml.safe_load(AC0220.read_text())["simulation"]["tm"]
@@ -106,6 +107,7 @@ def test_run_on_recorded_tm_warns_on_an_implausible_misalignment(tmp_path):
         "AOCMS_COMMON.set_str_to_sat_qua_a", "AOCMS_COMMON.set_str_to_sat_qua_b", "AOCMS_COMMON.set_cam_to_sat_qua_b"]
 
 
+@pytest.mark.slow
 def test_a_window_of_mnemonics_not_sampled_together_is_refused(tmp_path):
     """A TM window of several mnemonics (a packet's fields) is one matrix: a field that comes from
     another TM file at other dates is refused with the fields named, and nothing is written."""

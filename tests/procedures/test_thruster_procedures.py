@@ -2,6 +2,8 @@
 stacks from run to run, the efficiency map on the checklist, clear errors through fcp dry-run."""
 from __future__ import annotations
 
+import pytest
+
 import json
 
 import numpy as np
@@ -16,6 +18,7 @@ ROSETTA = REPO / "procedures" / "rosetta"
 AC0032 = ROSETTA / "FCP-AC0032.yaml"
 
 
+@pytest.mark.slow
 def test_ac0032_uplinks_the_best_optimum_direction_and_shows_the_map(invoke, tmp_path):
     runs = []
     for k in range(2):

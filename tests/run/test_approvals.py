@@ -232,6 +232,7 @@ def _assert_follows_the_schema(report: dict) -> None:
     jsonschema.Draft202012Validator(schemas["report"], registry=registry).validate(report)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("edited, role", [("FCP-AC9500.yaml", "procedure"), ("spacecraft.yaml", "database"),
                                           ("tc.yaml", "database"), ("tm.yaml", "database"),
                                           ("FCP-AC9501.yaml", "sub-procedure"), ("FCP-AC9502.yaml", "sub-procedure")])

@@ -56,6 +56,7 @@ def test_archive_of_fcp_0_1_0_is_migrated_and_read(invoke, v0):
     assert shown.exit_code == 0 and "status     stopped (exit 3)" in shown.output
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fixture, runs", [(V0, [3, 2, 1]), (V1, [2, 1])])
 def test_archives_of_schema_0_and_1_are_migrated_to_approvals(invoke, tmp_path, fixture, runs):
     """Schema 2 adds the approvals (engine/run/approvals.py): the runs archived before have none
@@ -117,6 +118,7 @@ def test_archive_of_a_newer_fcp_is_refused(tmp_path):
     assert f"the run archive has schema version {SCHEMA_VERSION + 1}, written by a newer fcp" in str(caught.value)
 
 
+@pytest.mark.slow
 def test_rows_stay_within_16_kb_and_report_keeps_the_values(invoke, tmp_path):
     assert invoke("dry-run", AC0600, "--param", "mode=in_plane", "--out", tmp_path / "run").exit_code == 0
     report = json.loads((tmp_path / "run" / "report.json").read_text())
@@ -177,6 +179,7 @@ def _docs_recipe() -> str:
     return re.search(r"```python\n(.*?)```", section, re.S).group(1)
 
 
+@pytest.mark.slow
 def test_docs_recipe_recomputes_the_stored_stack_hash(invoke, tmp_path, monkeypatch):
     recipe = _docs_recipe()
     assert len(recipe.strip().splitlines()) <= 5

@@ -33,6 +33,7 @@ def _chromium(tmp_path: Path, *args: str) -> subprocess.CompletedProcess:
                           capture_output=True, text=True, timeout=120, check=False)
 
 
+@pytest.mark.slow
 @needs_chromium
 def test_checklist_renders_in_chromium(invoke, tmp_path):
     assert invoke("dry-run", AC0600, "--param", "mode=out_of_plane", "--out", tmp_path / "run").exit_code == 0
@@ -56,6 +57,7 @@ def test_checklist_renders_in_chromium(invoke, tmp_path):
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 20_000
 
 
+@pytest.mark.slow
 @needs_chromium
 def test_stopped_checklist_shows_the_stop_in_chromium(invoke, tmp_path):
     result = invoke("dry-run", AC0600, "--param", "mode=torsion", "--param", "delta_h_sc=0,3,0", "--out", tmp_path / "run")
@@ -126,6 +128,7 @@ def _assert_parity(folder: Path) -> int:
     return len(items)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("procedure_id,case", [(p, c) for p in sorted(CASES) for c in CASES[p]])
 def test_html_checklist_carries_every_item_of_the_markdown_one(invoke, tmp_path, procedure_id, case):
     params = [a for k, v in CASES[procedure_id][case].items() for a in ("--param", f"{k}={v}")]
@@ -134,6 +137,7 @@ def test_html_checklist_carries_every_item_of_the_markdown_one(invoke, tmp_path,
     assert _assert_parity(tmp_path / "run") > 20
 
 
+@pytest.mark.slow
 def test_html_checklist_parity_when_stopped_warned_and_waived(invoke, approve, tmp_path):
     approve(AC0600)
     stopped = invoke("dry-run", AC0600, "--param", "mode=torsion", "--param", "delta_h_sc=0,3,0", "--out", tmp_path / "stopped")
@@ -156,6 +160,7 @@ def test_html_checklist_parity_when_stopped_warned_and_waived(invoke, approve, t
     _assert_parity(tmp_path / "warned")
 
 
+@pytest.mark.slow
 def test_parity_check_sees_a_missing_item(invoke, tmp_path):
     """The parity check itself: an HTML checklist without the author row fails it."""
     assert invoke("dry-run", AC0600, "--param", "mode=out_of_plane", "--out", tmp_path / "run").exit_code == 0
@@ -165,6 +170,7 @@ def test_parity_check_sees_a_missing_item(invoke, tmp_path):
         _assert_parity(tmp_path / "run")
 
 
+@pytest.mark.slow
 def test_md_and_html_show_the_contingency_with_title_and_trigger(invoke, tmp_path):
     assert invoke("dry-run", AC0600, "--param", "mode=out_of_plane", "--out", tmp_path / "run").exit_code == 0
     crp = ("CRP-AC0601** WOL not entered or not exited (representative CRP identifier) — when AOCMS_PHASE does "
@@ -206,6 +212,7 @@ def _dry_run(invoke, folder: Path, mode: str = "out_of_plane") -> str:
     return (folder / "checklist.html").resolve().as_uri()
 
 
+@pytest.mark.slow
 def test_ticks_and_initials_survive_a_reload_and_a_browser_restart(invoke, tmp_path, browser_profile):
     url = _dry_run(invoke, tmp_path / "run")
     context = browser_profile()
@@ -235,6 +242,7 @@ def test_ticks_and_initials_survive_a_reload_and_a_browser_restart(invoke, tmp_p
     assert page.is_checked('[data-key="step:dh"]') and page.input_value('[data-key="initials:dh"]') == "JD"
 
 
+@pytest.mark.slow
 def test_ticks_are_kept_per_stack(invoke, tmp_path, browser_profile):
     """Every checklist opened from file:// shares one storage: the stack hash keeps them apart."""
     first = _dry_run(invoke, tmp_path / "out_of_plane")
@@ -255,6 +263,7 @@ def test_ticks_are_kept_per_stack(invoke, tmp_path, browser_profile):
     assert page.is_checked('[data-key="step:dh"]')
 
 
+@pytest.mark.slow
 def test_banner_shows_when_every_box_is_ticked_and_clear_resets(invoke, tmp_path, browser_profile):
     url = _dry_run(invoke, tmp_path / "run")
     page = browser_profile().new_page()
@@ -286,6 +295,7 @@ def test_banner_shows_when_every_box_is_ticked_and_clear_resets(invoke, tmp_path
     assert not page.is_checked('[data-key="step:freq"]')
 
 
+@pytest.mark.slow
 def test_checklist_prints_on_a4_without_splitting_steps(invoke, tmp_path, browser_profile):
     url = _dry_run(invoke, tmp_path / "run")
     page = browser_profile().new_page()
@@ -305,6 +315,7 @@ def test_checklist_prints_on_a4_without_splitting_steps(invoke, tmp_path, browse
     assert boxes == {(595, 842)}
 
 
+@pytest.mark.slow
 def test_every_printed_page_names_the_procedure_the_banner_and_the_stack(invoke, approve, tmp_path):
     """The @page margin boxes (repeated on every printed page) for a dry run, a run and a stopped run."""
     approve(AC0600)

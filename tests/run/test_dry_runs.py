@@ -27,6 +27,7 @@ def test_every_procedure_has_dry_run_cases():
     assert PROCEDURES <= covered, f"add dry-run cases for {sorted(PROCEDURES - covered)}"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", CASES, ids=[case.label for case in CASES])
 def test_dry_run_matches_golden_stack(case):
     outcome = run_case(case, find_procedure(case.procedure, REPO / "procedures"), GOLDEN,

@@ -1,6 +1,8 @@
 """``fcp test CASES.yaml``: dry-run cases and golden TC stacks for any procedures folder."""
 from __future__ import annotations
 
+import pytest
+
 import json
 import shutil
 from pathlib import Path
@@ -64,6 +66,7 @@ def test_missing_golden_fails_with_the_way_to_create_it(invoke, tmp_path):
             "review the stack and create it with --update") in result.output
 
 
+@pytest.mark.slow
 def test_strict_fails_a_case_with_warnings(invoke, tmp_path):
     cases = tmp_path / "cases.yaml"
     cases.write_text('FCP-AC0600:\n  rcs_orb_off: {mode: out_of_plane, rcs_orb_switched_on: "false"}\n')

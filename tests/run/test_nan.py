@@ -57,6 +57,7 @@ def _report(folder):
     return json.loads((folder / "report.json").read_text())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("expression", "comparison", "word"), [
     ("sqrt(params.x)", "ne: 0.0", "NaN"),            # NaN != 0 is true: the defect of issue 6
     ("exp(-1000.0 * params.x)", "ge: 0.0", "+inf"),  # +inf >= 0 is true
@@ -98,6 +99,7 @@ def test_nan_warn_check_is_a_failed_warning_not_a_pass(invoke, procedure, tmp_pa
     assert _report(tmp_path / "run")["warnings"] == ["judged"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("tc_value", "word"), [("steps.root.r * q(1.0, 'N.m.s')", "NaN"),
                                                 ("q(1.0, 'N.m.s') * exp(-1000.0 * params.x)", "+inf")])
 def test_non_finite_tc_parameter_is_a_failed_hold_check(invoke, procedure, tmp_path, tc_value, word):
@@ -151,6 +153,7 @@ NON_FINITE_VALUES = ["sqrt(params.x)", "exp(-1000.0 * params.x)", "log(params.x 
                      "array([1.0, sqrt(params.x), 3.0])", "sqrt(params.x) * 0.0", "array([exp(-1000.0 * params.x), 0.5])"]
 
 
+@pytest.mark.slow
 def test_fuzz_no_comparison_passes_a_non_finite_value(invoke, procedure, tmp_path):
     """Property (seeded hypothesis, few examples: each is a run): whatever the comparison and the
     limit, a check whose value holds a NaN or inf fails with its problem named."""

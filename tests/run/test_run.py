@@ -30,6 +30,7 @@ def _step(report: dict, step_id: str) -> dict:
     return next(s for s in report["steps"] if s["id"] == step_id)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode", sorted(SEED_H_RW_REF))
 def test_dry_run_reproduces_the_seed_momenta(invoke, tmp_path, mode):
     result = invoke("dry-run", AC0600, "--param", f"mode={mode}", "--out", tmp_path / "run")
@@ -49,6 +50,7 @@ def test_dry_run_reproduces_the_seed_momenta(invoke, tmp_path, mode):
     assert "TC stack" in result.output and "checklist" in result.output
 
 
+@pytest.mark.slow
 def test_dry_run_estimates_the_simulated_modes(invoke, tmp_path):
     result = invoke("dry-run", AC0600, "--param", "mode=out_of_plane", "--out", tmp_path / "run")
     assert result.exit_code == 0, result.output
@@ -65,6 +67,7 @@ def test_dry_run_estimates_the_simulated_modes(invoke, tmp_path):
     assert window["start"]["seconds"] == pytest.approx(1210.0)  # t_WOL + 10 s
 
 
+@pytest.mark.slow
 def test_identical_inputs_give_byte_identical_stack_and_report(invoke, tmp_path):
     for name in ("a", "b"):
         assert invoke("dry-run", AC0600, "--param", "mode=torsion", "--out", tmp_path / name).exit_code == 0
@@ -86,6 +89,7 @@ def test_hold_failure_writes_no_stack_and_exits_3(invoke, tmp_path):
     assert "STOPPED by hold check `one_offloading_cycle`" in checklist and "Do not uplink" in checklist
 
 
+@pytest.mark.slow
 def test_waiver_is_recorded_and_lets_the_run_continue(invoke, approve, tmp_path):
     approve(AC0600)
     result = invoke("run", AC0600, "--param", "mode=torsion", "--param", "delta_h_sc=0,3,0",
@@ -114,6 +118,7 @@ def test_waiver_of_an_unknown_check_is_refused(invoke, tmp_path):
     assert result.output.startswith("--waive: no check 'no_such_check' in FCP-AC0600; checks that can be waived: ")
 
 
+@pytest.mark.slow
 def test_warn_check_is_flagged_and_the_stack_still_written(invoke, approve, tmp_path):
     approve(AC0600)
     # a 1st out-of-plane mode at 0.25 Hz, above the predicted 0.17-0.22 Hz (Table 14.2-6)
@@ -132,6 +137,7 @@ def test_warn_check_is_flagged_and_the_stack_still_written(invoke, approve, tmp_
     assert "warn-failed" in (tmp_path / "run" / "checklist.html").read_text()
 
 
+@pytest.mark.slow
 def test_run_on_recorded_tm_is_archived(invoke, approve, tmp_path):
     approve(AC0600)
     tm = pass_tm(tmp_path / "pass.csv", "in_plane", (0.0, 0.82, 0.82))
@@ -150,6 +156,7 @@ def test_run_on_recorded_tm_is_archived(invoke, approve, tmp_path):
     assert "one_offloading_cycle" in shown.output
 
 
+@pytest.mark.slow
 def test_dry_runs_are_not_archived(invoke, tmp_path):
     assert invoke("dry-run", AC0600, "--param", "mode=in_plane").exit_code == 0
     assert RunArchive().runs() == []
@@ -172,6 +179,7 @@ def _record_many(args):
         archive.record(report, f"/runs/{worker}-{i}", "2026-01-01T00:00:00Z", "2026-01-01T00:00:01Z")
 
 
+@pytest.mark.slow
 def test_concurrent_runs_do_not_corrupt_the_archive(invoke, tmp_path):
     assert invoke("dry-run", AC0600, "--param", "mode=in_plane", "--out", tmp_path / "run").exit_code == 0
     (tmp_path / "report.json").write_bytes((tmp_path / "run" / "report.json").read_bytes())
@@ -184,6 +192,7 @@ def test_concurrent_runs_do_not_corrupt_the_archive(invoke, tmp_path):
         assert connection.execute("PRAGMA integrity_check").fetchone() == ("ok",)
 
 
+@pytest.mark.slow
 def test_phase_preparation_then_evaluation(invoke, approve, tmp_path):
     approve(AC0600)
     tm = pass_tm(tmp_path / "pass.csv", "torsion", (2.0, -2.0, 0.0))
@@ -225,6 +234,7 @@ def test_missing_and_unknown_parameters(invoke, tmp_path):
     assert result.output == "--param: parameter 'delta_h_sc': expected shape (3,), found (2,) (e.g. 0,0,1)\n"
 
 
+@pytest.mark.slow
 def test_params_file(invoke, tmp_path):
     (tmp_path / "p.yaml").write_text("mode: in_plane\nrcs_orb_switched_on: false\n")
     result = invoke("dry-run", AC0600, "--params", tmp_path / "p.yaml", "--out", tmp_path / "run")
@@ -264,6 +274,7 @@ def test_run_without_tm_is_refused(invoke):
     assert result.output == "--tm: FCP-AC0600 reads TM: give the recorded TM with --tm FILE (or use fcp dry-run for simulated TM)\n"
 
 
+@pytest.mark.slow
 def test_existing_output_folder_is_refused(invoke, tmp_path):
     (tmp_path / "run").mkdir()
     result = invoke("dry-run", AC0600, "--param", "mode=torsion", "--out", tmp_path / "run")
@@ -287,6 +298,7 @@ def test_show_unknown_run(invoke):
     assert result.exit_code == 1 and "no run 99 in" in result.output
 
 
+@pytest.mark.slow
 def test_outputs_follow_their_schemas(invoke, tmp_path):
     import jsonschema
     from referencing import Registry, Resource
@@ -329,6 +341,7 @@ def test_internal_error_gives_exit_70_and_a_log_file(invoke, tmp_path, monkeypat
     assert flexible_modes.wheel_momentum_variation is not broken
 
 
+@pytest.mark.slow
 def test_one_file_for_the_whole_pass_gives_the_dry_run_commands(invoke, approve, tmp_path):
     approve(AC0600)
     tm = pass_tm(tmp_path / "pass.csv", "out_of_plane", (0.82, 0.0, -0.82))
@@ -338,6 +351,7 @@ def test_one_file_for_the_whole_pass_gives_the_dry_run_commands(invoke, approve,
     assert run == dry
 
 
+@pytest.mark.slow
 def test_dry_run_of_the_evaluation_phase_alone(invoke, tmp_path):
     # the pass TM is simulated from the preparation results, recomputed for it (delta H_RW)
     result = invoke("dry-run", AC0600, "--param", "mode=in_plane", "--phase", "evaluation", "--out", tmp_path / "run")
@@ -385,6 +399,7 @@ def test_a_fifo_as_tm_is_refused_at_once(invoke, approve, tmp_path):
     assert not (tmp_path / "run").exists()
 
 
+@pytest.mark.slow
 def test_max_tm_size_bounds_the_tm_file_and_can_be_raised(invoke, approve, tmp_path):
     approve(AC0600)
     tm = pass_tm(tmp_path / "pass.csv", "in_plane", (0.0, 0.82, 0.82))

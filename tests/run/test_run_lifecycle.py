@@ -120,6 +120,7 @@ def _next_run(site: Path, name: str = "next") -> None:
     assert result.returncode == 0, result.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("point", POINTS)
 def test_kill_9_leaves_a_complete_archived_run_or_nothing_with_a_stack(site, point):
     out = site / "runs" / "run"
@@ -144,6 +145,7 @@ def test_kill_9_leaves_a_complete_archived_run_or_nothing_with_a_stack(site, poi
             RunArchive(site / "archive.sqlite").get(1)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("point", "signum", "code"), [
     ("partial", signal.SIGTERM, 143), ("rendered", signal.SIGINT, 130), ("pending", signal.SIGTERM, 143),
     ("renamed", signal.SIGINT, 130)])
@@ -161,6 +163,7 @@ def test_signal_before_the_commit_cleans_up_and_exits_128_plus_signal(site, poin
     _assert_settled(site)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("point", ["committed", "returned"])
 def test_signal_after_the_commit_lets_the_run_finish(site, point):
     """Past the point of no return, whatever runs next (finishing the folder, removing the
@@ -176,6 +179,7 @@ def test_signal_after_the_commit_lets_the_run_finish(site, point):
     assert [Path(r.output_dir) for r in _runs(site)] == [out.resolve()]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
 def test_signal_after_the_run_returned_does_not_change_the_exit_code(site, signum):
     """The default action of SIGTERM (or KeyboardInterrupt) between the end of a complete run and
@@ -189,6 +193,7 @@ def test_signal_after_the_run_returned_does_not_change_the_exit_code(site, signu
     _assert_settled(site)
 
 
+@pytest.mark.slow
 def test_corrupted_archive_at_the_record_leaves_no_folder(site):
     out = site / "runs" / "run"
     resume = site / "resume"
@@ -220,6 +225,7 @@ def test_archive_locked_past_the_busy_timeout_leaves_no_folder(invoke, site, mon
     assert archive.runs() == []
 
 
+@pytest.mark.slow
 def test_out_appearing_during_the_run_is_refused_not_replaced(site):
     out = site / "runs" / "run"
     resume = site / "resume"
@@ -236,6 +242,7 @@ def test_out_appearing_during_the_run_is_refused_not_replaced(site):
     assert _runs(site) == []
 
 
+@pytest.mark.slow
 def test_empty_out_appearing_is_refused_too(site):
     out = site / "runs" / "run"
     resume = site / "resume"
@@ -247,6 +254,7 @@ def test_empty_out_appearing_is_refused_too(site):
     assert list(out.iterdir()) == [] and _stacks(site) == []
 
 
+@pytest.mark.slow
 def test_stale_partial_folder_of_a_dead_process_is_removed_by_the_next_run(site):
     dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
     pid = int(dead.stdout)
@@ -261,6 +269,7 @@ def test_stale_partial_folder_of_a_dead_process_is_removed_by_the_next_run(site)
     assert not (site / "tmp" / f"fcp-run-{pid}-abcd").exists()
 
 
+@pytest.mark.slow
 def test_random_kills_leave_complete_runs_or_nothing(site):
     """Runs killed (SIGKILL, SIGTERM in turn) at random moments (seeded, bounded): the invariant
     holds after each, a SIGTERM leaves nothing of its run, and the archive and the folders agree

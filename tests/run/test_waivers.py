@@ -2,6 +2,8 @@
 one that turned out not to matter is recorded as unused and said so (engine/run/waivers.py)."""
 from __future__ import annotations
 
+import pytest
+
 import json
 
 from tests.conftest import AC0600
@@ -62,6 +64,7 @@ def test_the_same_check_waived_twice_is_refused(invoke, tmp_path):
     assert not (tmp_path / "run").exists()
 
 
+@pytest.mark.slow
 def test_waiver_of_a_check_that_passed_is_recorded_unused_and_said(invoke, tmp_path):
     result = invoke("dry-run", AC0600, "--param", "mode=torsion", "--waive", "one_offloading_cycle",
                     "--reason", "flight director", "--operator", "SPACON-1", "--out", tmp_path / "run")

@@ -191,6 +191,7 @@ def test_packets_and_packet_structured_csv_read_the_same(tmp_path, channels):
     assert from_csv.lines[from_csv.columns["NACW0P00"].present][:9].tolist() == [2] * 8 + [3]
 
 
+@pytest.mark.slow
 def test_fcp_run_on_packets_gives_what_the_truth_dated_csv_gives(tmp_path, channels):
     """The round trip through the real CLI: `fcp run FCP-AC0600 --tm pass.bin --tm tch.csv` (the
     packets and the ground's TC history) estimates what the run on the same TM at its true dates
@@ -257,6 +258,7 @@ def test_wrong_apid_and_bad_length(tmp_path, channels):
         _read(tmp_path, b"\x60" + data[1:])
 
 
+@pytest.mark.slow
 def test_a_bad_packet_file_leaves_no_run_folder(tmp_path, channels):
     data, _ = packets_of(channels)
     (tmp_path / "pass.bin").write_bytes(data[:-10])
@@ -384,6 +386,7 @@ def test_tm_database_datation_declarations_are_checked(tmp_path):
         "(seed 000 §15: NAWD0500 and NAWD0501)"]
 
 
+@pytest.mark.slow
 def test_replay_writes_packets_that_execute_follows_live(tmp_path):
     """fcp replay --out live.bin writes the dry run's simulated TM as YAC00001 packets, each when
     its header date has come; fcp execute --tm-live live.bin follows the growing packet file and
@@ -441,6 +444,7 @@ def test_packet_structured_csv_reads_the_same_with_and_without_pyarrow_and_in_an
     assert _table(read_tm_csv(Path("tm.csv"), ROSETTA.tm)) == _table(tm_file)
 
 
+@pytest.mark.slow
 def test_galileo_packets_replay_the_simulated_tm_exactly():
     """Galileo's layouts (per-sample housekeeping packets, no fine datation): the dry run's
     simulated TM written as packets by fcp replay's encoder and read back is the same table."""

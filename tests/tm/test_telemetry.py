@@ -564,6 +564,7 @@ def _outcome(name: str, data: str):
         return str(exc).replace(name, "tm.csv")
 
 
+@pytest.mark.slow
 @fuzz_settings(max_examples=80)
 @given(data=st.one_of(mutated_tm(SMALL_OBT_TM), mutated_tm(SMALL_UTC_TM)), chunk=st.integers(1, 300))
 def test_mutated_tm_reads_the_same_whatever_the_chunk_size(monkeypatch, data, chunk):
